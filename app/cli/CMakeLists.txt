@@ -1,0 +1,18 @@
+# fieldcal-cli: thin command-line front end over fieldcal::core.
+add_library(fieldcal_cli_lib STATIC
+  args.cpp
+  cmd_fit.cpp
+  cmd_correct.cpp
+  cmd_evaluate.cpp
+  cmd_compare.cpp
+  cmd_simulate.cpp
+)
+target_include_directories(fieldcal_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fieldcal_cli_lib PUBLIC fieldcal::core PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
+fieldcal_warnings(fieldcal_cli_lib)
+
+add_executable(fieldcal-cli main.cpp)
+target_link_libraries(fieldcal-cli PRIVATE fieldcal_cli_lib)
+set_target_properties(fieldcal-cli PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+fieldcal_warnings(fieldcal-cli)
+install(TARGETS fieldcal-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,68 @@
+# fieldcal::core — the shared correction core. Eigen, nlohmann_json and the standard
+# library only: no Qt, no VTK (the layering rule in docs/ARCHITECTURE.md).
+configure_file(include/fieldcal/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/fieldcal/version.h @ONLY)
+
+# The site simulator's sources are listed in their own file (src/sim/sources.cmake).
+set(FIELDCAL_SIM_SOURCES "")
+include(${CMAKE_CURRENT_SOURCE_DIR}/src/sim/sources.cmake OPTIONAL)
+
+add_library(fieldcal_core SHARED
+  src/errors.cpp
+  src/units.cpp
+  src/io_util.cpp
+  src/sha256.cpp
+  src/csv_table.cpp
+  src/snapshot.cpp
+  src/tracks.cpp
+  src/kernel.cpp
+  src/fit.cpp
+  src/corrector.cpp
+  src/calibration.cpp
+  src/r2_select.cpp
+  src/evaluate.cpp
+  src/compare.cpp
+  src/c_api.cpp
+  ${FIELDCAL_SIM_SOURCES}
+)
+add_library(fieldcal::core ALIAS fieldcal_core)
+set_target_properties(fieldcal_core PROPERTIES
+  OUTPUT_NAME fieldcal
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}
+  CXX_VISIBILITY_PRESET default
+  EXPORT_NAME core)
+target_include_directories(fieldcal_core
+  PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE src)
+target_link_libraries(fieldcal_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
+# -fopenmp-simd lets `#pragma omp simd reduction` vectorise the corrector's direct sum
+# without -ffast-math (no OpenMP runtime is linked).
+target_compile_options(fieldcal_core PRIVATE -fopenmp-simd)
+fieldcal_warnings(fieldcal_core)
+
+# ---- install: headers, library, CMake package, pkg-config ----
+include(CMakePackageConfigHelpers)
+install(TARGETS fieldcal_core EXPORT fieldcalTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/fieldcal DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+  FILES_MATCHING PATTERN "*.h")
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/fieldcal/version.h
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/fieldcal)
+install(EXPORT fieldcalTargets NAMESPACE fieldcal:: FILE fieldcalTargets.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fieldcal)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/fieldcalConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/fieldcalConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fieldcal)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/fieldcalConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fieldcalConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/fieldcalConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fieldcal)
+configure_file(${PROJECT_SOURCE_DIR}/cmake/fieldcal.pc.in ${CMAKE_CURRENT_BINARY_DIR}/fieldcal.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fieldcal.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

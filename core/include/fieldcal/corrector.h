@@ -1,0 +1,39 @@
+// The runtime corrector: evaluates a fitted Model on tracker readings. Immutable after
+// construction, so one instance may be shared by any number of threads; correcting a
+// reading allocates nothing. Centres and coefficients are held as structure-of-arrays,
+// padded to a multiple of 8, so the direct sum vectorises.
+#pragma once
+
+#include <cstddef>
+#include <memory>
+
+#include <Eigen/Core>
+
+#include "fieldcal/fit.h"
+
+namespace fieldcal {
+
+class Corrector {
+ public:
+  explicit Corrector(const Model& model);
+  ~Corrector();
+  Corrector(const Corrector&) = delete;
+  Corrector& operator=(const Corrector&) = delete;
+  Corrector(Corrector&&) noexcept;
+  Corrector& operator=(Corrector&&) noexcept;
+
+  // Corrects one reading: out = f(in). `in` and `out` may alias.
+  void correct(const double in[3], double out[3]) const noexcept;
+  Eigen::Vector3d correct(const Eigen::Vector3d& in) const noexcept;
+  // Corrects n readings stored as x,y,z triples; `threads` = 0 uses all cores.
+  void correctBatch(const double* in, double* out, std::size_t n, unsigned threads = 1) const;
+
+  std::size_t centerCount() const noexcept;
+  const Model& model() const noexcept;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace fieldcal

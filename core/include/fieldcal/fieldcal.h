@@ -1,0 +1,48 @@
+/* fieldcal C API: load a calibration file and correct tracker readings from any
+ * language with a C FFI. No exception crosses this interface; every function is safe to
+ * call from several threads on the same corrector once it is open. */
+#ifndef FIELDCAL_FIELDCAL_H
+#define FIELDCAL_FIELDCAL_H
+
+#include <stddef.h>
+
+#if defined(_WIN32)
+#define FIELDCAL_API __declspec(dllimport)
+#else
+#define FIELDCAL_API __attribute__((visibility("default")))
+#endif
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct fieldcal_corrector fieldcal_corrector;
+
+/* Opens and verifies a calibration file. On failure returns NULL and, when err is not
+ * NULL, writes a NUL-terminated message of at most errlen bytes. */
+FIELDCAL_API fieldcal_corrector* fieldcal_open(const char* path, char* err, size_t errlen);
+
+/* Corrects one reading (tracker space, the calibration's units). in and out may alias.
+ * Returns 0 on success, non-zero when an argument is NULL or the input is not finite. */
+FIELDCAL_API int fieldcal_correct(const fieldcal_corrector* c, const double in[3],
+                                  double out[3]);
+
+/* Corrects n readings stored as x,y,z triples. Returns 0 on success. */
+FIELDCAL_API int fieldcal_correct_batch(const fieldcal_corrector* c, const double* in,
+                                        double* out, size_t n);
+
+/* Number of centres, and the calibration's length unit ("cm", "in", ...). */
+FIELDCAL_API size_t fieldcal_center_count(const fieldcal_corrector* c);
+FIELDCAL_API const char* fieldcal_units(const fieldcal_corrector* c);
+
+/* Library version string, e.g. "0.1.0". */
+FIELDCAL_API const char* fieldcal_version(void);
+
+/* Frees a corrector; NULL is allowed. */
+FIELDCAL_API void fieldcal_close(fieldcal_corrector* c);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* FIELDCAL_FIELDCAL_H */

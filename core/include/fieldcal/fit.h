@@ -1,0 +1,103 @@
+// Fitting the interpolant to a snapshot: one LU factorisation (partial pivoting) of the
+// symmetric indefinite collocation matrix, three right-hand sides (paper §3.1).
+#pragma once
+
+#include <Eigen/Core>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fieldcal/kernel.h"
+
+namespace fieldcal {
+
+enum class Target {
+  Position,      // fit f(P_i) = Q_i (the paper)
+  Displacement,  // fit d(P_i) = Q_i - P_i and return p + d(p)
+};
+enum class PolyTail { None = -1, Constant = 0, Linear = 1 };
+
+const char* targetName(Target t);
+std::optional<Target> parseTarget(std::string_view s);
+const char* polyName(PolyTail p);
+std::optional<PolyTail> parsePoly(std::string_view s);
+int polyTermCount(PolyTail p);  // 0, 1 or 4
+
+struct FitOptions {
+  Kernel kernel = Kernel::hmq();
+  double r2 = 100.0;  // shape parameter R^2, in squared file units
+  Target target = Target::Displacement;
+  PolyTail poly = PolyTail::Linear;
+  double smoothing = 0.0;  // lambda >= 0: solves (A + lambda I) instead of A
+};
+
+// Everything needed to evaluate the fitted mapping.
+struct Model {
+  Kernel kernel;
+  double r2 = 0.0;
+  Target target = Target::Displacement;
+  PolyTail poly = PolyTail::None;
+  double smoothing = 0.0;
+  std::vector<Eigen::Vector3d> centers;       // P_i
+  std::vector<Eigen::Vector3d> coefficients;  // A_i
+  // Polynomial tail: row 0 constant, rows 1..3 the x, y, z terms; unused rows are zero.
+  Eigen::Matrix<double, 4, 3> polyCoefficients = Eigen::Matrix<double, 4, 3>::Zero();
+
+  // Straightforward scalar evaluation: the reference the fast Corrector is tested against.
+  Eigen::Vector3d evaluate(const Eigen::Vector3d& p) const;
+};
+
+struct FitDiagnostics {
+  double maxNodeResidual = 0.0;  // max |f(P_i) - y_i| of the solved system (file units)
+  double rmsNodeResidual = 0.0;
+  double rcond = 0.0;  // reciprocal condition number estimate (1-norm) of the system
+};
+
+struct FitResult {
+  Model model;
+  FitDiagnostics diagnostics;
+};
+
+// Leave-one-out errors, by Rippa's closed form: e_k = c_k / (A^-1)_kk.
+struct LeaveOneOut {
+  std::vector<Eigen::Vector3d> errors;  // predicted minus held-out target, per node
+  double rms = 0.0;                     // sqrt(mean |e_k|^2)
+  double max = 0.0;
+  double mean = 0.0;
+};
+
+// The nodes of a fit, validated once, with their pairwise squared distances cached so
+// that scans over R^2 do not recompute them.
+class FitProblem {
+ public:
+  // Throws FitError when sizes differ, values are not finite, there are fewer than two
+  // nodes, or two measured points coincide.
+  FitProblem(std::vector<Eigen::Vector3d> measured, std::vector<Eigen::Vector3d> truth);
+  ~FitProblem();
+  FitProblem(FitProblem&&) noexcept;
+  FitProblem& operator=(FitProblem&&) noexcept;
+
+  std::size_t size() const { return measured_.size(); }
+  const std::vector<Eigen::Vector3d>& measured() const { return measured_; }
+  const std::vector<Eigen::Vector3d>& truth() const { return truth_; }
+  double meanNearestNeighbour() const { return meanNN_; }  // h
+  double boundingDiameter() const { return diameter_; }   // D of the bounding sphere
+
+  // Throws FitError when the options are invalid or the system is singular.
+  FitResult fit(const FitOptions& options) const;
+  LeaveOneOut leaveOneOut(const FitOptions& options) const;
+
+ private:
+  std::vector<Eigen::Vector3d> measured_, truth_;
+  Eigen::MatrixXd dist2_;
+  double meanNN_ = 0.0;
+  double diameter_ = 0.0;
+};
+
+// Indices of two measured points closer than `tolerance`, if any.
+std::optional<std::pair<std::size_t, std::size_t>> findCoincidentPoints(
+    const std::vector<Eigen::Vector3d>& points, double tolerance);
+
+}  // namespace fieldcal
