@@ -3,6 +3,7 @@ add_library(fieldcal_cli_lib STATIC
   args.cpp
   cmd_fit.cpp
   cmd_correct.cpp
+  correct_stream.cpp
   cmd_evaluate.cpp
   cmd_compare.cpp
   cmd_simulate.cpp

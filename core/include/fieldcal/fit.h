@@ -66,6 +66,7 @@ struct LeaveOneOut {
   double rms = 0.0;                     // sqrt(mean |e_k|^2)
   double max = 0.0;
   double mean = 0.0;
+  double rcond = 0.0;  // of the system it came from
 };
 
 // The nodes of a fit, validated once, with their pairwise squared distances cached so

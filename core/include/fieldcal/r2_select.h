@@ -34,7 +34,7 @@ struct R2Selection {
   R2Curve curve;              // the coarse scan that bracketed the minimum
 };
 
-// The R^2 range searched by the automatic methods: [(0.05 h)^2, (20 h)^2], h the mean
+// The R^2 range searched by the automatic methods: [(0.05 h)^2, (10 h)^2], h the mean
 // nearest-neighbour distance; it follows the node spacing, so it is unit-independent.
 std::pair<double, double> r2SearchRange(const FitProblem& problem);
 

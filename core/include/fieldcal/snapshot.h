@@ -50,5 +50,7 @@ Snapshot parseSnapshot(std::string_view text, const std::string& source);
 // Writes a snapshot CSV (atomic replace). Numbers are written so they round-trip exactly.
 void writeSnapshotFile(const Snapshot& snapshot, const std::string& path);
 std::string formatSnapshot(const Snapshot& snapshot);
+// Rescales all lengths (positions, spreads, transmitter) to `unit`.
+void convertUnits(Snapshot& snapshot, Unit unit);
 
 }  // namespace fieldcal

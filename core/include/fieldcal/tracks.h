@@ -40,5 +40,7 @@ TrackSet readTracksFile(const std::string& path);
 TrackSet parseTracks(std::string_view text, const std::string& source);
 void writeTracksFile(const TrackSet& tracks, const std::string& path);  // atomic replace
 std::string formatTracks(const TrackSet& tracks);
+// Rescales all lengths to `unit` (no-op when already in it).
+void convertUnits(TrackSet& tracks, Unit unit);
 
 }  // namespace fieldcal

@@ -1,0 +1,42 @@
+// Shared plumbing of the subcommands: error handling with the documented exit codes, and
+// printing to stdout.
+#pragma once
+
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include "args.h"
+#include "fieldcal/errors.h"
+
+namespace fieldcal::cli {
+
+// Runs `body`, mapping exceptions to messages and exit codes: UsageError -> 2 (with the
+// usage text), any other error -> 1. `name` prefixes messages ("fieldcal-cli fit").
+template <class Body>
+int guarded(const char* name, const char* usageText, Body&& body) {
+  try {
+    return body();
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "%s: %s\n\n%s", name, e.what(), usageText);
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "%s: out of memory\n", name);
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s\n", name, e.what());
+    return 1;
+  }
+}
+
+// Prints the usage text and returns 0 when --help was given.
+inline bool printHelpIfAsked(const Args& args, const char* usageText) {
+  if (!args.wantsHelp()) return false;
+  std::fputs(usageText, stdout);
+  return true;
+}
+
+// Current UTC time as ISO 8601, for provenance.
+std::string utcNowIso8601();
+
+}  // namespace fieldcal::cli

@@ -1,0 +1,106 @@
+// fieldcal-cli correct: applies a calibration to a CSV of readings (file or stream).
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "cli_common.h"
+#include "commands.h"
+#include "correct_stream.h"
+#include "fieldcal/calibration.h"
+#include "fieldcal/corrector.h"
+#include "fieldcal/io_util.h"
+
+namespace fieldcal::cli {
+
+namespace {
+const char* kUsage =
+    "usage: fieldcal-cli correct CAL.json [IN.csv|-] [-o OUT.csv] [options]\n"
+    "\n"
+    "Corrects the x,y,z columns of a CSV table (other columns pass through unchanged, in\n"
+    "order). Reads stdin when IN is '-' or absent, and streams: each line is written as soon\n"
+    "as it is read. A '# units: X' comment before the header declares the input's units\n"
+    "(default: the calibration's); output is in the same units as the input.\n"
+    "\n"
+    "options:\n"
+    "  -o, --output OUT.csv   write here (atomically: on failure an existing file is kept)\n"
+    "  --on-error stop|skip   on a bad data line: stop with an error (default), or report it\n"
+    "                         on stderr and leave it out\n"
+    "  --threads T            threads for large inputs (default 0 = all cores)\n";
+
+bool writeAll(int fd, std::string_view data) {
+  while (!data.empty()) {
+    ssize_t put = ::write(fd, data.data(), data.size());
+    if (put < 0) {
+      if (errno == EINTR) continue;
+      return false;  // EPIPE and friends: the reader has gone
+    }
+    data.remove_prefix(std::size_t(put));
+  }
+  return true;
+}
+}  // namespace
+
+int cmdCorrect(int argc, char** argv) {
+  return guarded("fieldcal-cli correct", kUsage, [&]() -> int {
+    Args args(argc, argv, kFirstOption,
+              {{"output", true, "o"}, {"on-error", true, ""}, {"threads", true, ""}});
+    if (printHelpIfAsked(args, kUsage)) return 0;
+    const auto& pos = args.positionals();
+    if (pos.empty() || pos.size() > 2) throw UsageError("expected CAL.json [IN.csv|-]");
+    CorrectOptions opt;
+    std::string onError = args.valueOr("on-error", "stop");
+    if (onError == "stop") opt.onBadLine = OnBadLine::Stop;
+    else if (onError == "skip") opt.onBadLine = OnBadLine::Skip;
+    else throw UsageError("--on-error must be stop or skip");
+    if (auto t = args.integer("threads")) {
+      if (*t < 0 || *t > 1024) throw UsageError("--threads must be between 0 and 1024");
+      opt.threads = unsigned(*t);
+    }
+
+    Calibration cal = readCalibrationFile(pos[0]);
+    Corrector corrector(cal.model);
+    opt.calibrationUnit = cal.unit;
+
+    int fd = 0;
+    std::string inPath = pos.size() == 2 ? pos[1] : "-";
+    if (inPath != "-") {
+      struct stat st {};
+      if (::stat(inPath.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+        throw InputError(inPath, 0, 0, "is a directory, not a file");
+      fd = ::open(inPath.c_str(), O_RDONLY | O_CLOEXEC);
+      if (fd < 0) throw InputError(inPath, 0, 0, std::string("cannot open: ") + std::strerror(errno));
+      opt.inputName = inPath;
+    }
+    struct FdCloser {
+      int fd;
+      ~FdCloser() {
+        if (fd > 0) ::close(fd);
+      }
+    } closer{fd};
+
+    std::signal(SIGPIPE, SIG_IGN);  // a closed output pipe is an EPIPE, handled quietly
+    bool closed = false;
+    CorrectStats stats;
+    if (auto out = args.value("output")) {
+      AtomicFile file(*out);
+      OutputSink sink = [&](std::string_view d) {
+        file.write(d);
+        return true;
+      };
+      stats = correctStream(fd, corrector, opt, sink, &closed);
+      file.commit();
+    } else {
+      OutputSink sink = [](std::string_view d) { return writeAll(1, d); };
+      stats = correctStream(fd, corrector, opt, sink, &closed);
+    }
+    if (stats.skipped)
+      std::fprintf(stderr, "fieldcal-cli correct: %zu bad line(s) skipped, %zu corrected\n",
+                   stats.skipped, stats.rows);
+    return 0;
+  });
+}
+
+}  // namespace fieldcal::cli

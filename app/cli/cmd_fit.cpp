@@ -1,0 +1,163 @@
+// fieldcal-cli fit: snapshot -> calibration file.
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_common.h"
+#include "commands.h"
+#include "fieldcal/calibration.h"
+#include "fieldcal/fit.h"
+#include "fieldcal/io_util.h"
+#include "fieldcal/r2_select.h"
+#include "fieldcal/snapshot.h"
+#include "fieldcal/tracks.h"
+#include "fieldcal/version.h"
+
+namespace fieldcal::cli {
+
+namespace {
+const char* kUsage =
+    "usage: fieldcal-cli fit SNAPSHOT.csv -o CAL.json [options]\n"
+    "\n"
+    "Fits the distortion correction to a snapshot and writes a calibration file.\n"
+    "With no options it uses the recommended defaults: --kernel hmq --target displacement\n"
+    "--poly linear --r2 auto (leave-one-out cross-validation over R^2).\n"
+    "\n"
+    "options:\n"
+    "  -o, --output CAL.json     calibration file to write (replaced atomically)\n"
+    "  --kernel hmq|rmq|mq|r|r3  basis function (default hmq; mq needs --mu)\n"
+    "  --mu M                    multiquadric exponent: phi = (r^2 + R^2)^M\n"
+    "  --r2 VALUE|auto|franke|loocv|tracks\n"
+    "                            shape parameter R^2 in squared file units, or how to choose it\n"
+    "  --tracks TRACKS.csv       straight-line tracks, for --r2 tracks\n"
+    "  --target position|displacement\n"
+    "                            fit the true points (paper) or the displacement (default)\n"
+    "  --poly none|constant|linear\n"
+    "                            polynomial tail (default linear)\n"
+    "  --smoothing L             lambda >= 0: fit (A + lambda I) for noisy snapshots (default 0)\n"
+    "  --json                    print the fit summary as JSON on stdout\n";
+}  // namespace
+
+std::string utcNowIso8601() {
+  std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+int cmdFit(int argc, char** argv) {
+  return guarded("fieldcal-cli fit", kUsage, [&]() -> int {
+    Args args(argc, argv, kFirstOption,
+              {{"output", true, "o"}, {"kernel", true, ""}, {"mu", true, ""}, {"r2", true, ""},
+               {"tracks", true, ""}, {"target", true, ""}, {"poly", true, ""},
+               {"smoothing", true, ""}, {"json", false, ""}});
+    if (printHelpIfAsked(args, kUsage)) return 0;
+    if (args.positionals().size() != 1) throw UsageError("expected one SNAPSHOT.csv");
+    auto output = args.value("output");
+    if (!output || output->empty()) throw UsageError("missing -o CAL.json");
+
+    FitOptions opt;  // the recommended defaults
+    std::optional<double> mu = args.number("mu");
+    std::string kernelName = args.valueOr("kernel", mu ? "mq" : "hmq");
+    auto kernel = Kernel::parse(kernelName, mu);
+    if (!kernel)
+      throw UsageError("invalid --kernel '" + kernelName + "'" +
+                       (mu ? " with --mu " + formatDouble(*mu) +
+                                 " (hmq is mu=0.5, rmq mu=-0.5; integer mu >= 0 is not allowed)"
+                           : " (expected hmq, rmq, mq with --mu, r or r3)"));
+    opt.kernel = *kernel;
+    if (auto t = args.value("target")) {
+      auto p = parseTarget(*t);
+      if (!p) throw UsageError("invalid --target '" + *t + "' (expected position or displacement)");
+      opt.target = *p;
+    }
+    if (auto t = args.value("poly")) {
+      auto p = parsePoly(*t);
+      if (!p) throw UsageError("invalid --poly '" + *t + "' (expected none, constant or linear)");
+      opt.poly = *p;
+    } else if (opt.kernel.minimumPolyDegree() > int(opt.poly)) {
+      opt.poly = PolyTail::Linear;
+    }
+    if (auto s = args.number("smoothing")) {
+      if (*s < 0) throw UsageError("--smoothing must be >= 0");
+      opt.smoothing = *s;
+    }
+    R2Method method = R2Method::Auto;
+    std::string r2Text = args.valueOr("r2", "auto");
+    if (auto m = parseR2Method(r2Text)) {
+      method = *m;
+    } else {
+      double v = 0;
+      if (!parseDouble(r2Text, v) || v <= 0)
+        throw UsageError("invalid --r2 '" + r2Text + "' (a positive number, auto, franke, loocv or tracks)");
+      method = R2Method::Fixed;
+      opt.r2 = v;
+    }
+
+    const std::string& path = args.positionals()[0];
+    Snapshot snap = readSnapshotFile(path);
+    std::optional<TrackSet> tracks;
+    if (auto t = args.value("tracks")) {
+      tracks = readTracksFile(*t);
+      convertUnits(*tracks, snap.unit);
+    }
+    if (method == R2Method::Tracks && !tracks) throw UsageError("--r2 tracks needs --tracks TRACKS.csv");
+
+    auto t0 = std::chrono::steady_clock::now();
+    FitProblem problem(snap.measuredPoints(), snap.truePoints());
+    R2Selection sel = selectR2(problem, opt, method, tracks ? &*tracks : nullptr);
+    opt.r2 = sel.r2;
+    FitResult fit = problem.fit(opt);
+    double loocv = loocvObjective(problem, opt);
+    double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    SelectionInfo info;
+    info.method = r2MethodName(method);
+    info.objective = sel.objectiveName;
+    info.objectiveValue = sel.objective;
+    info.loocvRms = loocv;
+    Provenance prov{path, snap.sha256, utcNowIso8601(), kVersion};
+    Calibration cal = makeCalibration(fit, snap.unit, info, prov);
+    writeCalibrationFile(cal, *output);
+
+    const char* u = unitName(snap.unit);
+    double h = problem.meanNearestNeighbour();
+    if (args.flag("json")) {
+      nlohmann::json j = {{"output", *output},
+                          {"nodes", problem.size()},
+                          {"units", u},
+                          {"kernel", opt.kernel.name()},
+                          {"mu", opt.kernel.exponent},
+                          {"target", targetName(opt.target)},
+                          {"poly", polyName(opt.poly)},
+                          {"smoothing", opt.smoothing},
+                          {"r2", opt.r2},
+                          {"r_over_h", std::sqrt(opt.r2) / h},
+                          {"r2_method", info.method},
+                          {"loocv_rms", loocv},
+                          {"max_node_residual", fit.diagnostics.maxNodeResidual},
+                          {"rcond", fit.diagnostics.rcond},
+                          {"seconds", seconds}};
+      std::printf("%s\n", j.dump(2).c_str());
+    } else {
+      std::printf("fit %s: %zu nodes, units %s, mean node spacing h = %.4g %s\n", path.c_str(),
+                  problem.size(), u, h, u);
+      std::printf("  kernel %s (mu %g), target %s, polynomial %s, smoothing %g\n",
+                  opt.kernel.name().c_str(), opt.kernel.exponent, targetName(opt.target),
+                  polyName(opt.poly), opt.smoothing);
+      if (opt.kernel.usesR2())
+        std::printf("  R^2 = %.6g %s^2 (R/h = %.3g), chosen by %s\n", opt.r2, u,
+                    std::sqrt(opt.r2) / h, info.method.c_str());
+      std::printf("  leave-one-out RMS error %.4g %s; node residual %.3g; rcond %.3g\n", loocv, u,
+                  fit.diagnostics.maxNodeResidual, fit.diagnostics.rcond);
+      std::printf("  wrote %s (%.3f s)\n", output->c_str(), seconds);
+    }
+    return 0;
+  });
+}
+
+}  // namespace fieldcal::cli

@@ -1,0 +1,52 @@
+// fieldcal-cli: dispatches to the subcommands in cmd_*.cpp.
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "commands.h"
+#include "fieldcal/version.h"
+
+namespace {
+struct Command {
+  const char* name;
+  int (*run)(int, char**);
+  const char* summary;
+};
+
+const Command kCommands[] = {
+    {"fit", fieldcal::cli::cmdFit, "fit a snapshot and write a calibration file"},
+    {"correct", fieldcal::cli::cmdCorrect, "correct readings (x,y,z columns) with a calibration"},
+    {"evaluate", fieldcal::cli::cmdEvaluate, "the paper's straight-line accuracy, before and after"},
+    {"compare", fieldcal::cli::cmdCompare, "repeatability statistics of two snapshots"},
+    {"simulate", fieldcal::cli::cmdSimulate, "write a physically simulated site (snapshot + tracks)"},
+};
+
+void usage(FILE* out) {
+  std::fprintf(out,
+               "fieldcal-cli %s: distortion correction for electromagnetic trackers\n\n"
+               "usage: fieldcal-cli SUBCOMMAND [OPTIONS]   (fieldcal-cli SUBCOMMAND --help)\n\n",
+               fieldcal::kVersion);
+  for (const auto& c : kCommands) std::fprintf(out, "  %-10s %s\n", c.name, c.summary);
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    usage(stderr);
+    return 2;
+  }
+  std::string sub = argv[1];
+  if (sub == "-h" || sub == "--help" || sub == "help") {
+    usage(stdout);
+    return 0;
+  }
+  if (sub == "--version" || sub == "version") {
+    std::printf("fieldcal-cli %s\n", fieldcal::kVersion);
+    return 0;
+  }
+  for (const auto& c : kCommands)
+    if (sub == c.name) return c.run(argc, argv);
+  std::fprintf(stderr, "fieldcal-cli: unknown subcommand '%s'\n\n", sub.c_str());
+  usage(stderr);
+  return 2;
+}

@@ -1,0 +1,14 @@
+# fieldcal: the desktop application, a thin main() over fieldcal_ui.
+add_executable(fieldcal main.cpp)
+target_link_libraries(fieldcal PRIVATE fieldcal_ui)
+fieldcal_warnings(fieldcal)
+vtk_module_autoinit(TARGETS fieldcal MODULES ${VTK_LIBRARIES})
+set_target_properties(fieldcal PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+install(TARGETS fieldcal RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES ${PROJECT_SOURCE_DIR}/resources/fieldcal.desktop DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)
+install(FILES ${PROJECT_SOURCE_DIR}/resources/icons/fieldcal.svg
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)
+if(EXISTS ${PROJECT_SOURCE_DIR}/resources/samples)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/resources/samples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/fieldcal/samples
+    FILES_MATCHING PATTERN "*.csv" PATTERN "*.md")
+endif()

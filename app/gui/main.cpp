@@ -1,0 +1,83 @@
+// fieldcal — the desktop application.
+//   fieldcal [SNAPSHOT.csv [TRACKS.csv]] [--compare B.csv] [--screenshot OUT.png]
+// With no snapshot it opens the bundled sample site. --screenshot renders the whole
+// window (3D view and plots) once every fit and scan has finished, writes the PNG
+// atomically and exits: 0 on success, 1 when the image cannot be written, 2 when an
+// input file cannot be used. Headless: run it under xvfb-run (see docs/USER_GUIDE.md).
+#include <QApplication>
+#include <QCommandLineParser>
+#include <QSurfaceFormat>
+#include <QTimer>
+#include <QVTKOpenGLNativeWidget.h>
+
+#include <cstdio>
+
+#include "document.h"
+#include "fieldcal/version.h"
+#include "main_window.h"
+
+int main(int argc, char** argv) {
+  // VTK needs its OpenGL format set before the QApplication exists.
+  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  QApplication app(argc, argv);
+  QApplication::setApplicationName(QStringLiteral("fieldcal"));
+  QApplication::setOrganizationName(QStringLiteral("fieldcal"));
+  QApplication::setApplicationVersion(QString::fromLatin1(fieldcal::kVersion));
+
+  QCommandLineParser parser;
+  parser.setApplicationDescription(QStringLiteral(
+      "Inspect an electromagnetic tracker's distortion, choose R² and export a calibration."));
+  parser.addHelpOption();
+  parser.addVersionOption();
+  parser.addPositionalArgument(QStringLiteral("snapshot"), QStringLiteral("Snapshot CSV (default: the bundled sample site)"), QStringLiteral("[SNAPSHOT.csv"));
+  parser.addPositionalArgument(QStringLiteral("tracks"), QStringLiteral("Straight-line tracks CSV"), QStringLiteral("[TRACKS.csv]]"));
+  const QCommandLineOption compareOpt(QStringLiteral("compare"), QStringLiteral("Compare with a second snapshot of the same site."), QStringLiteral("B.csv"));
+  const QCommandLineOption shotOpt(QStringLiteral("screenshot"), QStringLiteral("Render the window to a PNG and exit."), QStringLiteral("OUT.png"));
+  const QCommandLineOption sizeOpt(QStringLiteral("size"), QStringLiteral("Window size for --screenshot (default 1280x860)."), QStringLiteral("WxH"), QStringLiteral("1280x860"));
+  const QCommandLineOption sampleOpt(QStringLiteral("sample"), QStringLiteral("Open bundled sample site NAME (ac, dc, ac-repeat)."), QStringLiteral("NAME"));
+  parser.addOptions({compareOpt, shotOpt, sizeOpt, sampleOpt});
+  parser.process(app);
+
+  const QStringList args = parser.positionalArguments();
+  if (args.size() > 2) {
+    std::fprintf(stderr, "fieldcal: too many files (expected SNAPSHOT.csv [TRACKS.csv])\n");
+    return 2;
+  }
+  const bool headless = parser.isSet(shotOpt);
+
+  fieldcal::ui::MainWindow window;
+  window.setInteractive(!headless);
+  window.setPersistSettings(!headless);
+  if (!headless) window.restoreSettings();
+
+  bool ok = true;
+  if (!args.isEmpty()) {
+    ok = window.openSnapshotFile(args[0], args.size() < 2);
+    if (ok && args.size() == 2) ok = window.openTracksFile(args[1]);
+  } else {
+    ok = window.openSample(parser.isSet(sampleOpt) ? parser.value(sampleOpt) : QStringLiteral("ac"));
+  }
+  if (ok && parser.isSet(compareOpt)) ok = window.openComparisonFile(parser.value(compareOpt));
+
+  if (!headless) {
+    window.show();
+    return app.exec();
+  }
+  if (!ok) return 2;
+
+  const QStringList wh = parser.value(sizeOpt).split(QLatin1Char('x'));
+  const int w = wh.size() == 2 ? wh[0].toInt() : 1280, h = wh.size() == 2 ? wh[1].toInt() : 860;
+  window.resize(w > 0 ? w : 1280, h > 0 ? h : 860);
+  window.show();
+  window.document()->waitForIdle(60000);
+  // Let layouts settle and the GL view paint once at its final size.
+  for (int i = 0; i < 5; ++i) {
+    QApplication::processEvents();
+    QTimer t;
+    t.start(20);
+    while (t.isActive() && t.remainingTime() > 0) QApplication::processEvents(QEventLoop::AllEvents, 5);
+  }
+  if (!window.exportWindowScreenshot(parser.value(shotOpt))) return 1;
+  std::printf("%s\n", parser.value(shotOpt).toLocal8Bit().constData());
+  return 0;
+}

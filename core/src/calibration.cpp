@@ -1,0 +1,321 @@
+#include "fieldcal/calibration.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <limits>
+
+#include "fieldcal/corrector.h"
+#include "fieldcal/errors.h"
+#include "fieldcal/io_util.h"
+
+namespace fieldcal {
+
+using nlohmann::json;
+
+namespace {
+
+json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+json vecList(const std::vector<Eigen::Vector3d>& vs) {
+  json a = json::array();
+  for (const auto& v : vs) a.push_back(vec(v));
+  return a;
+}
+
+// A non-finite number cannot be represented in JSON: store null (the loader refuses it).
+json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+// Deepest nesting of arrays/objects, found without recursion and before parsing, so a
+// hostile file cannot exhaust the stack or memory.
+int jsonDepth(std::string_view text) {
+  int depth = 0, maxDepth = 0;
+  bool inString = false, escape = false;
+  for (char c : text) {
+    if (inString) {
+      if (escape) escape = false;
+      else if (c == '\\') escape = true;
+      else if (c == '"') inString = false;
+      continue;
+    }
+    if (c == '"') inString = true;
+    else if (c == '[' || c == '{') maxDepth = std::max(maxDepth, ++depth);
+    else if (c == ']' || c == '}') --depth;
+  }
+  return maxDepth;
+}
+
+class Reader {
+ public:
+  explicit Reader(const std::string& source) : source_(source) {}
+  [[noreturn]] void fail(const std::string& what) const { throw InputError(source_, 0, 0, what); }
+
+  const json& member(const json& obj, const char* key, const std::string& where = "") const {
+    auto it = obj.find(key);
+    if (it == obj.end()) fail("missing key '" + where + key + "'");
+    return *it;
+  }
+  double number(const json& v, const std::string& what) const {
+    if (!v.is_number()) fail("'" + what + "' must be a number");
+    double d = v.get<double>();
+    if (!std::isfinite(d)) fail("'" + what + "' is not finite");
+    return d;
+  }
+  std::string string(const json& v, const std::string& what) const {
+    if (!v.is_string()) fail("'" + what + "' must be a string");
+    return v.get<std::string>();
+  }
+  Eigen::Vector3d vector3(const json& v, const std::string& what) const {
+    if (!v.is_array() || v.size() != 3) fail("'" + what + "' must be an array of 3 numbers");
+    Eigen::Vector3d out;
+    for (size_t k = 0; k < 3; ++k) {
+      if (!v[k].is_number()) fail("'" + what + "' has a value that is not a number");
+      out[long(k)] = v[k].get<double>();
+      if (!std::isfinite(out[long(k)])) fail("'" + what + "' has a non-finite value");
+    }
+    return out;
+  }
+  std::vector<Eigen::Vector3d> vectorList(const json& v, const std::string& what,
+                                          std::size_t expected) const {
+    if (!v.is_array()) fail("'" + what + "' must be an array");
+    if (v.size() != expected)
+      fail("'" + what + "' has " + std::to_string(v.size()) + " entries but node_count is " +
+           std::to_string(expected));
+    std::vector<Eigen::Vector3d> out;
+    out.reserve(expected);
+    for (size_t i = 0; i < v.size(); ++i)
+      out.push_back(vector3(v[i], what + "[" + std::to_string(i) + "]"));
+    return out;
+  }
+
+ private:
+  const std::string& source_;
+};
+
+std::string fileNameOnly(const std::string& path) {
+  auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+}  // namespace
+
+Calibration makeCalibration(const FitResult& fit, Unit unit, SelectionInfo selection,
+                            Provenance provenance) {
+  Calibration c;
+  c.model = fit.model;
+  c.unit = unit;
+  c.diagnostics = fit.diagnostics;
+  c.selection = std::move(selection);
+  provenance.sourceFile = fileNameOnly(provenance.sourceFile);
+  c.provenance = std::move(provenance);
+  Corrector corrector(c.model);
+  c.nodeValues.reserve(c.model.centers.size());
+  c.boundsMin = c.boundsMax = c.model.centers.front();
+  for (const auto& p : c.model.centers) {
+    c.nodeValues.push_back(corrector.correct(p));
+    c.boundsMin = c.boundsMin.cwiseMin(p);
+    c.boundsMax = c.boundsMax.cwiseMax(p);
+  }
+  double sumNN = 0;
+  for (std::size_t i = 0; i < c.model.centers.size(); ++i) {
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j < c.model.centers.size(); ++j)
+      if (i != j) best = std::min(best, (c.model.centers[i] - c.model.centers[j]).norm());
+    sumNN += best;
+  }
+  c.meanNodeSpacing = sumNN / double(c.model.centers.size());
+  return c;
+}
+
+std::string calibrationToJson(const Calibration& c) {
+  const Model& m = c.model;
+  json poly = json::array();
+  for (int r = 0; r < 4; ++r)
+    poly.push_back(json::array({m.polyCoefficients(r, 0), m.polyCoefficients(r, 1), m.polyCoefficients(r, 2)}));
+  json j = {
+      {"format", kCalibrationFormat},
+      {"version", kCalibrationVersion},
+      {"units", unitName(c.unit)},
+      {"kernel", m.kernel.name()},
+      {"kernel_family", m.kernel.family == KernelFamily::Multiquadric ? "multiquadric" : "polyharmonic"},
+      {"mu", m.kernel.exponent},
+      {"r2", m.r2},
+      {"target", targetName(m.target)},
+      {"polynomial", {{"degree", polyName(m.poly)}, {"coefficients", poly}}},
+      {"smoothing", m.smoothing},
+      {"node_count", m.centers.size()},
+      {"centers", vecList(m.centers)},
+      {"coefficients", vecList(m.coefficients)},
+      {"node_values", vecList(c.nodeValues)},
+      {"bounds", {{"min", vec(c.boundsMin)}, {"max", vec(c.boundsMax)}}},
+      {"mean_node_spacing", c.meanNodeSpacing},
+      {"selection",
+       {{"method", c.selection.method},
+        {"objective", c.selection.objective},
+        {"objective_value", num(c.selection.objectiveValue)},
+        {"loocv_rms", num(c.selection.loocvRms)}}},
+      {"diagnostics",
+       {{"max_node_residual", num(c.diagnostics.maxNodeResidual)},
+        {"rms_node_residual", num(c.diagnostics.rmsNodeResidual)},
+        {"rcond", num(c.diagnostics.rcond)}}},
+      {"provenance",
+       {{"source_file", c.provenance.sourceFile},
+        {"source_sha256", c.provenance.sourceSha256},
+        {"created", c.provenance.created},
+        {"tool_version", c.provenance.toolVersion}}},
+  };
+  return j.dump(1) + "\n";
+}
+
+void writeCalibrationFile(const Calibration& c, const std::string& path) {
+  writeFileAtomically(path, calibrationToJson(c));
+}
+
+double nodeVerificationTolerance(const Calibration& c) {
+  // Evaluation order differs between instruction sets (the corrector is multi-versioned),
+  // so allow rounding of the direct sum: relative 1e-11 of the largest term magnitude
+  // sum, plus 1e-9 of the snapshot's extent.
+  const Model& m = c.model;
+  double extent = std::max(1.0, (c.boundsMax - c.boundsMin).norm());
+  double termSum = 0;
+  for (std::size_t k = 0; k < m.centers.size(); ++k) {
+    double s = 0;
+    for (std::size_t i = 0; i < m.centers.size(); ++i)
+      s += m.coefficients[i].cwiseAbs().maxCoeff() *
+           std::abs(m.kernel((m.centers[k] - m.centers[i]).squaredNorm(), m.r2));
+    termSum = std::max(termSum, s);
+  }
+  return 1e-9 * extent + 1e-11 * termSum;
+}
+
+Calibration parseCalibration(std::string_view text, const std::string& source) {
+  Reader rd(source);
+  if (text.size() > kMaxCalibrationBytes) rd.fail("file is larger than the calibration size limit");
+  if (text.find('\0') != std::string_view::npos) rd.fail("binary data: not a calibration file");
+  if (jsonDepth(text) > kMaxJsonDepth)
+    rd.fail("JSON nesting deeper than " + std::to_string(kMaxJsonDepth) + ": not a calibration file");
+  json j;
+  try {
+    j = json::parse(text.begin(), text.end());
+  } catch (const json::parse_error& e) {
+    // nlohmann reports a byte offset; turn it into line and column.
+    std::size_t off = std::min<std::size_t>(e.byte, text.size());
+    long line = 1, col = 1;
+    for (std::size_t i = 0; i + 1 < off; ++i) {
+      if (text[i] == '\n') {
+        ++line;
+        col = 1;
+      } else {
+        ++col;
+      }
+    }
+    std::string msg = e.what();
+    auto colon = msg.rfind(": ");
+    throw InputError(source, line, col,
+                     "invalid JSON" + (colon == std::string::npos ? std::string() : msg.substr(colon)));
+  }
+  if (!j.is_object()) rd.fail("not a fieldcal calibration (expected a JSON object)");
+  auto fmt = j.find("format");
+  if (fmt == j.end() || !fmt->is_string() || fmt->get<std::string>() != kCalibrationFormat)
+    rd.fail(std::string("not a fieldcal calibration (\"format\" must be \"") + kCalibrationFormat + "\")");
+  const json& ver = rd.member(j, "version");
+  if (!ver.is_number_integer()) rd.fail("'version' must be an integer");
+  if (ver.get<long long>() != kCalibrationVersion)
+    rd.fail("unsupported calibration version " + ver.dump() + " (this build reads version " +
+            std::to_string(kCalibrationVersion) + "; upgrade fieldcal)");
+
+  Calibration c;
+  Model& m = c.model;
+  auto unit = parseUnit(rd.string(rd.member(j, "units"), "units"));
+  if (!unit) rd.fail("unknown units in 'units'");
+  c.unit = *unit;
+  std::string kname = rd.string(rd.member(j, "kernel"), "kernel");
+  double mu = rd.number(rd.member(j, "mu"), "mu");
+  std::optional<Kernel> kernel = kname == "r" || kname == "r3" ? Kernel::parse(kname)
+                                                               : Kernel::parse(kname, mu);
+  if (!kernel) rd.fail("unknown kernel '" + kname + "' (or mu " + formatDouble(mu) + " does not fit it)");
+  m.kernel = *kernel;
+  m.r2 = rd.number(rd.member(j, "r2"), "r2");
+  if (m.kernel.usesR2() && !(m.r2 > 0)) rd.fail("'r2' must be positive");
+  auto target = parseTarget(rd.string(rd.member(j, "target"), "target"));
+  if (!target) rd.fail("'target' must be \"position\" or \"displacement\"");
+  m.target = *target;
+  const json& poly = rd.member(j, "polynomial");
+  if (!poly.is_object()) rd.fail("'polynomial' must be an object");
+  auto degree = parsePoly(rd.string(rd.member(poly, "degree", "polynomial."), "polynomial.degree"));
+  if (!degree) rd.fail("'polynomial.degree' must be none, constant or linear");
+  m.poly = *degree;
+  const json& pc = rd.member(poly, "coefficients", "polynomial.");
+  if (!pc.is_array() || pc.size() != 4) rd.fail("'polynomial.coefficients' must be 4 arrays of 3 numbers");
+  for (size_t r = 0; r < 4; ++r)
+    m.polyCoefficients.row(long(r)) = rd.vector3(pc[r], "polynomial.coefficients").transpose();
+  for (long r = polyTermCount(m.poly); r < 4; ++r)
+    if (!m.polyCoefficients.row(r).isZero(0))
+      rd.fail("'polynomial.coefficients' has non-zero terms beyond the declared degree");
+  m.smoothing = rd.number(rd.member(j, "smoothing"), "smoothing");
+  if (m.smoothing < 0) rd.fail("'smoothing' must be >= 0");
+
+  const json& count = rd.member(j, "node_count");
+  if (!count.is_number_unsigned()) rd.fail("'node_count' must be a non-negative integer");
+  std::size_t n = count.get<std::size_t>();
+  if (n < 2) rd.fail("'node_count' must be at least 2");
+  if (n > kMaxCalibrationNodes)
+    rd.fail("'node_count' " + std::to_string(n) + " exceeds the limit of " +
+            std::to_string(kMaxCalibrationNodes) + " nodes");
+  m.centers = rd.vectorList(rd.member(j, "centers"), "centers", n);
+  m.coefficients = rd.vectorList(rd.member(j, "coefficients"), "coefficients", n);
+  c.nodeValues = rd.vectorList(rd.member(j, "node_values"), "node_values", n);
+  const json& bounds = rd.member(j, "bounds");
+  if (!bounds.is_object()) rd.fail("'bounds' must be an object");
+  c.boundsMin = rd.vector3(rd.member(bounds, "min", "bounds."), "bounds.min");
+  c.boundsMax = rd.vector3(rd.member(bounds, "max", "bounds."), "bounds.max");
+  c.meanNodeSpacing = rd.number(rd.member(j, "mean_node_spacing"), "mean_node_spacing");
+
+  auto optNumber = [&](const json& obj, const char* key) {
+    auto it = obj.find(key);
+    if (it == obj.end() || it->is_null()) return std::numeric_limits<double>::quiet_NaN();
+    return rd.number(*it, key);
+  };
+  auto optString = [&](const json& obj, const char* key) {
+    auto it = obj.find(key);
+    return it == obj.end() ? std::string() : rd.string(*it, key);
+  };
+  if (auto s = j.find("selection"); s != j.end() && s->is_object()) {
+    c.selection.method = optString(*s, "method");
+    c.selection.objective = optString(*s, "objective");
+    c.selection.objectiveValue = optNumber(*s, "objective_value");
+    c.selection.loocvRms = optNumber(*s, "loocv_rms");
+  }
+  if (auto d = j.find("diagnostics"); d != j.end() && d->is_object()) {
+    c.diagnostics.maxNodeResidual = optNumber(*d, "max_node_residual");
+    c.diagnostics.rmsNodeResidual = optNumber(*d, "rms_node_residual");
+    c.diagnostics.rcond = optNumber(*d, "rcond");
+  }
+  if (auto p = j.find("provenance"); p != j.end() && p->is_object()) {
+    c.provenance.sourceFile = optString(*p, "source_file");
+    c.provenance.sourceSha256 = optString(*p, "source_sha256");
+    c.provenance.created = optString(*p, "created");
+    c.provenance.toolVersion = optString(*p, "tool_version");
+  }
+
+  // The mapping must reproduce the values recorded at fit time: this catches altered
+  // coefficients, centres, R^2, kernel or tail, and a loader that would evaluate
+  // differently from the fitter (the Gadgeteer failure mode in DESIGN.md).
+  Corrector corrector(m);
+  double tol = nodeVerificationTolerance(c);
+  for (std::size_t i = 0; i < n; ++i) {
+    Eigen::Vector3d got = corrector.correct(m.centers[i]);
+    double err = (got - c.nodeValues[i]).norm();
+    if (!(err <= tol))
+      rd.fail("the mapping does not reproduce its node values (node " + std::to_string(i + 1) +
+              " is off by " + formatDouble(err) + " " + unitName(c.unit) +
+              "): coefficients, centres or R^2 were altered, or the file is corrupt");
+  }
+  return c;
+}
+
+Calibration readCalibrationFile(const std::string& path) {
+  return parseCalibration(readFileBytes(path, kMaxCalibrationBytes), path);
+}
+
+}  // namespace fieldcal

@@ -1,0 +1,244 @@
+#include "fieldcal/fit.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string>
+
+#include "fieldcal/errors.h"
+#include "fieldcal/io_util.h"
+#include "fit_system.h"
+
+namespace fieldcal {
+
+const char* targetName(Target t) { return t == Target::Position ? "position" : "displacement"; }
+
+std::optional<Target> parseTarget(std::string_view s) {
+  if (s == "position") return Target::Position;
+  if (s == "displacement") return Target::Displacement;
+  return std::nullopt;
+}
+
+const char* polyName(PolyTail p) {
+  switch (p) {
+    case PolyTail::None: return "none";
+    case PolyTail::Constant: return "constant";
+    case PolyTail::Linear: return "linear";
+  }
+  return "none";
+}
+
+std::optional<PolyTail> parsePoly(std::string_view s) {
+  if (s == "none") return PolyTail::None;
+  if (s == "constant") return PolyTail::Constant;
+  if (s == "linear") return PolyTail::Linear;
+  return std::nullopt;
+}
+
+int polyTermCount(PolyTail p) { return p == PolyTail::None ? 0 : p == PolyTail::Constant ? 1 : 4; }
+
+Eigen::Vector3d Model::evaluate(const Eigen::Vector3d& p) const {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < centers.size(); ++i)
+    sum += coefficients[i] * kernel((p - centers[i]).squaredNorm(), r2);
+  sum += polyCoefficients.row(0).transpose();
+  sum += polyCoefficients.bottomRows<3>().transpose() * p;
+  if (target == Target::Displacement) sum += p;
+  return sum;
+}
+
+std::optional<std::pair<std::size_t, std::size_t>> findCoincidentPoints(
+    const std::vector<Eigen::Vector3d>& points, double tolerance) {
+  // Sweep in x order: only points within `tolerance` in x can coincide.
+  std::vector<std::size_t> order(points.size());
+  std::iota(order.begin(), order.end(), std::size_t(0));
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return points[a].x() < points[b].x(); });
+  for (std::size_t a = 0; a < order.size(); ++a)
+    for (std::size_t b = a + 1; b < order.size(); ++b) {
+      if (points[order[b]].x() - points[order[a]].x() > tolerance) break;
+      if ((points[order[a]] - points[order[b]]).norm() <= tolerance)
+        return std::make_pair(std::min(order[a], order[b]), std::max(order[a], order[b]));
+    }
+  return std::nullopt;
+}
+
+namespace detail {
+
+void validateFitOptions(const FitOptions& o, std::size_t nodes,
+                        const std::vector<Eigen::Vector3d>& measured) {
+  if (o.kernel.usesR2() && !(std::isfinite(o.r2) && o.r2 > 0))
+    throw FitError("R^2 must be a positive finite number (got " + formatDouble(o.r2) + ")");
+  if (!(std::isfinite(o.smoothing) && o.smoothing >= 0))
+    throw FitError("smoothing must be >= 0 (got " + formatDouble(o.smoothing) + ")");
+  if (!std::isfinite(o.kernel.exponent))
+    throw FitError("kernel exponent must be finite");
+  int degree = int(o.poly);
+  if (degree < o.kernel.minimumPolyDegree())
+    throw FitError("kernel " + o.kernel.name() + " needs at least a " +
+                   (o.kernel.minimumPolyDegree() == 0 ? "constant" : "linear") +
+                   " polynomial tail (--poly)");
+  std::size_t terms = std::size_t(polyTermCount(o.poly));
+  if (nodes < terms + 1)
+    throw FitError("too few nodes (" + std::to_string(nodes) + ") for a " + polyName(o.poly) +
+                   " polynomial tail: need at least " + std::to_string(terms + 1));
+  if (o.poly == PolyTail::Linear) {
+    // The side conditions are rank-deficient when the points do not span 3D.
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& p : measured) mean += p;
+    mean /= double(measured.size());
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (const auto& p : measured) cov += (p - mean) * (p - mean).transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+    auto ev = es.eigenvalues();
+    if (!(ev(0) > 1e-18 * ev(2)))
+      throw FitError("the measured points are (nearly) coplanar: a linear polynomial tail "
+                     "needs nodes that span all three dimensions (use --poly constant or none)");
+  }
+}
+
+Eigen::MatrixXd assembleSystem(const Eigen::MatrixXd& dist2,
+                               const std::vector<Eigen::Vector3d>& measured,
+                               const FitOptions& o) {
+  const long n = dist2.rows();
+  const long m = polyTermCount(o.poly);
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n + m, n + m);
+  for (long j = 0; j < n; ++j)
+    for (long i = j; i < n; ++i) {
+      double v = o.kernel(dist2(i, j), o.r2);
+      M(i, j) = v;
+      M(j, i) = v;
+    }
+  if (o.smoothing > 0) M.topLeftCorner(n, n).diagonal().array() += o.smoothing;
+  for (long i = 0; i < n && m > 0; ++i) {
+    M(i, n) = M(n, i) = 1.0;
+    if (m == 4)
+      for (long k = 0; k < 3; ++k) M(i, n + 1 + k) = M(n + 1 + k, i) = measured[size_t(i)][k];
+  }
+  return M;
+}
+
+Eigen::MatrixXd assembleTargets(const std::vector<Eigen::Vector3d>& measured,
+                                const std::vector<Eigen::Vector3d>& truth, Target target,
+                                int polyTerms) {
+  const long n = long(measured.size());
+  Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(n + polyTerms, 3);
+  for (long i = 0; i < n; ++i) {
+    Eigen::Vector3d y = truth[size_t(i)];
+    if (target == Target::Displacement) y -= measured[size_t(i)];
+    Y.row(i) = y.transpose();
+  }
+  return Y;
+}
+
+}  // namespace detail
+
+FitProblem::FitProblem(std::vector<Eigen::Vector3d> measured, std::vector<Eigen::Vector3d> truth)
+    : measured_(std::move(measured)), truth_(std::move(truth)) {
+  if (measured_.size() != truth_.size())
+    throw FitError("measured and true point counts differ (" + std::to_string(measured_.size()) +
+                   " vs " + std::to_string(truth_.size()) + ")");
+  if (measured_.size() < 2) throw FitError("a fit needs at least two nodes");
+  for (std::size_t i = 0; i < measured_.size(); ++i)
+    if (!measured_[i].allFinite() || !truth_[i].allFinite())
+      throw FitError("node " + std::to_string(i + 1) + " has a non-finite coordinate");
+  const long n = long(measured_.size());
+  dist2_.resize(n, n);
+  for (long j = 0; j < n; ++j)
+    for (long i = 0; i < n; ++i) dist2_(i, j) = (measured_[size_t(i)] - measured_[size_t(j)]).squaredNorm();
+  double maxD2 = dist2_.maxCoeff();
+  diameter_ = std::sqrt(maxD2);
+  double tol = 1e-9 * std::max(1.0, diameter_);
+  double sumNN = 0;
+  for (long i = 0; i < n; ++i) {
+    double best = std::numeric_limits<double>::infinity();
+    for (long j = 0; j < n; ++j)
+      if (j != i) best = std::min(best, dist2_(i, j));
+    if (std::sqrt(best) <= tol)
+      throw FitError("two nodes have the same measured position (node " + std::to_string(i + 1) +
+                     "): the interpolation system would be singular");
+    sumNN += std::sqrt(best);
+  }
+  meanNN_ = sumNN / double(n);
+}
+
+FitProblem::~FitProblem() = default;
+FitProblem::FitProblem(FitProblem&&) noexcept = default;
+FitProblem& FitProblem::operator=(FitProblem&&) noexcept = default;
+
+FitResult FitProblem::fit(const FitOptions& o) const {
+  detail::validateFitOptions(o, size(), measured_);
+  const long n = long(size());
+  const int m = polyTermCount(o.poly);
+  Eigen::MatrixXd M = detail::assembleSystem(dist2_, measured_, o);
+  Eigen::MatrixXd Y = detail::assembleTargets(measured_, truth_, o.target, m);
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu(M);
+  Eigen::MatrixXd X = lu.solve(Y);  // one factorisation, three right-hand sides
+  FitResult r;
+  r.diagnostics.rcond = lu.rcond();
+  if (!X.allFinite() || !(r.diagnostics.rcond >= detail::kMinRcond))
+    throw FitError("the interpolation system is singular or too ill-conditioned (rcond " +
+                   formatDouble(r.diagnostics.rcond) + "); try a smaller R^2, smoothing, or " +
+                   "a different kernel/polynomial");
+  Eigen::MatrixXd resid = M * X - Y;
+  double maxRes = 0, sumSq = 0;
+  for (long i = 0; i < n + m; ++i) {
+    double e = resid.row(i).norm();
+    maxRes = std::max(maxRes, e);
+    if (i < n) sumSq += e * e;
+  }
+  r.diagnostics.maxNodeResidual = maxRes;
+  r.diagnostics.rmsNodeResidual = std::sqrt(sumSq / double(n));
+  double scale = std::max(1.0, Y.cwiseAbs().maxCoeff());
+  if (!(maxRes <= 1e-6 * scale))
+    throw FitError("the interpolation system could not be solved accurately (node residual " +
+                   formatDouble(maxRes) + "); try a smaller R^2 or smoothing");
+
+  Model& model = r.model;
+  model.kernel = o.kernel;
+  model.r2 = o.kernel.usesR2() ? o.r2 : 0.0;
+  model.target = o.target;
+  model.poly = o.poly;
+  model.smoothing = o.smoothing;
+  model.centers = measured_;
+  model.coefficients.resize(size_t(n));
+  for (long i = 0; i < n; ++i) model.coefficients[size_t(i)] = X.row(i).transpose();
+  if (m >= 1) model.polyCoefficients.row(0) = X.row(n);
+  if (m == 4) model.polyCoefficients.bottomRows<3>() = X.middleRows(n + 1, 3);
+  return r;
+}
+
+LeaveOneOut FitProblem::leaveOneOut(const FitOptions& o) const {
+  detail::validateFitOptions(o, size(), measured_);
+  const long n = long(size());
+  const int m = polyTermCount(o.poly);
+  Eigen::MatrixXd M = detail::assembleSystem(dist2_, measured_, o);
+  Eigen::MatrixXd Y = detail::assembleTargets(measured_, truth_, o.target, m);
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu(M);
+  if (!(lu.rcond() >= detail::kMinRcond))
+    throw FitError("the interpolation system is singular or too ill-conditioned");
+  Eigen::MatrixXd X = lu.solve(Y);
+  Eigen::MatrixXd Minv = lu.inverse();
+  // Rippa (1999): the error of the interpolant built without node k, at node k, is
+  // c_k / (M^-1)_kk for the full (augmented) system M c = y.
+  LeaveOneOut out;
+  out.rcond = lu.rcond();
+  out.errors.resize(size_t(n));
+  double sumSq = 0, sum = 0;
+  for (long k = 0; k < n; ++k) {
+    Eigen::Vector3d e = -X.row(k).transpose() / Minv(k, k);  // predicted minus held-out
+    out.errors[size_t(k)] = e;
+    double len = e.norm();
+    sumSq += len * len;
+    sum += len;
+    out.max = std::max(out.max, len);
+  }
+  out.rms = std::sqrt(sumSq / double(n));
+  out.mean = sum / double(n);
+  if (!std::isfinite(out.rms)) throw FitError("leave-one-out errors are not finite");
+  return out;
+}
+
+}  // namespace fieldcal

@@ -1,0 +1,35 @@
+// Internal: assembling and factorising the collocation system shared by fitting and
+// leave-one-out cross-validation.
+//
+//   [ A + lambda I   P ] [ c ]   [ y ]      A_ij = phi(|P_i - P_j|),
+//   [ P^T            0 ] [ d ] = [ 0 ]      P = [1 x y z] (the polynomial tail's columns)
+//
+// The side conditions P^T c = 0 make the augmented system well posed for conditionally
+// positive definite kernels and reproduce polynomials of the tail's degree exactly.
+#pragma once
+
+#include <Eigen/Dense>
+
+#include <vector>
+
+#include "fieldcal/fit.h"
+
+namespace fieldcal::detail {
+
+// Validates options against the problem; throws FitError with a clear message.
+void validateFitOptions(const FitOptions& options, std::size_t nodes,
+                        const std::vector<Eigen::Vector3d>& measured);
+
+Eigen::MatrixXd assembleSystem(const Eigen::MatrixXd& dist2,
+                               const std::vector<Eigen::Vector3d>& measured,
+                               const FitOptions& options);
+
+// Right-hand sides (N + m) x 3: the targets, then zeros for the side conditions.
+Eigen::MatrixXd assembleTargets(const std::vector<Eigen::Vector3d>& measured,
+                                const std::vector<Eigen::Vector3d>& truth, Target target,
+                                int polyTerms);
+
+// Minimum acceptable reciprocal condition number before a fit is refused.
+constexpr double kMinRcond = 1e-17;
+
+}  // namespace fieldcal::detail

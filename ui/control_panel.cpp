@@ -1,0 +1,293 @@
+#include "control_panel.h"
+
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QGridLayout>
+#include <QGroupBox>
+#include <QHeaderView>
+#include <QLabel>
+#include <QPushButton>
+#include <QSignalBlocker>
+#include <QSlider>
+#include <QTableWidget>
+#include <QVBoxLayout>
+
+#include <algorithm>
+#include <cmath>
+
+#include "document.h"
+#include "fieldcal/evaluate.h"
+
+namespace fieldcal::ui {
+
+namespace {
+QString num(double v, int digits = 3) { return QString::number(v, 'g', digits); }
+QString fixed(double v, int decimals = 2) { return QString::number(v, 'f', decimals); }
+}  // namespace
+
+ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent), doc_(document) {
+  auto* layout = new QVBoxLayout(this);
+
+  // --- R^2 and the fit's options
+  auto* fitBox = new QGroupBox(tr("Shape parameter R²"), this);
+  auto* grid = new QGridLayout(fitBox);
+  slider_ = new QSlider(Qt::Horizontal, fitBox);
+  slider_->setObjectName(QStringLiteral("r2Slider"));
+  slider_->setRange(0, kSliderSteps);
+  slider_->setToolTip(tr("R² on a logarithmic scale; drag to refit and watch the tracks"));
+  spin_ = new QDoubleSpinBox(fitBox);
+  spin_->setObjectName(QStringLiteral("r2SpinBox"));
+  spin_->setDecimals(4);
+  spin_->setRange(0.0, 1e12);
+  spin_->setKeyboardTracking(false);
+  spin_->setToolTip(tr("R² in the file's units squared"));
+  unitLabel_ = new QLabel(fitBox);
+  ratio_ = new QLabel(fitBox);
+  ratio_->setObjectName(QStringLiteral("r2RatioLabel"));
+  ratio_->setToolTip(tr("R relative to the mean nearest-neighbour node spacing h"));
+  grid->addWidget(slider_, 0, 0, 1, 3);
+  grid->addWidget(spin_, 1, 0);
+  grid->addWidget(unitLabel_, 1, 1);
+  grid->addWidget(ratio_, 1, 2);
+
+  auto* form = new QFormLayout;
+  kernel_ = new QComboBox(fitBox);
+  kernel_->addItem(tr("Hardy multiquadric (hmq)"), QStringLiteral("hmq"));
+  kernel_->addItem(tr("reciprocal multiquadric (rmq)"), QStringLiteral("rmq"));
+  target_ = new QComboBox(fitBox);
+  target_->addItem(tr("displacement Q − P"), QStringLiteral("displacement"));
+  target_->addItem(tr("position Q (paper)"), QStringLiteral("position"));
+  poly_ = new QComboBox(fitBox);
+  poly_->addItem(tr("none (paper)"), QStringLiteral("none"));
+  poly_->addItem(tr("constant"), QStringLiteral("constant"));
+  poly_->addItem(tr("linear"), QStringLiteral("linear"));
+  smoothing_ = new QDoubleSpinBox(fitBox);
+  smoothing_->setDecimals(6);
+  smoothing_->setRange(0.0, 1e6);
+  smoothing_->setKeyboardTracking(false);
+  smoothing_->setToolTip(tr("λ ≥ 0: solves (A + λI) for noisy snapshots; 0 interpolates exactly"));
+  form->addRow(tr("Kernel"), kernel_);
+  form->addRow(tr("Target"), target_);
+  form->addRow(tr("Polynomial"), poly_);
+  form->addRow(tr("Smoothing λ"), smoothing_);
+  grid->addLayout(form, 2, 0, 1, 3);
+
+  auto* buttons = new QGridLayout;
+  franke_ = new QPushButton(tr("Franke"), fitBox);
+  franke_->setToolTip(tr("Franke's rule R = 1.25 D / √N"));
+  loocv_ = new QPushButton(tr("LOOCV"), fitBox);
+  loocv_->setToolTip(tr("Minimise the leave-one-out error (Rippa)"));
+  tracks_ = new QPushButton(tr("Tracks"), fitBox);
+  tracks_->setToolTip(tr("Minimise the corrected tracks' deviation from their lines (the paper)"));
+  auto_ = new QPushButton(tr("Auto"), fitBox);
+  auto_->setToolTip(tr("The recommended automatic choice"));
+  int col = 0;
+  for (QPushButton* b : {franke_, loocv_, tracks_, auto_}) {
+    b->setObjectName(QStringLiteral("method_") + b->text().toLower());
+    buttons->addWidget(b, 0, col++);
+  }
+  grid->addLayout(buttons, 3, 0, 1, 3);
+  selection_ = new QLabel(fitBox);
+  selection_->setWordWrap(true);
+  status_ = new QLabel(fitBox);
+  status_->setObjectName(QStringLiteral("fitStatus"));
+  status_->setWordWrap(true);
+  grid->addWidget(selection_, 4, 0, 1, 3);
+  grid->addWidget(status_, 5, 0, 1, 3);
+  layout->addWidget(fitBox);
+
+  // --- straight-line deviation (paper §4.1)
+  auto* devBox = new QGroupBox(tr("Straight-line deviation"), this);
+  auto* devLayout = new QVBoxLayout(devBox);
+  overall_ = new QLabel(devBox);
+  overall_->setObjectName(QStringLiteral("overallDeviation"));
+  QFont big = overall_->font();
+  big.setBold(true);
+  overall_->setFont(big);
+  overall_->setWordWrap(true);
+  table_ = new QTableWidget(0, 5, devBox);
+  table_->setObjectName(QStringLiteral("deviationTable"));
+  table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  table_->verticalHeader()->hide();
+  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  table_->horizontalHeader()->setStretchLastSection(true);
+  table_->setMinimumHeight(140);
+  devLayout->addWidget(overall_);
+  devLayout->addWidget(table_);
+  layout->addWidget(devBox, 1);
+
+  auto* nodeBox = new QGroupBox(tr("Picked node"), this);
+  auto* nodeLayout = new QVBoxLayout(nodeBox);
+  node_ = new QLabel(tr("Click a node in the 3D view."), nodeBox);
+  node_->setObjectName(QStringLiteral("nodeInfo"));
+  node_->setWordWrap(true);
+  node_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  nodeLayout->addWidget(node_);
+  layout->addWidget(nodeBox);
+
+  connect(slider_, &QSlider::valueChanged, this, &ControlPanel::onSlider);
+  connect(spin_, qOverload<double>(&QDoubleSpinBox::valueChanged), this, &ControlPanel::onSpin);
+  for (QComboBox* c : {kernel_, target_, poly_})
+    connect(c, qOverload<int>(&QComboBox::currentIndexChanged), this, &ControlPanel::onChoices);
+  connect(smoothing_, qOverload<double>(&QDoubleSpinBox::valueChanged), this, &ControlPanel::onChoices);
+  connect(franke_, &QPushButton::clicked, this, [this] { doc_->selectR2(R2Method::Franke); });
+  connect(loocv_, &QPushButton::clicked, this, [this] { doc_->selectR2(R2Method::Loocv); });
+  connect(tracks_, &QPushButton::clicked, this, [this] { doc_->selectR2(R2Method::Tracks); });
+  connect(auto_, &QPushButton::clicked, this, [this] { doc_->selectR2(R2Method::Auto); });
+
+  connect(doc_, &Document::snapshotChanged, this, &ControlPanel::syncFromDocument);
+  connect(doc_, &Document::tracksChanged, this, &ControlPanel::syncFromDocument);
+  connect(doc_, &Document::optionsChanged, this, &ControlPanel::syncFromDocument);
+  connect(doc_, &Document::fitFinished, this, &ControlPanel::showFit);
+  connect(doc_, &Document::snapshotChanged, this, [this] { showNode(-1); });
+  connect(doc_, &Document::selectionStarted, this, [this](const QString& m) {
+    selection_->setText(tr("Choosing R² (%1)…").arg(m));
+  });
+  connect(doc_, &Document::selectionFinished, this, [this](const QString& m, double r2) {
+    selection_->setText(tr("%1 chose R² = %2 %3²").arg(m, num(r2, 4), doc_->unitName()));
+  });
+  connect(doc_, &Document::selectionFailed, this, [this](const QString& m, const QString& msg) {
+    selection_->setText(tr("<span style='color:#b00'>%1 failed: %2</span>").arg(m, msg.toHtmlEscaped()));
+  });
+  syncFromDocument();
+  showFit();
+}
+
+QPushButton* ControlPanel::methodButton(const QString& method) const {
+  const QString m = method.toLower();
+  if (m == QLatin1String("franke")) return franke_;
+  if (m == QLatin1String("loocv")) return loocv_;
+  if (m == QLatin1String("tracks")) return tracks_;
+  if (m == QLatin1String("auto")) return auto_;
+  return nullptr;
+}
+
+double ControlPanel::sliderToR2(int position) const {
+  const double t = static_cast<double>(position) / kSliderSteps;
+  return std::exp(std::log(lo_) + t * (std::log(hi_) - std::log(lo_)));
+}
+
+int ControlPanel::r2ToSlider(double r2) const {
+  if (!(r2 > 0.0)) return 0;
+  const double t = (std::log(r2) - std::log(lo_)) / (std::log(hi_) - std::log(lo_));
+  return static_cast<int>(std::lround(std::clamp(t, 0.0, 1.0) * kSliderSteps));
+}
+
+void ControlPanel::syncFromDocument() {
+  const bool has = doc_->hasSnapshot();
+  setEnabled(has);
+  const FitOptions o = doc_->options();
+  if (has) {
+    auto range = doc_->r2Range();
+    lo_ = std::min(range.first, o.r2 > 0 ? o.r2 : range.first);
+    hi_ = std::max(range.second, o.r2);
+    if (!(lo_ > 0.0) || !(hi_ > lo_)) { lo_ = 1.0; hi_ = 1e4; }
+  }
+  const QSignalBlocker b1(slider_), b2(spin_), b3(kernel_), b4(target_), b5(poly_), b6(smoothing_);
+  slider_->setValue(r2ToSlider(o.r2));
+  spin_->setSingleStep(std::max(o.r2 * 0.05, 1e-4));
+  spin_->setValue(o.r2);
+  const QString unit = doc_->unitName();
+  unitLabel_->setText(QStringLiteral("%1²").arg(unit));
+  const double h = doc_->nodeSpacing();
+  ratio_->setText(h > 0 ? tr("R/h = %1  (h = %2 %3)").arg(fixed(std::sqrt(o.r2) / h), num(h), unit) : QString());
+  kernel_->setCurrentIndex(o.kernel.exponent < 0 ? 1 : 0);
+  target_->setCurrentIndex(o.target == Target::Position ? 1 : 0);
+  poly_->setCurrentIndex(static_cast<int>(o.poly) + 1);
+  smoothing_->setValue(o.smoothing);
+  tracks_->setEnabled(doc_->tracks() != nullptr);
+}
+
+void ControlPanel::onSlider(int position) {
+  const double r2 = sliderToR2(position);
+  {
+    const QSignalBlocker b(spin_);
+    spin_->setValue(r2);
+  }
+  doc_->setR2(r2);
+}
+
+void ControlPanel::onSpin(double value) {
+  if (value > 0.0) doc_->setR2(value);
+}
+
+void ControlPanel::onChoices() {
+  FitOptions o = doc_->options();
+  o.kernel = kernel_->currentIndex() == 1 ? Kernel::rmq() : Kernel::hmq();
+  o.target = target_->currentIndex() == 1 ? Target::Position : Target::Displacement;
+  o.poly = static_cast<PolyTail>(poly_->currentIndex() - 1);
+  o.smoothing = smoothing_->value();
+  doc_->setOptions(o);
+}
+
+void ControlPanel::showFit() {
+  const auto state = doc_->fitState();
+  const QString unit = doc_->unitName();
+  if (!state) {
+    status_->setText(doc_->hasSnapshot() ? tr("Fitting…") : tr("No snapshot loaded."));
+  } else if (!state->ok()) {
+    status_->setText(tr("<span style='color:#b00'>Fit failed: %1</span>").arg(state->error.toHtmlEscaped()));
+  } else {
+    const FitDiagnostics& d = state->fit->diagnostics;
+    status_->setText(tr("Fit of %1 nodes in %2 ms · rcond %3 · max node residual %4 %5")
+                         .arg(doc_->problem()->size())
+                         .arg(fixed(state->elapsedMs, 2), num(d.rcond, 2), num(d.maxNodeResidual, 2), unit));
+  }
+
+  const TrackSet* tracks = doc_->tracks();
+  table_->setHorizontalHeaderLabels({tr("Line"), tr("Axis"), tr("Raw max (%1)").arg(unit),
+                                     tr("Corrected max"), tr("Corrected RMS")});
+  if (!tracks || !state || !state->evaluation) {
+    table_->setRowCount(0);
+    overall_->setText(tracks ? tr("Waiting for a fit…") : tr("Open a tracks file to see how straight lines come out."));
+    return;
+  }
+  const TrackEvaluation& ev = *state->evaluation;
+  table_->setRowCount(static_cast<int>(ev.lines.size()) + 1);
+  auto setRow = [&](int row, const QString& name, const QString& axis, const DeviationStats& before,
+                    const DeviationStats& after) {
+    const QStringList cells = {name, axis, fixed(before.max), fixed(after.max), fixed(after.rms)};
+    for (int c = 0; c < cells.size(); ++c) {
+      auto* item = table_->item(row, c);
+      if (!item) {
+        item = new QTableWidgetItem;
+        table_->setItem(row, c, item);
+      }
+      item->setText(cells[c]);
+      if (c >= 2) item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
+    }
+  };
+  for (std::size_t i = 0; i < ev.lines.size(); ++i) {
+    const LineEvaluation& l = ev.lines[i];
+    setRow(static_cast<int>(i), QString::fromStdString(l.name), QString(QChar("xyz"[l.axis])), l.before, l.after);
+  }
+  setRow(static_cast<int>(ev.lines.size()), tr("overall"), QString(), ev.before, ev.after);
+  QFont bold = table_->font();
+  bold.setBold(true);
+  for (int c = 0; c < 5; ++c) table_->item(static_cast<int>(ev.lines.size()), c)->setFont(bold);
+  overall_->setText(tr("Max deviation %1 → %2 %3 (RMS %4 → %5)")
+                        .arg(fixed(ev.before.max), fixed(ev.after.max), unit, fixed(ev.before.rms), fixed(ev.after.rms)));
+}
+
+void ControlPanel::showNode(int index) {
+  const Snapshot* snap = doc_->snapshot();
+  if (!snap || index < 0 || static_cast<std::size_t>(index) >= snap->nodes.size()) {
+    node_->setText(tr("Click a node in the 3D view."));
+    return;
+  }
+  const SnapshotNode& n = snap->nodes[static_cast<std::size_t>(index)];
+  const QString unit = doc_->unitName();
+  auto vec = [](const Eigen::Vector3d& v) {
+    return QStringLiteral("(%1, %2, %3)").arg(fixed(v.x()), fixed(v.y()), fixed(v.z()));
+  };
+  QString text;
+  if (n.ijk) text += tr("Node %1  [i,j,k = %2,%3,%4]\n").arg(index).arg((*n.ijk)[0]).arg((*n.ijk)[1]).arg((*n.ijk)[2]);
+  else text += tr("Node %1\n").arg(index);
+  text += tr("true %1 %2\nmeasured %3 %2\nerror %4 %2, |error| = %5 %2")
+              .arg(vec(n.truePos), unit, vec(n.measPos), vec(n.truePos - n.measPos), fixed((n.truePos - n.measPos).norm()));
+  if (n.line > 0) text += tr("\n(file line %1)").arg(n.line);
+  node_->setText(text);
+}
+
+}  // namespace fieldcal::ui

@@ -1,0 +1,378 @@
+#include "distortion_view.h"
+
+#include <QMouseEvent>
+
+#include <vtkActor.h>
+#include <vtkArrowSource.h>
+#include <vtkBillboardTextActor3D.h>
+#include <vtkCamera.h>
+#include <vtkCubeAxesActor.h>
+#include <vtkCubeSource.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkGlyph3D.h>
+#include <vtkLookupTable.h>
+#include <vtkDataArray.h>
+#include <vtkPointData.h>
+#include <vtkPointPicker.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+#include <vtkRenderer.h>
+#include <vtkScalarBarActor.h>
+#include <vtkSphereSource.h>
+#include <vtkTextProperty.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "document.h"
+#include "scene_builders.h"
+
+namespace fieldcal::ui {
+
+namespace {
+
+vtkSmartPointer<vtkActor> makeActor(double r, double g, double b, double width = 1.0) {
+  auto actor = vtkSmartPointer<vtkActor>::New();
+  auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+  mapper->ScalarVisibilityOff();
+  actor->SetMapper(mapper);
+  actor->GetProperty()->SetColor(r, g, b);
+  actor->GetProperty()->SetLineWidth(static_cast<float>(width));
+  actor->PickableOff();
+  return actor;
+}
+
+void setInput(vtkActor* actor, vtkPolyData* data) {
+  vtkPolyDataMapper::SafeDownCast(actor->GetMapper())->SetInputData(data);
+}
+
+vtkSmartPointer<vtkLookupTable> makeLut() {
+  auto lut = vtkSmartPointer<vtkLookupTable>::New();
+  lut->SetHueRange(0.667, 0.0);  // blue (small) -> red (large)
+  lut->SetSaturationRange(0.85, 0.85);
+  lut->SetValueRange(0.9, 0.9);
+  lut->SetNumberOfTableValues(256);
+  lut->Build();
+  return lut;
+}
+
+vtkSmartPointer<vtkScalarBarActor> makeBar(vtkLookupTable* lut, double x) {
+  auto bar = vtkSmartPointer<vtkScalarBarActor>::New();
+  bar->SetLookupTable(lut);
+  bar->SetNumberOfLabels(5);
+  bar->SetLabelFormat("%.3g");
+  bar->SetPosition(x, 0.08);
+  bar->SetWidth(0.09);
+  bar->SetHeight(0.55);
+  bar->UnconstrainedFontSizeOn();
+  for (vtkTextProperty* tp : {bar->GetTitleTextProperty(), bar->GetLabelTextProperty()}) {
+    tp->SetColor(0.1, 0.1, 0.1);
+    tp->ShadowOff();
+    tp->ItalicOff();
+    tp->SetFontSize(13);
+  }
+  bar->GetTitleTextProperty()->BoldOn();
+  return bar;
+}
+
+}  // namespace
+
+DistortionView::DistortionView(QWidget* parent) : QVTKOpenGLNativeWidget(parent) {
+  window_ = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();
+  setRenderWindow(window_);
+  renderer_ = vtkSmartPointer<vtkRenderer>::New();
+  renderer_->SetBackground(1.0, 1.0, 1.0);
+  renderer_->SetBackground2(0.86, 0.89, 0.93);
+  renderer_->GradientBackgroundOn();
+  window_->AddRenderer(renderer_);
+
+  measured_ = makeActor(0.10, 0.22, 0.55, 2.0);
+  measured_->GetProperty()->SetPointSize(7.0f);
+  measured_->GetProperty()->RenderPointsAsSpheresOn();
+  measured_->PickableOn();
+  true_ = makeActor(0.45, 0.45, 0.45, 1.0);
+  true_->GetProperty()->SetOpacity(0.35);
+  true_->GetProperty()->SetPointSize(3.0f);
+
+  errorLut_ = makeLut();
+  glyphs_ = vtkSmartPointer<vtkGlyph3D>::New();
+  auto arrow = vtkSmartPointer<vtkArrowSource>::New();
+  arrow->SetTipResolution(12);
+  arrow->SetShaftResolution(8);
+  arrow->SetShaftRadius(0.04);
+  arrow->SetTipRadius(0.12);
+  arrow->SetTipLength(0.3);
+  glyphs_->SetSourceConnection(arrow->GetOutputPort());
+  glyphs_->SetVectorModeToUseVector();
+  glyphs_->SetScaleModeToScaleByVector();
+  glyphs_->SetColorModeToColorByScalar();
+  glyphs_->OrientOn();
+  glyphs_->SetScaleFactor(1.0);  // an arrow is exactly as long as the error
+  arrows_ = vtkSmartPointer<vtkActor>::New();
+  auto arrowMapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+  arrowMapper->SetInputConnection(glyphs_->GetOutputPort());
+  arrowMapper->SetLookupTable(errorLut_);
+  arrowMapper->SetScalarModeToUsePointData();
+  arrowMapper->ScalarVisibilityOn();
+  arrows_->SetMapper(arrowMapper);
+  arrows_->PickableOff();
+  errorBar_ = makeBar(errorLut_, 0.89);
+
+  rawTracks_ = makeActor(0.90, 0.45, 0.05, 2.5);
+  correctedTracks_ = makeActor(0.05, 0.60, 0.20, 2.5);
+  trueTracks_ = makeActor(0.05, 0.05, 0.05, 2.0);
+
+  otherLattice_ = makeActor(0.80, 0.10, 0.60, 1.5);
+  otherLattice_->GetProperty()->SetPointSize(5.0f);
+  otherLattice_->GetProperty()->RenderPointsAsSpheresOn();
+  diffLut_ = makeLut();
+  diffLut_->SetHueRange(0.35, 0.83);  // green -> magenta, distinct from the error colours
+  diffLut_->Build();
+  links_ = makeActor(0, 0, 0, 4.0);
+  auto linkMapper = vtkPolyDataMapper::SafeDownCast(links_->GetMapper());
+  linkMapper->SetLookupTable(diffLut_);
+  linkMapper->SetScalarModeToUseCellData();
+  linkMapper->ScalarVisibilityOn();
+  diffBar_ = makeBar(diffLut_, 0.01);
+
+  transmitter_ = makeActor(0.85, 0.1, 0.1);
+  transmitterLabel_ = vtkSmartPointer<vtkBillboardTextActor3D>::New();
+  transmitterLabel_->SetInput("transmitter");
+  transmitterLabel_->GetTextProperty()->SetColor(0.7, 0.05, 0.05);
+  transmitterLabel_->GetTextProperty()->SetFontSize(14);
+  transmitterLabel_->GetTextProperty()->SetJustificationToCentered();
+  transmitterLabel_->PickableOff();
+  highlight_ = makeActor(1.0, 0.85, 0.0);
+
+  axes_ = vtkSmartPointer<vtkCubeAxesActor>::New();
+  axes_->SetCamera(renderer_->GetActiveCamera());
+  axes_->SetFlyModeToOuterEdges();
+  axes_->SetGridLineLocation(vtkCubeAxesActor::VTK_GRID_LINES_FURTHEST);
+  axes_->DrawXGridlinesOn();
+  axes_->DrawYGridlinesOn();
+  axes_->DrawZGridlinesOn();
+  axes_->SetScreenSize(12.0);
+  axes_->SetLabelOffset(12.0);
+  axes_->SetTitleOffset(18.0);
+  for (int i = 0; i < 3; ++i) {
+    axes_->GetTitleTextProperty(i)->SetColor(0.15, 0.15, 0.15);
+    axes_->GetLabelTextProperty(i)->SetColor(0.25, 0.25, 0.25);
+  }
+  for (vtkProperty* p : {axes_->GetXAxesLinesProperty(), axes_->GetYAxesLinesProperty(), axes_->GetZAxesLinesProperty()})
+    p->SetColor(0.3, 0.3, 0.3);
+  for (vtkProperty* p : {axes_->GetXAxesGridlinesProperty(), axes_->GetYAxesGridlinesProperty(), axes_->GetZAxesGridlinesProperty()}) {
+    p->SetColor(0.7, 0.72, 0.76);
+  }
+  axes_->PickableOff();
+
+  for (vtkProp* prop : {static_cast<vtkProp*>(axes_), static_cast<vtkProp*>(true_),
+                        static_cast<vtkProp*>(measured_), static_cast<vtkProp*>(arrows_),
+                        static_cast<vtkProp*>(trueTracks_), static_cast<vtkProp*>(rawTracks_),
+                        static_cast<vtkProp*>(correctedTracks_), static_cast<vtkProp*>(otherLattice_),
+                        static_cast<vtkProp*>(links_), static_cast<vtkProp*>(transmitter_),
+                        static_cast<vtkProp*>(transmitterLabel_), static_cast<vtkProp*>(highlight_),
+                        static_cast<vtkProp*>(errorBar_), static_cast<vtkProp*>(diffBar_)}) {
+    renderer_->AddViewProp(prop);
+  }
+
+  picker_ = vtkSmartPointer<vtkPointPicker>::New();
+  picker_->SetTolerance(0.015);
+  picker_->PickFromListOn();
+  picker_->AddPickList(measured_);
+
+  visible_.fill(true);
+  rebuildScene();
+}
+
+DistortionView::~DistortionView() = default;
+
+void DistortionView::setDocument(Document* document) {
+  if (document_) disconnect(document_, nullptr, this, nullptr);
+  document_ = document;
+  if (document_) {
+    connect(document_, &Document::snapshotChanged, this, [this] {
+      picked_ = -1;
+      rebuildScene();
+      resetCamera();
+    });
+    connect(document_, &Document::comparisonChanged, this, &DistortionView::rebuildScene);
+    connect(document_, &Document::tracksChanged, this, &DistortionView::updateTracks);
+    connect(document_, &Document::fitFinished, this, &DistortionView::updateTracks);
+  }
+  rebuildScene();
+  resetCamera();
+}
+
+void DistortionView::setLayerVisible(Layer layer, bool visible) {
+  visible_[static_cast<std::size_t>(layer)] = visible;
+  applyVisibility();
+  requestRender();
+}
+
+void DistortionView::applyVisibility() {
+  const Snapshot* snap = document_ ? document_->snapshot() : nullptr;
+  const bool hasSnap = snap != nullptr;
+  const bool hasTracks = document_ && document_->tracks();
+  const bool hasCmp = document_ && document_->comparison();
+  measured_->SetVisibility(hasSnap && layerVisible(MeasuredLattice));
+  true_->SetVisibility(hasSnap && layerVisible(TrueLattice));
+  arrows_->SetVisibility(hasSnap && layerVisible(ErrorVectors));
+  errorBar_->SetVisibility(hasSnap && layerVisible(ErrorVectors));
+  const bool tracks = hasTracks && layerVisible(Tracks);
+  rawTracks_->SetVisibility(tracks);
+  trueTracks_->SetVisibility(tracks);
+  const auto state = document_ ? document_->fitState() : nullptr;
+  correctedTracks_->SetVisibility(tracks && state && state->ok());
+  otherLattice_->SetVisibility(hasCmp && layerVisible(Comparison));
+  links_->SetVisibility(hasCmp && layerVisible(Comparison));
+  diffBar_->SetVisibility(hasCmp && layerVisible(Comparison));
+  axes_->SetVisibility(hasSnap && layerVisible(Axes));
+  const bool tx = hasSnap && snap->transmitter.has_value() && layerVisible(Transmitter);
+  transmitter_->SetVisibility(tx);
+  transmitterLabel_->SetVisibility(tx);
+  highlight_->SetVisibility(hasSnap && picked_ >= 0);
+}
+
+void DistortionView::rebuildScene() {
+  const Snapshot* snap = document_ ? document_->snapshot() : nullptr;
+  if (snap && !snap->nodes.empty()) {
+    const QString unit = document_->unitName();
+    setInput(measured_, makeLattice(*snap, LatticeSide::Measured));
+    setInput(true_, makeLattice(*snap, LatticeSide::True));
+    auto vectors = makeErrorVectors(*snap);
+    glyphs_->SetInputData(vectors);
+    double range[2];
+    vectors->GetPointData()->GetScalars()->GetRange(range);
+    range[0] = 0.0;
+    if (!(range[1] > 0.0)) range[1] = 1.0;
+    errorLut_->SetTableRange(range);
+    arrows_->GetMapper()->SetScalarRange(range);
+    errorBar_->SetTitle(QStringLiteral("error (%1)").arg(unit).toUtf8().constData());
+
+    // Bounds of both lattices; dashes and markers scale with the site.
+    double b[6];
+    measured_->GetMapper()->GetInput()->GetBounds(b);
+    double tb[6];
+    true_->GetMapper()->GetInput()->GetBounds(tb);
+    for (int i = 0; i < 3; ++i) {
+      b[2 * i] = std::min(b[2 * i], tb[2 * i]);
+      b[2 * i + 1] = std::max(b[2 * i + 1], tb[2 * i + 1]);
+    }
+    const double diag = std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) +
+                                  (b[5] - b[4]) * (b[5] - b[4]));
+    dash_ = std::max(diag * 0.012, 1e-9);
+    axes_->SetBounds(b);
+    axes_->SetXTitle(QStringLiteral("x (%1)").arg(unit).toUtf8().constData());
+    axes_->SetYTitle(QStringLiteral("y (%1)").arg(unit).toUtf8().constData());
+    axes_->SetZTitle(QStringLiteral("z (%1)").arg(unit).toUtf8().constData());
+
+    if (snap->transmitter) {
+      auto cube = vtkSmartPointer<vtkCubeSource>::New();
+      const Eigen::Vector3d t = *snap->transmitter;
+      cube->SetCenter(t.x(), t.y(), t.z());
+      const double s = diag * 0.025;
+      cube->SetXLength(s);
+      cube->SetYLength(s);
+      cube->SetZLength(s);
+      cube->Update();
+      setInput(transmitter_, cube->GetOutput());
+      transmitterLabel_->SetPosition(t.x(), t.y(), t.z() + s * 1.5);
+    }
+
+    const Snapshot* other = document_->comparisonSnapshot();
+    const SnapshotComparison* cmp = document_->comparison();
+    if (other && cmp) {
+      setInput(otherLattice_, makeLattice(*other, LatticeSide::Measured, unitFactor(other->unit, snap->unit)));
+      auto links = makeComparisonLinks(*snap, *other, *cmp);
+      setInput(links_, links);
+      double dr[2] = {0.0, std::max(cmp->stats.max, 1e-12)};
+      diffLut_->SetTableRange(dr);
+      links_->GetMapper()->SetScalarRange(dr);
+      diffBar_->SetTitle(QStringLiteral("difference (%1)").arg(unit).toUtf8().constData());
+    }
+    if (picked_ >= 0 && static_cast<std::size_t>(picked_) < snap->nodes.size()) {
+      auto sphere = vtkSmartPointer<vtkSphereSource>::New();
+      const Eigen::Vector3d& p = snap->nodes[static_cast<std::size_t>(picked_)].measPos;
+      sphere->SetCenter(p.x(), p.y(), p.z());
+      sphere->SetRadius(diag * 0.012);
+      sphere->Update();
+      setInput(highlight_, sphere->GetOutput());
+    }
+  }
+  updateTracks();
+}
+
+void DistortionView::updateTracks() {
+  const TrackSet* tracks = document_ ? document_->tracks() : nullptr;
+  if (tracks) {
+    setInput(rawTracks_, makeRawTracks(*tracks, DashStyle::Dashed, dash_));
+    setInput(trueTracks_, makeTrueTrackLines(*tracks));
+    const auto state = document_->fitState();
+    if (state && state->ok())
+      setInput(correctedTracks_, makePolylines(state->correctedTracks, DashStyle::DashDot, dash_));
+  }
+  applyVisibility();
+  requestRender();
+}
+
+void DistortionView::resetCamera() {
+  vtkCamera* cam = renderer_->GetActiveCamera();
+  const Snapshot* snap = document_ ? document_->snapshot() : nullptr;
+  if (snap) {
+    double b[6];
+    axes_->GetBounds(b);
+    const double c[3] = {(b[0] + b[1]) / 2, (b[2] + b[3]) / 2, (b[4] + b[5]) / 2};
+    // Oblique view from the front right, z up, like the paper's figures.
+    cam->SetFocalPoint(c);
+    cam->SetPosition(c[0] + 1.3, c[1] - 2.2, c[2] + 1.1);
+    cam->SetViewUp(0, 0, 1);
+    renderer_->ResetCamera(b);
+    cam->Zoom(1.15);
+  }
+  requestRender();
+}
+
+void DistortionView::requestRender() {
+  if (window_) window_->Render();
+  update();
+}
+
+QImage DistortionView::renderImage() {
+  window_->Render();
+  return grabFramebuffer().convertToFormat(QImage::Format_RGB32);
+}
+
+int DistortionView::pickNode(const QPoint& pos) {
+  if (!document_ || !document_->snapshot()) return -1;
+  const double dpr = devicePixelRatioF();
+  const double x = pos.x() * dpr;
+  const double y = (height() - pos.y() - 1) * dpr;
+  if (picker_->Pick(x, y, 0.0, renderer_) == 0) return -1;
+  const vtkIdType id = picker_->GetPointId();
+  if (id < 0 || static_cast<std::size_t>(id) >= document_->snapshot()->nodes.size()) return -1;
+  return static_cast<int>(id);
+}
+
+void DistortionView::setPickedNode(int index) {
+  picked_ = index;
+  rebuildScene();
+}
+
+void DistortionView::mousePressEvent(QMouseEvent* event) {
+  pressPos_ = event->pos();
+  QVTKOpenGLNativeWidget::mousePressEvent(event);
+}
+
+void DistortionView::mouseReleaseEvent(QMouseEvent* event) {
+  QVTKOpenGLNativeWidget::mouseReleaseEvent(event);
+  // A click (not a drag) picks the node under the cursor.
+  if (event->button() == Qt::LeftButton && (event->pos() - pressPos_).manhattanLength() <= 3) {
+    const int node = pickNode(event->pos());
+    if (node >= 0) {
+      setPickedNode(node);
+      emit nodePicked(node);
+    }
+  }
+}
+
+}  // namespace fieldcal::ui

@@ -1,0 +1,34 @@
+// The outcome of one fit as the GUI shows it: the model, the runtime corrector built
+// from it, and what it does to the straight-line tracks. Produced off the GUI thread,
+// then shared read-only (std::shared_ptr<const FitState>) by every view.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <QString>
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "fieldcal/corrector.h"
+#include "fieldcal/evaluate.h"
+#include "fieldcal/fit.h"
+
+namespace fieldcal::ui {
+
+struct FitState {
+  quint64 generation = 0;  // request counter value this result answers
+  FitOptions options;
+  std::shared_ptr<const FitResult> fit;         // null when the fit failed
+  std::shared_ptr<const Corrector> corrector;   // null when the fit failed
+  std::optional<TrackEvaluation> evaluation;    // when tracks are loaded
+  // Corrected track samples, same shape as TrackSet::tracks[t].samples.
+  std::vector<std::vector<Eigen::Vector3d>> correctedTracks;
+  QString error;          // non-empty when the fit failed (FitError::what())
+  double elapsedMs = 0.0; // wall time of fit + evaluation
+
+  bool ok() const { return fit != nullptr; }
+};
+
+}  // namespace fieldcal::ui

@@ -1,0 +1,537 @@
+#include "main_window.h"
+
+#include <QAction>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QDockWidget>
+#include <QDragEnterEvent>
+#include <QDropEvent>
+#include <QFile>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QMimeData>
+#include <QScrollArea>
+#include <QSettings>
+#include <QStatusBar>
+#include <QTextStream>
+#include <QToolBar>
+
+#include <cstdio>
+
+#include "control_panel.h"
+#include "distortion_view.h"
+#include "document.h"
+#include "fieldcal/version.h"
+#include "plot_panel.h"
+#include "sample_data.h"
+#include "window_grab.h"
+
+namespace fieldcal::ui {
+
+namespace {
+
+constexpr int kMaxRecent = 8;
+
+// Tracks files have "track" and "axis" columns; anything else is taken as a snapshot.
+bool looksLikeTracks(const QString& path) {
+  QFile f(path);
+  if (!f.open(QIODevice::ReadOnly | QIODevice::Text)) return false;
+  QTextStream in(&f);
+  for (int i = 0; i < 50 && !in.atEnd(); ++i) {
+    const QString line = in.readLine().trimmed();
+    if (line.isEmpty() || line.startsWith(QLatin1Char('#'))) continue;
+    const QStringList cols = line.toLower().split(QLatin1Char(','));
+    return cols.contains(QStringLiteral("track")) && cols.contains(QStringLiteral("axis"));
+  }
+  return false;
+}
+
+const char* const kLayerNames[] = {"Measured lattice", "True lattice", "Error vectors", "Tracks",
+                                   "Comparison", "Axes and grid", "Transmitter"};
+const char* const kLayerKeys[] = {"measured", "true", "vectors", "tracks", "comparison", "axes", "transmitter"};
+
+}  // namespace
+
+MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
+  setObjectName(QStringLiteral("fieldcalMainWindow"));
+  setWindowIcon(QIcon(QStringLiteral(":/fieldcal/icons/fieldcal.svg")));
+  setAcceptDrops(true);
+  doc_ = new Document(this);
+
+  view_ = new DistortionView(this);
+  view_->setObjectName(QStringLiteral("distortionView"));
+  view_->setDocument(doc_);
+  view_->setMinimumSize(320, 240);
+  setCentralWidget(view_);
+
+  panel_ = new ControlPanel(doc_, this);
+  panel_->setObjectName(QStringLiteral("controlPanel"));
+  auto* panelScroll = new QScrollArea(this);
+  panelScroll->setWidget(panel_);
+  panelScroll->setWidgetResizable(true);
+  panelScroll->setFrameShape(QFrame::NoFrame);
+  auto* panelDock = new QDockWidget(tr("Calibration"), this);
+  panelDock->setObjectName(QStringLiteral("calibrationDock"));
+  panelDock->setWidget(panelScroll);
+  panelDock->setMinimumWidth(360);
+  addDockWidget(Qt::RightDockWidgetArea, panelDock);
+
+  plots_ = new PlotPanel(doc_, this);
+  plots_->setObjectName(QStringLiteral("plotPanel"));
+  auto* plotDock = new QDockWidget(tr("Plots"), this);
+  plotDock->setObjectName(QStringLiteral("plotDock"));
+  plotDock->setWidget(plots_);
+  plots_->setMinimumHeight(230);
+  addDockWidget(Qt::BottomDockWidgetArea, plotDock);
+
+  fitLabel_ = new QLabel(this);
+  fitLabel_->setObjectName(QStringLiteral("fitSummary"));
+  statusBar()->addPermanentWidget(fitLabel_);
+
+  createActions();
+  createMenus();
+  viewMenu_->addSeparator();
+  viewMenu_->addAction(panelDock->toggleViewAction());
+  viewMenu_->addAction(plotDock->toggleViewAction());
+
+  connect(doc_, &Document::snapshotChanged, this, [this] { updateTitle(); updateActions(); updateStatus(); });
+  connect(doc_, &Document::tracksChanged, this, &MainWindow::updateActions);
+  connect(doc_, &Document::comparisonChanged, this, &MainWindow::updateActions);
+  connect(doc_, &Document::modifiedChanged, this, &MainWindow::updateTitle);
+  connect(doc_, &Document::fitFinished, this, &MainWindow::updateStatus);
+  connect(doc_, &Document::fitFinished, this, &MainWindow::updateActions);
+  connect(doc_, &Document::selectionFailed, this, [this](const QString& m, const QString& msg) {
+    statusBar()->showMessage(tr("%1 could not choose R²: %2").arg(m, msg), 8000);
+  });
+  connect(view_, &DistortionView::nodePicked, panel_, &ControlPanel::showNode);
+  connect(view_, &DistortionView::nodePicked, this, [this](int index) {
+    const Snapshot* s = doc_->snapshot();
+    if (!s) return;
+    const SnapshotNode& n = s->nodes[static_cast<std::size_t>(index)];
+    const QString u = doc_->unitName();
+    auto v = [](const Eigen::Vector3d& p) {
+      return QStringLiteral("(%1, %2, %3)").arg(p.x(), 0, 'f', 2).arg(p.y(), 0, 'f', 2).arg(p.z(), 0, 'f', 2);
+    };
+    statusBar()->showMessage(tr("Node %1: true %2, measured %3, error %4 %5")
+                                 .arg(index).arg(v(n.truePos), v(n.measPos))
+                                 .arg((n.truePos - n.measPos).norm(), 0, 'f', 2).arg(u));
+  });
+
+  resize(1280, 860);
+  updateTitle();
+  updateActions();
+  updateStatus();
+}
+
+MainWindow::~MainWindow() = default;
+
+void MainWindow::createActions() {
+  openAct_ = new QAction(QIcon::fromTheme(QStringLiteral("document-open")), tr("&Open Snapshot…"), this);
+  openAct_->setShortcut(QKeySequence::Open);
+  openAct_->setStatusTip(tr("Open a snapshot CSV (and the tracks.csv beside it, if any)"));
+  connect(openAct_, &QAction::triggered, this, [this] {
+    if (!maybeSave()) return;
+    const QString path = askOpenPath(tr("Open Snapshot"));
+    if (!path.isEmpty()) openSnapshotFile(path);
+  });
+  openTracksAct_ = new QAction(tr("Open &Tracks…"), this);
+  openTracksAct_->setShortcut(QKeySequence(tr("Ctrl+T")));
+  connect(openTracksAct_, &QAction::triggered, this, [this] {
+    const QString path = askOpenPath(tr("Open Tracks"));
+    if (!path.isEmpty()) openTracksFile(path);
+  });
+  openCompareAct_ = new QAction(tr("Open &Comparison Snapshot…"), this);
+  openCompareAct_->setShortcut(QKeySequence(tr("Ctrl+Shift+O")));
+  connect(openCompareAct_, &QAction::triggered, this, [this] {
+    const QString path = askOpenPath(tr("Open Comparison Snapshot"));
+    if (!path.isEmpty()) openComparisonFile(path);
+  });
+  closeCompareAct_ = new QAction(tr("Close Comparison"), this);
+  connect(closeCompareAct_, &QAction::triggered, doc_, &Document::closeComparison);
+  openSampleAct_ = new QAction(tr("Open &Sample Site"), this);
+  connect(openSampleAct_, &QAction::triggered, this, [this] {
+    if (maybeSave()) openSample();
+  });
+
+  exportCalAct_ = new QAction(QIcon::fromTheme(QStringLiteral("document-save")), tr("&Export Calibration…"), this);
+  exportCalAct_->setShortcut(QKeySequence::Save);
+  exportCalAct_->setStatusTip(tr("Write the calibration file the runtime library and fieldcal-cli load"));
+  connect(exportCalAct_, &QAction::triggered, this, [this] {
+    const QString path = askSavePath(tr("Export Calibration"), QStringLiteral("calibration.json"), tr("Calibration (*.json)"));
+    if (!path.isEmpty()) exportCalibration(path);
+  });
+  exportShotAct_ = new QAction(tr("Export Screens&hot…"), this);
+  exportShotAct_->setShortcut(QKeySequence(tr("Ctrl+Shift+S")));
+  connect(exportShotAct_, &QAction::triggered, this, [this] {
+    const QString path = askSavePath(tr("Export Screenshot of the 3D View"), QStringLiteral("distortion.png"), tr("PNG image (*.png)"));
+    if (!path.isEmpty()) exportViewScreenshot(path);
+  });
+  exportWindowShotAct_ = new QAction(tr("Export &Window Screenshot…"), this);
+  connect(exportWindowShotAct_, &QAction::triggered, this, [this] {
+    const QString path = askSavePath(tr("Export Screenshot of the Window"), QStringLiteral("fieldcal.png"), tr("PNG image (*.png)"));
+    if (!path.isEmpty()) exportWindowScreenshot(path);
+  });
+  exportTracksAct_ = new QAction(tr("Export Corrected T&racks…"), this);
+  connect(exportTracksAct_, &QAction::triggered, this, [this] {
+    const QString path = askSavePath(tr("Export Corrected Tracks"), QStringLiteral("tracks-corrected.csv"), tr("CSV (*.csv)"));
+    if (!path.isEmpty()) exportCorrectedTracks(path);
+  });
+  exportVtpAct_ = new QAction(tr("Export Lattice as &VTP…"), this);
+  connect(exportVtpAct_, &QAction::triggered, this, [this] {
+    const QString path = askSavePath(tr("Export VTK PolyData"), QStringLiteral("lattice.vtp"), tr("VTK PolyData (*.vtp)"));
+    if (!path.isEmpty()) exportPolyData(path);
+  });
+  quitAct_ = new QAction(QIcon::fromTheme(QStringLiteral("application-exit")), tr("&Quit"), this);
+  quitAct_->setShortcut(QKeySequence::Quit);
+  quitAct_->setMenuRole(QAction::QuitRole);
+  connect(quitAct_, &QAction::triggered, this, &QWidget::close);
+
+  resetCameraAct_ = new QAction(QIcon::fromTheme(QStringLiteral("zoom-fit-best")), tr("&Reset Camera"), this);
+  resetCameraAct_->setShortcut(QKeySequence(tr("R")));
+  connect(resetCameraAct_, &QAction::triggered, view_, &DistortionView::resetCamera);
+  for (int i = 0; i < DistortionView::LayerCount; ++i) {
+    auto* a = new QAction(tr(kLayerNames[i]), this);
+    a->setCheckable(true);
+    a->setChecked(true);
+    a->setShortcut(QKeySequence(QStringLiteral("Ctrl+%1").arg(i + 1)));
+    connect(a, &QAction::toggled, this, [this, i](bool on) {
+      view_->setLayerVisible(static_cast<DistortionView::Layer>(i), on);
+    });
+    layerActions_[static_cast<std::size_t>(i)] = a;
+  }
+  aboutAct_ = new QAction(tr("&About fieldcal"), this);
+  aboutAct_->setMenuRole(QAction::AboutRole);
+  connect(aboutAct_, &QAction::triggered, this, [this] {
+    QMessageBox::about(this, tr("About fieldcal"),
+                       tr("<b>fieldcal %1</b><p>Corrects the distortion of electromagnetic position "
+                          "trackers with Hardy's multiquadric interpolation (Zachmann, "
+                          "<i>Distortion Correction of Magnetic Fields for Position Tracking</i>).</p>"
+                          "<p>Open a snapshot, choose R², export the calibration.</p>")
+                           .arg(QString::fromLatin1(kVersion)));
+  });
+}
+
+void MainWindow::createMenus() {
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  file->addAction(openAct_);
+  file->addAction(openTracksAct_);
+  file->addAction(openCompareAct_);
+  file->addAction(closeCompareAct_);
+  recentMenu_ = file->addMenu(tr("Open &Recent"));
+  file->addAction(openSampleAct_);
+  file->addSeparator();
+  file->addAction(exportCalAct_);
+  file->addAction(exportShotAct_);
+  file->addAction(exportWindowShotAct_);
+  file->addAction(exportTracksAct_);
+  file->addAction(exportVtpAct_);
+  file->addSeparator();
+  file->addAction(quitAct_);
+
+  viewMenu_ = menuBar()->addMenu(tr("&View"));
+  for (QAction* a : layerActions_) viewMenu_->addAction(a);
+  viewMenu_->addSeparator();
+  viewMenu_->addAction(resetCameraAct_);
+
+  QMenu* help = menuBar()->addMenu(tr("&Help"));
+  help->addAction(aboutAct_);
+
+  QToolBar* tb = addToolBar(tr("Main"));
+  tb->setObjectName(QStringLiteral("mainToolBar"));
+  tb->setToolButtonStyle(Qt::ToolButtonTextOnly);
+  tb->addAction(openAct_);
+  tb->addAction(openTracksAct_);
+  tb->addAction(openCompareAct_);
+  tb->addAction(exportCalAct_);
+  tb->addAction(exportShotAct_);
+  tb->addSeparator();
+  tb->addAction(resetCameraAct_);
+  tb->addAction(layerActions_[DistortionView::TrueLattice]);
+  tb->addAction(layerActions_[DistortionView::ErrorVectors]);
+  tb->addAction(layerActions_[DistortionView::Tracks]);
+  rebuildRecentMenu();
+}
+
+void MainWindow::restoreSettings() {
+  QSettings s;
+  restoreGeometry(s.value(QStringLiteral("window/geometry")).toByteArray());
+  restoreState(s.value(QStringLiteral("window/state")).toByteArray());
+  recent_ = s.value(QStringLiteral("recentFiles")).toStringList();
+  lastDir_ = s.value(QStringLiteral("lastDirectory")).toString();
+  for (int i = 0; i < DistortionView::LayerCount; ++i)
+    layerActions_[static_cast<std::size_t>(i)]->setChecked(
+        s.value(QStringLiteral("view/") + QLatin1String(kLayerKeys[i]), true).toBool());
+  FitOptions o = doc_->options();
+  if (s.value(QStringLiteral("fit/kernel")).toString() == QLatin1String("rmq")) o.kernel = Kernel::rmq();
+  if (auto t = parseTarget(s.value(QStringLiteral("fit/target")).toString().toStdString())) o.target = *t;
+  if (auto p = parsePoly(s.value(QStringLiteral("fit/poly")).toString().toStdString())) o.poly = *p;
+  doc_->setOptions(o, false);
+  rebuildRecentMenu();
+}
+
+void MainWindow::saveSettings() {
+  if (!persist_) return;
+  QSettings s;
+  s.setValue(QStringLiteral("window/geometry"), saveGeometry());
+  s.setValue(QStringLiteral("window/state"), saveState());
+  s.setValue(QStringLiteral("recentFiles"), recent_);
+  s.setValue(QStringLiteral("lastDirectory"), lastDir_);
+  for (int i = 0; i < DistortionView::LayerCount; ++i)
+    s.setValue(QStringLiteral("view/") + QLatin1String(kLayerKeys[i]), layerActions_[static_cast<std::size_t>(i)]->isChecked());
+  const FitOptions o = doc_->options();
+  s.setValue(QStringLiteral("fit/kernel"), QString::fromStdString(o.kernel.name()));
+  s.setValue(QStringLiteral("fit/target"), QString::fromLatin1(targetName(o.target)));
+  s.setValue(QStringLiteral("fit/poly"), QString::fromLatin1(polyName(o.poly)));
+}
+
+void MainWindow::report(const QString& title, const QString& message) {
+  lastError_ = message;
+  statusBar()->showMessage(message, 10000);
+  if (interactive_) {
+    QMessageBox::critical(this, title, message);
+  } else {
+    std::fprintf(stderr, "fieldcal: %s\n", message.toLocal8Bit().constData());
+  }
+}
+
+void MainWindow::info(const QString& message) { statusBar()->showMessage(message, 6000); }
+
+QString MainWindow::startDirectory() const {
+  if (!lastDir_.isEmpty()) return lastDir_;
+  if (!doc_->snapshotPath().isEmpty()) return QFileInfo(doc_->snapshotPath()).absolutePath();
+  return QString();
+}
+
+QString MainWindow::askOpenPath(const QString& title) {
+  if (!interactive_) return {};
+  return QFileDialog::getOpenFileName(this, title, startDirectory(), tr("CSV files (*.csv);;All files (*)"));
+}
+
+QString MainWindow::askSavePath(const QString& title, const QString& suggestedName, const QString& filter) {
+  if (!interactive_) return {};
+  QString dir = startDirectory();
+  return QFileDialog::getSaveFileName(this, title, dir.isEmpty() ? suggestedName : dir + QLatin1Char('/') + suggestedName, filter);
+}
+
+bool MainWindow::openSnapshotFile(const QString& path, bool siblingTracks) {
+  QString error;
+  if (!doc_->openSnapshot(path, &error)) {
+    report(tr("Cannot open snapshot"), error);
+    return false;
+  }
+  lastDir_ = QFileInfo(path).absolutePath();
+  addRecent(doc_->snapshotPath());
+  info(tr("Opened %1: %2 nodes").arg(QFileInfo(path).fileName()).arg(doc_->snapshot()->nodes.size()));
+  if (siblingTracks) {
+    const QString tracks = QFileInfo(path).absoluteDir().absoluteFilePath(QStringLiteral("tracks.csv"));
+    if (QFileInfo::exists(tracks) && QFileInfo(tracks) != QFileInfo(path)) openTracksFile(tracks);
+  }
+  return true;
+}
+
+bool MainWindow::openTracksFile(const QString& path) {
+  QString error;
+  if (!doc_->openTracks(path, &error)) {
+    report(tr("Cannot open tracks"), error);
+    return false;
+  }
+  info(tr("Opened tracks %1: %2 lines").arg(QFileInfo(path).fileName()).arg(doc_->tracks()->tracks.size()));
+  return true;
+}
+
+bool MainWindow::openComparisonFile(const QString& path) {
+  QString error;
+  if (!doc_->openComparison(path, &error)) {
+    report(tr("Cannot compare snapshots"), error);
+    return false;
+  }
+  addRecent(QFileInfo(path).absoluteFilePath());
+  const SnapshotComparison* c = doc_->comparison();
+  info(tr("Comparing with %1: %2 nodes matched by %3, median difference %4 %5")
+           .arg(QFileInfo(path).fileName()).arg(c->pairs.size())
+           .arg(QString::fromStdString(c->matchedBy)).arg(c->stats.median, 0, 'f', 2).arg(doc_->unitName()));
+  return true;
+}
+
+bool MainWindow::openSample(const QString& site) {
+  const QString dir = findSampleSite(site);
+  if (dir.isEmpty()) {
+    report(tr("No sample data"), tr("The bundled sample site '%1' was not found (looked in %2).")
+                                     .arg(site, sampleSearchPaths().join(QStringLiteral(", "))));
+    return false;
+  }
+  return openSnapshotFile(dir + QStringLiteral("/snapshot.csv"), true);
+}
+
+bool MainWindow::exportCalibration(const QString& path) {
+  QString error;
+  if (!doc_->exportCalibration(path, &error)) {
+    report(tr("Cannot export calibration"), error);
+    return false;
+  }
+  info(tr("Calibration written to %1").arg(path));
+  return true;
+}
+
+bool MainWindow::exportViewScreenshot(const QString& path) {
+  QString error;
+  if (!saveImageAtomically(view_->renderImage(), path, &error)) {
+    report(tr("Cannot save screenshot"), error);
+    return false;
+  }
+  info(tr("Screenshot written to %1").arg(path));
+  return true;
+}
+
+bool MainWindow::exportWindowScreenshot(const QString& path) {
+  QString error;
+  if (!saveImageAtomically(grabWindowWithViews(this), path, &error)) {
+    report(tr("Cannot save screenshot"), error);
+    return false;
+  }
+  info(tr("Screenshot written to %1").arg(path));
+  return true;
+}
+
+bool MainWindow::exportCorrectedTracks(const QString& path) {
+  QString error;
+  if (!doc_->exportCorrectedTracks(path, &error)) {
+    report(tr("Cannot export corrected tracks"), error);
+    return false;
+  }
+  info(tr("Corrected tracks written to %1").arg(path));
+  return true;
+}
+
+bool MainWindow::exportPolyData(const QString& path) {
+  QString error;
+  if (!doc_->exportPolyData(path, &error)) {
+    report(tr("Cannot export VTK PolyData"), error);
+    return false;
+  }
+  info(tr("Lattice written to %1").arg(path));
+  return true;
+}
+
+void MainWindow::addRecent(const QString& path) {
+  recent_.removeAll(path);
+  recent_.prepend(path);
+  while (recent_.size() > kMaxRecent) recent_.removeLast();
+  rebuildRecentMenu();
+}
+
+void MainWindow::rebuildRecentMenu() {
+  if (!recentMenu_) return;
+  recentMenu_->clear();
+  for (int i = 0; i < recent_.size(); ++i) {
+    const QString path = recent_[i];
+    QAction* a = recentMenu_->addAction(QStringLiteral("&%1 %2").arg(i + 1).arg(QFileInfo(path).fileName()));
+    a->setToolTip(path);
+    a->setStatusTip(path);
+    connect(a, &QAction::triggered, this, [this, path] {
+      if (looksLikeTracks(path)) { openTracksFile(path); return; }
+      if (maybeSave()) openSnapshotFile(path);
+    });
+  }
+  if (!recent_.isEmpty()) {
+    recentMenu_->addSeparator();
+    recentMenu_->addAction(tr("Clear List"), this, [this] {
+      recent_.clear();
+      rebuildRecentMenu();
+    });
+  }
+  recentMenu_->setEnabled(!recent_.isEmpty());
+}
+
+void MainWindow::updateTitle() {
+  const QString name = doc_->hasSnapshot() ? QFileInfo(doc_->snapshotPath()).fileName() : tr("no snapshot");
+  setWindowTitle(QStringLiteral("%1[*] — fieldcal").arg(name));
+  setWindowModified(doc_->isModified());
+}
+
+void MainWindow::updateActions() {
+  const bool has = doc_->hasSnapshot();
+  const auto state = doc_->fitState();
+  const bool fitted = state && state->ok();
+  openTracksAct_->setEnabled(has);
+  openCompareAct_->setEnabled(has);
+  closeCompareAct_->setEnabled(doc_->comparison() != nullptr);
+  exportCalAct_->setEnabled(fitted);
+  exportTracksAct_->setEnabled(fitted && doc_->tracks());
+  exportVtpAct_->setEnabled(has);
+  exportShotAct_->setEnabled(has);
+}
+
+void MainWindow::updateStatus() {
+  const auto state = doc_->fitState();
+  if (!doc_->hasSnapshot()) {
+    fitLabel_->setText(tr("Open a snapshot (Ctrl+O) or drop a CSV file here"));
+    return;
+  }
+  const QString u = doc_->unitName();
+  QString text = tr("%1 nodes · R² = %2 %3² · %4").arg(doc_->snapshot()->nodes.size())
+                     .arg(QString::number(doc_->options().r2, 'g', 4), u,
+                          QString::fromStdString(doc_->selectionInfo().method));
+  if (state && state->ok() && state->evaluation)
+    text += tr(" · tracks max %1 → %2 %3").arg(state->evaluation->before.max, 0, 'f', 2)
+                .arg(state->evaluation->after.max, 0, 'f', 2).arg(u);
+  if (state && !state->ok()) text += tr(" · fit failed");
+  fitLabel_->setText(text);
+}
+
+bool MainWindow::maybeSave() {
+  if (!doc_->isModified() || !interactive_) return true;
+  const auto answer = QMessageBox::warning(
+      this, tr("Unsaved calibration"),
+      tr("The calibration choices (R², kernel, target, polynomial) have not been exported.\n"
+         "Export the calibration before continuing?"),
+      QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+  if (answer == QMessageBox::Cancel) return false;
+  if (answer == QMessageBox::Discard) return true;
+  const QString path = askSavePath(tr("Export Calibration"), QStringLiteral("calibration.json"), tr("Calibration (*.json)"));
+  return !path.isEmpty() && exportCalibration(path);
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  if (!maybeSave()) {
+    event->ignore();
+    return;
+  }
+  saveSettings();
+  event->accept();
+}
+
+void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
+  if (!event->mimeData()->hasUrls()) return;
+  for (const QUrl& url : event->mimeData()->urls()) {
+    if (url.isLocalFile()) {
+      event->acceptProposedAction();
+      return;
+    }
+  }
+}
+
+void MainWindow::dropEvent(QDropEvent* event) {
+  // One snapshot opens it (a snapshot already open: with Ctrl held, or as the second of
+  // two dropped, it becomes the comparison); a tracks file opens as tracks.
+  QStringList snapshots, tracks;
+  for (const QUrl& url : event->mimeData()->urls()) {
+    if (!url.isLocalFile()) continue;
+    (looksLikeTracks(url.toLocalFile()) ? tracks : snapshots) << url.toLocalFile();
+  }
+  event->acceptProposedAction();
+  const bool compare = event->keyboardModifiers().testFlag(Qt::ControlModifier) && doc_->hasSnapshot();
+  if (!snapshots.isEmpty()) {
+    if (compare) {
+      openComparisonFile(snapshots.first());
+    } else if (maybeSave() && openSnapshotFile(snapshots.first(), tracks.isEmpty()) && snapshots.size() > 1) {
+      openComparisonFile(snapshots[1]);
+    }
+  }
+  if (!tracks.isEmpty() && doc_->hasSnapshot()) openTracksFile(tracks.first());
+}
+
+}  // namespace fieldcal::ui

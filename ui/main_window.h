@@ -1,0 +1,101 @@
+// The main window: the 3D distortion view in the centre, the control panel docked on
+// the right, the plots docked below; menus, toolbar, status bar, recent files, drag and
+// drop, persistent layout and choices (QSettings), and a prompt before unsaved
+// calibration choices are lost. In non-interactive mode (tests, --screenshot) it never
+// opens a dialog: errors go to stderr and lastError().
+#pragma once
+
+#include <QMainWindow>
+#include <QStringList>
+
+#include <array>
+
+class QAction;
+class QLabel;
+class QMenu;
+
+namespace fieldcal::ui {
+
+class ControlPanel;
+class DistortionView;
+class Document;
+class PlotPanel;
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+
+ public:
+  explicit MainWindow(QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  Document* document() const { return doc_; }
+  DistortionView* view() const { return view_; }
+  ControlPanel* controlPanel() const { return panel_; }
+  PlotPanel* plotPanel() const { return plots_; }
+
+  void setInteractive(bool interactive) { interactive_ = interactive; }
+  bool interactive() const { return interactive_; }
+  // Off in --screenshot mode and tests so runs do not change the user's settings.
+  void setPersistSettings(bool persist) { persist_ = persist; }
+  void restoreSettings();
+
+  // Each returns false and reports (dialog or stderr) when the file cannot be used; the
+  // session is then unchanged. `siblingTracks` also opens a tracks.csv found beside it.
+  bool openSnapshotFile(const QString& path, bool siblingTracks = true);
+  bool openTracksFile(const QString& path);
+  bool openComparisonFile(const QString& path);
+  bool openSample(const QString& site = QStringLiteral("ac"));
+  QString lastError() const { return lastError_; }
+
+  bool exportCalibration(const QString& path);
+  bool exportViewScreenshot(const QString& path);
+  bool exportWindowScreenshot(const QString& path);
+  bool exportCorrectedTracks(const QString& path);
+  bool exportPolyData(const QString& path);
+
+  QStringList recentFiles() const { return recent_; }
+  QAction* layerAction(int layer) const { return layerActions_[static_cast<std::size_t>(layer)]; }
+
+  // Whether it is fine to discard the current calibration choices (prompts when
+  // interactive and modified: Save / Discard / Cancel).
+  bool maybeSave();
+
+ protected:
+  void closeEvent(QCloseEvent* event) override;
+  void dragEnterEvent(QDragEnterEvent* event) override;
+  void dropEvent(QDropEvent* event) override;
+
+ private:
+  void createActions();
+  void createMenus();
+  void updateTitle();
+  void updateStatus();
+  void updateActions();
+  void addRecent(const QString& path);
+  void rebuildRecentMenu();
+  void saveSettings();
+  void report(const QString& title, const QString& message);
+  void info(const QString& message);
+  QString askSavePath(const QString& title, const QString& suggestedName, const QString& filter);
+  QString askOpenPath(const QString& title);
+  QString startDirectory() const;
+
+  Document* doc_;
+  DistortionView* view_;
+  ControlPanel* panel_;
+  PlotPanel* plots_;
+  QLabel* fitLabel_;
+  QMenu* recentMenu_ = nullptr;
+  QMenu* viewMenu_ = nullptr;
+  QAction *openAct_, *openTracksAct_, *openCompareAct_, *closeCompareAct_, *openSampleAct_;
+  QAction *exportCalAct_, *exportShotAct_, *exportWindowShotAct_, *exportTracksAct_, *exportVtpAct_;
+  QAction *quitAct_, *resetCameraAct_, *aboutAct_;
+  std::array<QAction*, 7> layerActions_{};
+  QStringList recent_;
+  QString lastError_;
+  QString lastDir_;
+  bool interactive_ = true;
+  bool persist_ = true;
+};
+
+}  // namespace fieldcal::ui

@@ -1,0 +1,118 @@
+#include "plot_panel.h"
+
+#include <QHBoxLayout>
+
+#include <cmath>
+
+#include "document.h"
+#include "fieldcal/compare.h"
+#include "plot_widget.h"
+#include "scene_builders.h"
+
+namespace fieldcal::ui {
+
+namespace {
+
+PlotWidget::Bars toBars(const Histogram& h, const QColor& color) {
+  PlotWidget::Bars bars;
+  bars.color = color;
+  for (double e : h.edges) bars.edges.push_back(e);
+  for (std::size_t c : h.counts) bars.counts.push_back(static_cast<double>(c));
+  return bars;
+}
+
+QStringList statsNotes(const DistanceStats& s, const QString& unit) {
+  auto f = [](double v) { return QString::number(v, 'f', 2); };
+  return {QObject::tr("n = %1").arg(s.count),
+          QObject::tr("mean %1 %2").arg(f(s.mean), unit),
+          QObject::tr("median %1 %2").arg(f(s.median), unit),
+          QObject::tr("95th pct %1 %2").arg(f(s.p95), unit),
+          QObject::tr("max %1 %2").arg(f(s.max), unit)};
+}
+
+QVector<QPointF> toPoints(const R2Curve& c) {
+  QVector<QPointF> pts;
+  for (std::size_t i = 0; i < c.r2.size() && i < c.objective.size(); ++i) pts.push_back({c.r2[i], c.objective[i]});
+  return pts;
+}
+
+}  // namespace
+
+PlotPanel::PlotPanel(Document* document, QWidget* parent) : QWidget(parent), doc_(document) {
+  auto* layout = new QHBoxLayout(this);
+  layout->setContentsMargins(2, 2, 2, 2);
+  distortion_ = new PlotWidget(this);
+  distortion_->setObjectName(QStringLiteral("distortionHistogram"));
+  distortion_->setTitle(tr("Distortion |true − measured|"));
+  objective_ = new PlotWidget(this);
+  objective_->setObjectName(QStringLiteral("objectivePlot"));
+  objective_->setTitle(tr("Choosing R²"));
+  objective_->setLogX(true);
+  objective_->setLogY(true);
+  objective_->setEmptyText(tr("Scanning R²…"));
+  repeatability_ = new PlotWidget(this);
+  repeatability_->setObjectName(QStringLiteral("repeatabilityHistogram"));
+  repeatability_->setTitle(tr("Repeatability |A − B|"));
+  layout->addWidget(distortion_, 1);
+  layout->addWidget(objective_, 1);
+  layout->addWidget(repeatability_, 1);
+
+  connect(doc_, &Document::snapshotChanged, this, &PlotPanel::updateDistortion);
+  connect(doc_, &Document::snapshotChanged, this, &PlotPanel::updateObjective);
+  connect(doc_, &Document::curvesChanged, this, &PlotPanel::updateObjective);
+  connect(doc_, &Document::optionsChanged, this, &PlotPanel::updateMarker);
+  connect(doc_, &Document::comparisonChanged, this, &PlotPanel::updateRepeatability);
+  updateDistortion();
+  updateObjective();
+  updateRepeatability();
+}
+
+void PlotPanel::updateDistortion() {
+  const Snapshot* snap = doc_->snapshot();
+  const QString unit = doc_->unitName();
+  distortion_->clear();
+  distortion_->setAxisLabels(tr("distance (%1)").arg(unit), tr("nodes"));
+  if (!snap) return;
+  const std::vector<double> d = errorMagnitudes(*snap);
+  distortion_->setBars(toBars(makeHistogram(d, 20), QColor(70, 120, 200)));
+  distortion_->setNotes(statsNotes(summarizeDistances(d), unit));
+}
+
+void PlotPanel::updateObjective() {
+  const CurvesOutcome& c = doc_->curves();
+  const QString unit = doc_->unitName();
+  objective_->setAxisLabels(tr("R² (%1²)").arg(unit), tr("error (%1)").arg(unit));
+  QVector<PlotWidget::Series> series;
+  if (!c.loocv.r2.empty())
+    series.push_back({tr("leave-one-out RMS"), toPoints(c.loocv), QColor(40, 90, 190), Qt::SolidLine});
+  if (!c.tracks.r2.empty())
+    series.push_back({tr("track max deviation"), toPoints(c.tracks), QColor(10, 140, 60), Qt::DashLine});
+  objective_->setSeries(series);
+  updateMarker();
+}
+
+void PlotPanel::updateMarker() {
+  if (!doc_->hasSnapshot()) {
+    objective_->setMarker(std::nullopt);
+    return;
+  }
+  const double r2 = doc_->options().r2;
+  objective_->setMarker(r2, tr("R² = %1").arg(QString::number(r2, 'g', 4)));
+}
+
+void PlotPanel::updateRepeatability() {
+  const SnapshotComparison* cmp = doc_->comparison();
+  repeatability_->setVisible(cmp != nullptr);
+  repeatability_->clear();
+  if (!cmp) return;
+  const QString unit = doc_->unitName();
+  repeatability_->setAxisLabels(tr("distance between corresponding nodes (%1)").arg(unit), tr("nodes"));
+  repeatability_->setBars(toBars(cmp->histogram, QColor(170, 60, 150)));
+  QStringList notes = statsNotes(cmp->stats, unit);
+  notes.prepend(tr("matched by %1").arg(QString::fromStdString(cmp->matchedBy)));
+  if (cmp->unmatchedA + cmp->unmatchedB > 0)
+    notes.append(tr("unmatched %1 / %2").arg(cmp->unmatchedA).arg(cmp->unmatchedB));
+  repeatability_->setNotes(notes);
+}
+
+}  // namespace fieldcal::ui

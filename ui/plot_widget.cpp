@@ -1,0 +1,248 @@
+#include "plot_widget.h"
+
+#include <QPainter>
+#include <QPainterPath>
+
+#include <algorithm>
+#include <cmath>
+
+namespace fieldcal::ui {
+
+namespace {
+
+// "Nice" linear tick positions covering [lo, hi].
+QVector<double> linearTicks(double lo, double hi, int target = 5) {
+  QVector<double> ticks;
+  const double span = hi - lo;
+  if (!(span > 0.0)) return ticks;
+  const double raw = span / target;
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = mag;
+  for (double m : {1.0, 2.0, 2.5, 5.0, 10.0}) {
+    step = m * mag;
+    if (step >= raw) break;
+  }
+  for (double v = std::ceil(lo / step - 1e-9) * step; v <= hi + step * 1e-9; v += step)
+    ticks.push_back(std::abs(v) < step * 1e-9 ? 0.0 : v);
+  return ticks;
+}
+
+// Decades (and 2, 5 subdivisions when the range is short) in [lo, hi], lo > 0.
+QVector<double> logTicks(double lo, double hi) {
+  QVector<double> ticks;
+  if (!(lo > 0.0) || !(hi > lo)) return ticks;
+  const int d0 = static_cast<int>(std::floor(std::log10(lo)));
+  const int d1 = static_cast<int>(std::ceil(std::log10(hi)));
+  const bool fine = d1 - d0 <= 2;
+  for (int d = d0; d <= d1; ++d) {
+    for (double m : {1.0, 2.0, 5.0}) {
+      if (!fine && m != 1.0) continue;
+      const double v = m * std::pow(10.0, d);
+      if (v >= lo * (1 - 1e-9) && v <= hi * (1 + 1e-9)) ticks.push_back(v);
+    }
+  }
+  return ticks;
+}
+
+QString tickLabel(double v) { return QString::number(v, 'g', 3); }
+
+}  // namespace
+
+PlotWidget::PlotWidget(QWidget* parent) : QWidget(parent) {
+  setAttribute(Qt::WA_OpaquePaintEvent);
+  setEmptyText(tr("No data"));
+}
+
+void PlotWidget::setTitle(const QString& title) { title_ = title; update(); }
+void PlotWidget::setAxisLabels(const QString& x, const QString& y) { xLabel_ = x; yLabel_ = y; update(); }
+void PlotWidget::setLogX(bool on) { logX_ = on; update(); }
+void PlotWidget::setLogY(bool on) { logY_ = on; update(); }
+void PlotWidget::setBars(const Bars& bars) { bars_ = bars; update(); }
+void PlotWidget::setSeries(const QVector<Series>& series) { series_ = series; update(); }
+void PlotWidget::setMarker(std::optional<double> x, const QString& label) {
+  marker_ = x;
+  markerLabel_ = label;
+  update();
+}
+void PlotWidget::setNotes(const QStringList& notes) { notes_ = notes; update(); }
+void PlotWidget::setEmptyText(const QString& text) { emptyText_ = text; update(); }
+void PlotWidget::clear() {
+  bars_ = Bars{};
+  series_.clear();
+  marker_.reset();
+  notes_.clear();
+  update();
+}
+
+bool PlotWidget::hasData() const {
+  if (!bars_.counts.isEmpty()) return true;
+  for (const Series& s : series_)
+    for (const QPointF& p : s.points)
+      if (std::isfinite(p.x()) && std::isfinite(p.y())) return true;
+  return false;
+}
+
+void PlotWidget::dataRange(double& x0, double& x1, double& y0, double& y1) const {
+  x0 = y0 = INFINITY;
+  x1 = y1 = -INFINITY;
+  auto take = [&](double x, double y) {
+    if (!std::isfinite(x) || !std::isfinite(y)) return;
+    if (logX_ && !(x > 0.0)) return;
+    if (logY_ && !(y > 0.0)) return;
+    x0 = std::min(x0, x);
+    x1 = std::max(x1, x);
+    y0 = std::min(y0, y);
+    y1 = std::max(y1, y);
+  };
+  if (!bars_.counts.isEmpty()) {
+    x0 = std::min(x0, bars_.edges.front());
+    x1 = std::max(x1, bars_.edges.back());
+    y0 = 0.0;
+    for (double c : bars_.counts) y1 = std::max(y1, c);
+  }
+  for (const Series& s : series_)
+    for (const QPointF& p : s.points) take(p.x(), p.y());
+  if (marker_ && std::isfinite(*marker_) && (!logX_ || *marker_ > 0.0)) {
+    x0 = std::min(x0, *marker_);
+    x1 = std::max(x1, *marker_);
+  }
+  if (!(x1 > x0)) { x0 = logX_ ? x0 / 2 : x0 - 1; x1 = logX_ ? x1 * 2 : x1 + 1; }
+  if (!(y1 > y0)) { y0 = logY_ ? y0 / 2 : y0 - 1; y1 = logY_ ? y1 * 2 : y1 + 1; }
+  if (logY_) { y0 /= 1.3; y1 *= 1.3; }
+  else if (bars_.counts.isEmpty()) { const double pad = 0.08 * (y1 - y0); y0 -= pad; y1 += pad; }
+  else y1 *= 1.1;
+}
+
+void PlotWidget::paintEvent(QPaintEvent*) {
+  QPainter p(this);
+  p.setRenderHint(QPainter::Antialiasing, true);
+  p.fillRect(rect(), palette().base());
+  const QFontMetrics fm = p.fontMetrics();
+  const int th = fm.height();
+
+  // Title.
+  p.setPen(palette().text().color());
+  QFont bold = p.font();
+  bold.setBold(true);
+  p.setFont(bold);
+  p.drawText(QRect(0, 2, width(), th + 2), Qt::AlignHCenter | Qt::AlignVCenter, title_);
+  p.setFont(font());
+
+  const QRectF plot(th * 3.6, th * 1.8, width() - th * 4.4, height() - th * 4.4);
+  if (plot.width() < 20 || plot.height() < 20) return;
+  if (!hasData()) {
+    p.setPen(palette().placeholderText().color());
+    p.drawText(plot, Qt::AlignCenter, emptyText_);
+    return;
+  }
+
+  double x0, x1, y0, y1;
+  dataRange(x0, x1, y0, y1);
+  auto fx = [&](double x) {
+    const double t = logX_ ? (std::log10(x) - std::log10(x0)) / (std::log10(x1) - std::log10(x0))
+                           : (x - x0) / (x1 - x0);
+    return plot.left() + t * plot.width();
+  };
+  auto fy = [&](double y) {
+    const double t = logY_ ? (std::log10(y) - std::log10(y0)) / (std::log10(y1) - std::log10(y0))
+                           : (y - y0) / (y1 - y0);
+    return plot.bottom() - t * plot.height();
+  };
+
+  // Grid and ticks.
+  const QColor grid = palette().mid().color().lighter(130);
+  const QColor axis = palette().text().color();
+  const QVector<double> xt = logX_ ? logTicks(x0, x1) : linearTicks(x0, x1);
+  const QVector<double> yt = logY_ ? logTicks(y0, y1) : linearTicks(y0, y1, 4);
+  for (double v : xt) {
+    const double x = fx(v);
+    p.setPen(QPen(grid, 0.0, Qt::DotLine));
+    p.drawLine(QPointF(x, plot.top()), QPointF(x, plot.bottom()));
+    p.setPen(axis);
+    p.drawText(QRectF(x - 40, plot.bottom() + 2, 80, th), Qt::AlignHCenter | Qt::AlignTop, tickLabel(v));
+  }
+  for (double v : yt) {
+    const double y = fy(v);
+    p.setPen(QPen(grid, 0.0, Qt::DotLine));
+    p.drawLine(QPointF(plot.left(), y), QPointF(plot.right(), y));
+    p.setPen(axis);
+    p.drawText(QRectF(0, y - th / 2.0, plot.left() - 4, th), Qt::AlignRight | Qt::AlignVCenter, tickLabel(v));
+  }
+
+  p.save();
+  p.setClipRect(plot.adjusted(-1, -1, 1, 1));
+  // Bars.
+  if (!bars_.counts.isEmpty()) {
+    p.setPen(QPen(bars_.color.darker(140), 1.0));
+    p.setBrush(bars_.color);
+    for (int i = 0; i < bars_.counts.size() && i + 1 < bars_.edges.size(); ++i) {
+      if (bars_.counts[i] <= 0) continue;
+      const QRectF r(QPointF(fx(bars_.edges[i]), fy(bars_.counts[i])), QPointF(fx(bars_.edges[i + 1]), fy(0.0)));
+      p.drawRect(r);
+    }
+  }
+  // Series.
+  p.setBrush(Qt::NoBrush);
+  for (const Series& s : series_) {
+    QPainterPath path;
+    bool pen = false;
+    for (const QPointF& pt : s.points) {
+      const bool ok = std::isfinite(pt.x()) && std::isfinite(pt.y()) && (!logX_ || pt.x() > 0) &&
+                      (!logY_ || pt.y() > 0);
+      if (!ok) { pen = false; continue; }
+      const QPointF q(fx(pt.x()), fy(pt.y()));
+      if (pen) path.lineTo(q); else path.moveTo(q);
+      pen = true;
+    }
+    p.setPen(QPen(s.color, 2.0, s.style));
+    p.drawPath(path);
+  }
+  // Marker.
+  if (marker_ && std::isfinite(*marker_) && (!logX_ || *marker_ > 0.0)) {
+    const double x = fx(*marker_);
+    p.setPen(QPen(QColor(200, 30, 30), 1.5, Qt::DashLine));
+    p.drawLine(QPointF(x, plot.top()), QPointF(x, plot.bottom()));
+    if (!markerLabel_.isEmpty()) {
+      p.setPen(QColor(200, 30, 30));
+      const bool right = x < plot.center().x();
+      p.drawText(QRectF(right ? x + 4 : x - 204, plot.top() + 2, 200, th),
+                 (right ? Qt::AlignLeft : Qt::AlignRight) | Qt::AlignVCenter, markerLabel_);
+    }
+  }
+  p.restore();
+
+  // Frame, axis labels.
+  p.setPen(axis);
+  p.setBrush(Qt::NoBrush);
+  p.drawRect(plot);
+  p.drawText(QRectF(plot.left(), plot.bottom() + th + 2, plot.width(), th + 2), Qt::AlignHCenter, xLabel_);
+  p.save();
+  p.translate(2, plot.center().y());
+  p.rotate(-90);
+  p.drawText(QRectF(-plot.height() / 2, 0, plot.height(), th), Qt::AlignHCenter | Qt::AlignTop, yLabel_);
+  p.restore();
+
+  // Legend and notes, top right inside the frame.
+  QStringList lines = notes_;
+  int y = static_cast<int>(plot.top()) + 4;
+  for (const Series& s : series_) {
+    if (s.name.isEmpty()) continue;
+    const int w = fm.horizontalAdvance(s.name) + 28;
+    const int x = static_cast<int>(plot.right()) - w - 4;
+    p.setPen(QPen(s.color, 2.0, s.style));
+    p.drawLine(x, y + th / 2, x + 20, y + th / 2);
+    p.setPen(axis);
+    p.drawText(x + 24, y, w, th, Qt::AlignLeft | Qt::AlignVCenter, s.name);
+    y += th;
+  }
+  for (const QString& line : lines) {
+    const int w = fm.horizontalAdvance(line) + 6;
+    const QRect r(static_cast<int>(plot.right()) - w - 4, y, w, th);
+    p.fillRect(r, QColor(255, 255, 255, 200));
+    p.setPen(axis);
+    p.drawText(r, Qt::AlignRight | Qt::AlignVCenter, line);
+    y += th;
+  }
+}
+
+}  // namespace fieldcal::ui

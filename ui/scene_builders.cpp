@@ -1,0 +1,241 @@
+#include "scene_builders.h"
+
+#include <vtkCellArray.h>
+#include <vtkDoubleArray.h>
+#include <vtkPointData.h>
+#include <vtkCellData.h>
+#include <vtkPoints.h>
+
+#include <array>
+#include <cmath>
+#include <map>
+#include <utility>
+
+namespace fieldcal::ui {
+
+namespace {
+
+vtkIdType toId(std::size_t i) { return static_cast<vtkIdType>(i); }
+
+vtkSmartPointer<vtkDoubleArray> makeArray(const char* name, int components, std::size_t n) {
+  auto a = vtkSmartPointer<vtkDoubleArray>::New();
+  a->SetName(name);
+  a->SetNumberOfComponents(components);
+  a->SetNumberOfTuples(toId(n));
+  return a;
+}
+
+void addVertices(vtkPolyData* pd, std::size_t n) {
+  auto verts = vtkSmartPointer<vtkCellArray>::New();
+  for (std::size_t i = 0; i < n; ++i) {
+    const vtkIdType id = toId(i);
+    verts->InsertNextCell(1, &id);
+  }
+  pd->SetVerts(verts);
+}
+
+// Appends a 2-point line cell.
+void addSegment(vtkPoints* pts, vtkCellArray* lines, const Eigen::Vector3d& a,
+                const Eigen::Vector3d& b) {
+  const vtkIdType ids[2] = {pts->InsertNextPoint(a.data()), pts->InsertNextPoint(b.data())};
+  lines->InsertNextCell(2, ids);
+}
+
+// Dash pattern as (length factor, drawn) pairs.
+std::vector<std::pair<double, bool>> pattern(DashStyle style) {
+  switch (style) {
+    case DashStyle::Dashed:
+      return {{1.0, true}, {0.6, false}};
+    case DashStyle::DashDot:
+      return {{1.0, true}, {0.35, false}, {0.15, true}, {0.35, false}};
+    case DashStyle::Solid:
+      break;
+  }
+  return {{1.0, true}};
+}
+
+void appendDashed(vtkPoints* pts, vtkCellArray* lines, const std::vector<Eigen::Vector3d>& p,
+                  DashStyle style, double dash) {
+  if (p.size() < 2) return;
+  if (style == DashStyle::Solid || !(dash > 0.0)) {
+    std::vector<vtkIdType> ids;
+    for (const auto& q : p) ids.push_back(pts->InsertNextPoint(q.data()));
+    lines->InsertNextCell(toId(ids.size()), ids.data());
+    return;
+  }
+  const auto pat = pattern(style);
+  std::size_t element = 0;
+  double left = pat[0].first * dash;  // remaining length of the current pattern element
+  for (std::size_t s = 0; s + 1 < p.size(); ++s) {
+    const Eigen::Vector3d a = p[s], b = p[s + 1];
+    const double len = (b - a).norm();
+    double t = 0.0;  // arc length consumed on this segment
+    while (len - t > 1e-12) {
+      const double step = std::min(left, len - t);
+      if (pat[element].second) addSegment(pts, lines, a + (b - a) * (t / len), a + (b - a) * ((t + step) / len));
+      t += step;
+      left -= step;
+      if (left <= 1e-12) {
+        element = (element + 1) % pat.size();
+        left = pat[element].first * dash;
+      }
+    }
+  }
+}
+
+}  // namespace
+
+vtkSmartPointer<vtkPolyData> makeLattice(const Snapshot& snapshot, LatticeSide side, double scale) {
+  auto pd = vtkSmartPointer<vtkPolyData>::New();
+  auto pts = vtkSmartPointer<vtkPoints>::New();
+  pts->SetDataTypeToDouble();
+  for (const SnapshotNode& n : snapshot.nodes) {
+    const Eigen::Vector3d p = (side == LatticeSide::Measured ? n.measPos : n.truePos) * scale;
+    pts->InsertNextPoint(p.data());
+  }
+  pd->SetPoints(pts);
+  addVertices(pd, snapshot.nodes.size());
+  if (snapshot.hasLattice()) {
+    std::map<std::array<int, 3>, std::size_t> index;
+    for (std::size_t i = 0; i < snapshot.nodes.size(); ++i) index.emplace(*snapshot.nodes[i].ijk, i);
+    auto lines = vtkSmartPointer<vtkCellArray>::New();
+    for (std::size_t i = 0; i < snapshot.nodes.size(); ++i) {
+      const std::array<int, 3> c = *snapshot.nodes[i].ijk;
+      for (int axis = 0; axis < 3; ++axis) {
+        std::array<int, 3> nb = c;
+        ++nb[static_cast<std::size_t>(axis)];
+        auto it = index.find(nb);
+        if (it == index.end()) continue;
+        const vtkIdType ids[2] = {toId(i), toId(it->second)};
+        lines->InsertNextCell(2, ids);
+      }
+    }
+    pd->SetLines(lines);
+  }
+  return pd;
+}
+
+vtkSmartPointer<vtkPolyData> makeErrorVectors(const Snapshot& snapshot) {
+  const std::size_t n = snapshot.nodes.size();
+  auto pd = vtkSmartPointer<vtkPolyData>::New();
+  auto pts = vtkSmartPointer<vtkPoints>::New();
+  pts->SetDataTypeToDouble();
+  auto vec = makeArray("error", 3, n);
+  auto mag = makeArray("error_magnitude", 1, n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const SnapshotNode& node = snapshot.nodes[i];
+    const Eigen::Vector3d e = node.truePos - node.measPos;
+    pts->InsertNextPoint(node.measPos.data());
+    vec->SetTuple(toId(i), e.data());
+    mag->SetValue(toId(i), e.norm());
+  }
+  pd->SetPoints(pts);
+  addVertices(pd, n);
+  pd->GetPointData()->SetVectors(vec);
+  pd->GetPointData()->SetScalars(mag);
+  return pd;
+}
+
+std::vector<double> errorMagnitudes(const Snapshot& snapshot) {
+  std::vector<double> out;
+  out.reserve(snapshot.nodes.size());
+  for (const SnapshotNode& n : snapshot.nodes) out.push_back((n.truePos - n.measPos).norm());
+  return out;
+}
+
+vtkSmartPointer<vtkPolyData> makeDashedPolyline(const std::vector<Eigen::Vector3d>& points,
+                                                DashStyle style, double dash) {
+  return makePolylines({points}, style, dash);
+}
+
+vtkSmartPointer<vtkPolyData> makePolylines(const std::vector<std::vector<Eigen::Vector3d>>& lines,
+                                           DashStyle style, double dash) {
+  auto pd = vtkSmartPointer<vtkPolyData>::New();
+  auto pts = vtkSmartPointer<vtkPoints>::New();
+  pts->SetDataTypeToDouble();
+  auto cells = vtkSmartPointer<vtkCellArray>::New();
+  for (const auto& line : lines) appendDashed(pts, cells, line, style, dash);
+  pd->SetPoints(pts);
+  pd->SetLines(cells);
+  return pd;
+}
+
+vtkSmartPointer<vtkPolyData> makeRawTracks(const TrackSet& tracks, DashStyle style, double dash) {
+  std::vector<std::vector<Eigen::Vector3d>> lines;
+  for (const Track& t : tracks.tracks) {
+    std::vector<Eigen::Vector3d> line;
+    for (const TrackSample& s : t.samples) line.push_back(s.meas);
+    lines.push_back(std::move(line));
+  }
+  return makePolylines(lines, style, dash);
+}
+
+std::vector<std::vector<Eigen::Vector3d>> trueTrackPoints(const TrackSet& tracks) {
+  std::vector<std::vector<Eigen::Vector3d>> out;
+  for (const Track& t : tracks.tracks) {
+    if (t.samples.empty()) continue;
+    const int axis = t.axis;
+    Eigen::Vector3d fixed = t.samples.front().truth;
+    double lo = INFINITY, hi = -INFINITY;
+    for (const TrackSample& s : t.samples) {
+      const double v = std::isfinite(s.truth[axis]) ? s.truth[axis] : s.meas[axis];
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+    Eigen::Vector3d a = fixed, b = fixed;
+    a[axis] = lo;
+    b[axis] = hi;
+    out.push_back({a, b});
+  }
+  return out;
+}
+
+vtkSmartPointer<vtkPolyData> makeTrueTrackLines(const TrackSet& tracks) {
+  return makePolylines(trueTrackPoints(tracks), DashStyle::Solid, 0.0);
+}
+
+vtkSmartPointer<vtkPolyData> makeComparisonLinks(const Snapshot& a, const Snapshot& b,
+                                                 const SnapshotComparison& comparison) {
+  const double f = unitFactor(b.unit, a.unit);
+  auto pd = vtkSmartPointer<vtkPolyData>::New();
+  auto pts = vtkSmartPointer<vtkPoints>::New();
+  pts->SetDataTypeToDouble();
+  auto cells = vtkSmartPointer<vtkCellArray>::New();
+  auto diff = makeArray("difference", 1, comparison.pairs.size());
+  vtkIdType c = 0;
+  for (const auto& pair : comparison.pairs) {
+    addSegment(pts, cells, a.nodes[pair.a].measPos, b.nodes[pair.b].measPos * f);
+    diff->SetValue(c++, pair.distance);
+  }
+  pd->SetPoints(pts);
+  pd->SetLines(cells);
+  pd->GetCellData()->SetScalars(diff);
+  return pd;
+}
+
+vtkSmartPointer<vtkPolyData> makeDistortionPolyData(const Snapshot& snapshot,
+                                                    const std::vector<Eigen::Vector3d>* corrected) {
+  auto pd = makeLattice(snapshot, LatticeSide::Measured);
+  const std::size_t n = snapshot.nodes.size();
+  auto truth = makeArray("true_position", 3, n);
+  auto vec = makeArray("error", 3, n);
+  auto mag = makeArray("error_magnitude", 1, n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const SnapshotNode& node = snapshot.nodes[i];
+    const Eigen::Vector3d e = node.truePos - node.measPos;
+    truth->SetTuple(toId(i), node.truePos.data());
+    vec->SetTuple(toId(i), e.data());
+    mag->SetValue(toId(i), e.norm());
+  }
+  pd->GetPointData()->AddArray(truth);
+  pd->GetPointData()->SetVectors(vec);
+  pd->GetPointData()->SetScalars(mag);
+  if (corrected && corrected->size() == n) {
+    auto corr = makeArray("corrected_position", 3, n);
+    for (std::size_t i = 0; i < n; ++i) corr->SetTuple(toId(i), (*corrected)[i].data());
+    pd->GetPointData()->AddArray(corr);
+  }
+  return pd;
+}
+
+}  // namespace fieldcal::ui

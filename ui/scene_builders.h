@@ -1,0 +1,59 @@
+// Scene builders: core data -> vtkPolyData, with no window and no renderer, so the
+// geometry the 3D view shows can be tested on its own. Coordinates are the snapshot's
+// (tracker space, the file's units).
+#pragma once
+
+#include <Eigen/Core>
+
+#include <vtkPolyData.h>
+#include <vtkSmartPointer.h>
+
+#include <vector>
+
+#include "fieldcal/compare.h"
+#include "fieldcal/snapshot.h"
+#include "fieldcal/tracks.h"
+
+namespace fieldcal::ui {
+
+enum class LatticeSide { Measured, True };
+
+// Nodes as vertices, joined along lattice edges (i+1, j+1, k+1 neighbours) when every
+// node has i,j,k; nodes only otherwise. `scale` converts to the display unit.
+vtkSmartPointer<vtkPolyData> makeLattice(const Snapshot& snapshot, LatticeSide side,
+                                         double scale = 1.0);
+
+// Points at the measured positions with point data "error" (true - measured, a vector)
+// and "error_magnitude" (its length), the active vectors and scalars for glyphing.
+vtkSmartPointer<vtkPolyData> makeErrorVectors(const Snapshot& snapshot);
+
+// |true - measured| per node, in the snapshot's units (the distortion histogram's data).
+std::vector<double> errorMagnitudes(const Snapshot& snapshot);
+
+enum class DashStyle { Solid, Dashed, DashDot };
+// A polyline broken into line cells following a dash pattern by arc length (OpenGL2 has
+// no line stipple). `dash` is the length of a long dash in world units.
+vtkSmartPointer<vtkPolyData> makeDashedPolyline(const std::vector<Eigen::Vector3d>& points,
+                                                DashStyle style, double dash);
+
+// Raw track readings (one polyline per track) in the given style.
+vtkSmartPointer<vtkPolyData> makeRawTracks(const TrackSet& tracks, DashStyle style, double dash);
+// Corrected readings, same shape as tracks.tracks[t].samples.
+vtkSmartPointer<vtkPolyData> makePolylines(const std::vector<std::vector<Eigen::Vector3d>>& lines,
+                                           DashStyle style, double dash);
+// The true straight lines: the two fixed coordinates from the samples' truth, extent
+// along the axis from the known true values (measured values where unknown).
+vtkSmartPointer<vtkPolyData> makeTrueTrackLines(const TrackSet& tracks);
+std::vector<std::vector<Eigen::Vector3d>> trueTrackPoints(const TrackSet& tracks);
+
+// Segments from A's measured node to the matched B node (B converted to A's units), with
+// cell data "difference" (the core's distance), for the comparison overlay.
+vtkSmartPointer<vtkPolyData> makeComparisonLinks(const Snapshot& a, const Snapshot& b,
+                                                 const SnapshotComparison& comparison);
+
+// The export for ParaView: measured lattice (vertices + edges) with point data
+// "true_position", "error", "error_magnitude" and, when given, "corrected_position".
+vtkSmartPointer<vtkPolyData> makeDistortionPolyData(
+    const Snapshot& snapshot, const std::vector<Eigen::Vector3d>* corrected = nullptr);
+
+}  // namespace fieldcal::ui
