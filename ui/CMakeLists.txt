@@ -4,11 +4,14 @@
 #   fieldcal_ui       — widgets and the main window (Qt Widgets + VTK rendering).
 # Everything computed comes from fieldcal::core; nothing here re-implements its math.
 find_package(Qt5 5.12 REQUIRED COMPONENTS Core Gui Widgets Concurrent)
-find_package(VTK 9.1 REQUIRED COMPONENTS
+set(FIELDCAL_VTK_COMPONENTS
   CommonCore CommonDataModel CommonColor FiltersCore FiltersGeneral FiltersSources
   IOXML IOImage ImagingCore
   RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation InteractionStyle
   GUISupportQt)
+# For app/gui and tests/ui, which find VTK again (its imported targets are per directory).
+set(FIELDCAL_VTK_COMPONENTS ${FIELDCAL_VTK_COMPONENTS} PARENT_SCOPE)
+find_package(VTK 9.1 REQUIRED COMPONENTS ${FIELDCAL_VTK_COMPONENTS})
 
 add_library(fieldcal_ui_model STATIC
   document.cpp

@@ -50,6 +50,7 @@ ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent
   grid->addWidget(spin_, 1, 0);
   grid->addWidget(unitLabel_, 1, 1);
   grid->addWidget(ratio_, 1, 2);
+  grid->setColumnStretch(2, 1);
 
   auto* form = new QFormLayout;
   kernel_ = new QComboBox(fitBox);
@@ -110,8 +111,8 @@ ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent
   table_->setObjectName(QStringLiteral("deviationTable"));
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table_->verticalHeader()->hide();
-  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
-  table_->horizontalHeader()->setStretchLastSection(true);
+  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+  table_->verticalHeader()->setDefaultSectionSize(table_->fontMetrics().height() + 6);
   table_->setMinimumHeight(140);
   devLayout->addWidget(overall_);
   devLayout->addWidget(table_);
@@ -191,7 +192,8 @@ void ControlPanel::syncFromDocument() {
   const QString unit = doc_->unitName();
   unitLabel_->setText(QStringLiteral("%1²").arg(unit));
   const double h = doc_->nodeSpacing();
-  ratio_->setText(h > 0 ? tr("R/h = %1  (h = %2 %3)").arg(fixed(std::sqrt(o.r2) / h), num(h), unit) : QString());
+  ratio_->setText(h > 0 ? tr("R/h = %1").arg(fixed(std::sqrt(o.r2) / h)) : QString());
+  ratio_->setToolTip(h > 0 ? tr("R relative to the mean nearest-neighbour node spacing h = %1 %2").arg(num(h), unit) : QString());
   kernel_->setCurrentIndex(o.kernel.exponent < 0 ? 1 : 0);
   target_->setCurrentIndex(o.target == Target::Position ? 1 : 0);
   poly_->setCurrentIndex(static_cast<int>(o.poly) + 1);
@@ -230,14 +232,14 @@ void ControlPanel::showFit() {
     status_->setText(tr("<span style='color:#b00'>Fit failed: %1</span>").arg(state->error.toHtmlEscaped()));
   } else {
     const FitDiagnostics& d = state->fit->diagnostics;
-    status_->setText(tr("Fit of %1 nodes in %2 ms · rcond %3 · max node residual %4 %5")
+    status_->setText(tr("Fit of %1 nodes in %2 ms · rcond %3 · node residual %4 %5")
                          .arg(doc_->problem()->size())
                          .arg(fixed(state->elapsedMs, 2), num(d.rcond, 2), num(d.maxNodeResidual, 2), unit));
   }
 
   const TrackSet* tracks = doc_->tracks();
-  table_->setHorizontalHeaderLabels({tr("Line"), tr("Axis"), tr("Raw max (%1)").arg(unit),
-                                     tr("Corrected max"), tr("Corrected RMS")});
+  table_->setHorizontalHeaderLabels({tr("Line"), tr("Axis"), tr("Raw max"), tr("Corr. max"), tr("Corr. RMS")});
+  table_->setToolTip(tr("Deviation from the true line in the two fixed coordinates, in %1").arg(unit));
   if (!tracks || !state || !state->evaluation) {
     table_->setRowCount(0);
     overall_->setText(tracks ? tr("Waiting for a fit…") : tr("Open a tracks file to see how straight lines come out."));

@@ -186,6 +186,9 @@ DistortionView::DistortionView(QWidget* parent) : QVTKOpenGLNativeWidget(parent)
 
 DistortionView::~DistortionView() = default;
 
+vtkRenderer* DistortionView::renderer() const { return renderer_; }
+vtkGenericOpenGLRenderWindow* DistortionView::vtkWindow() const { return window_; }
+
 void DistortionView::setDocument(Document* document) {
   if (document_) disconnect(document_, nullptr, this, nullptr);
   document_ = document;

@@ -43,8 +43,8 @@ class DistortionView : public QVTKOpenGLNativeWidget {
   void setLayerVisible(Layer layer, bool visible);
   bool layerVisible(Layer layer) const { return visible_[static_cast<std::size_t>(layer)]; }
 
-  vtkRenderer* renderer() const { return renderer_; }
-  vtkGenericOpenGLRenderWindow* vtkWindow() const { return window_; }
+  vtkRenderer* renderer() const;
+  vtkGenericOpenGLRenderWindow* vtkWindow() const;
   // The view's pixels, rendered now (for screenshots and rendering tests).
   QImage renderImage();
   // Node under widget position `pos`, or -1.

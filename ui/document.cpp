@@ -24,8 +24,6 @@ const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::string toLocal(const QString& path) { return QFile::encodeName(path).toStdString(); }
 
-QString fromStd(const std::string& s) { return QString::fromStdString(s); }
-
 // Tracks recorded in another unit than the snapshot are converted once on load, so the
 // fit (in the snapshot's units) can be evaluated on them directly.
 TrackSet convertTracks(TrackSet tracks, Unit to) {

@@ -58,10 +58,10 @@ std::string distortionVtp(const Snapshot& snapshot, const FitState* state) {
   auto pd = makeDistortionPolyData(snapshot, corrected.empty() ? nullptr : &corrected);
   auto writer = vtkSmartPointer<vtkXMLPolyDataWriter>::New();
   writer->SetInputData(pd);
-  writer->SetWriteToOutputString(1);
+  writer->SetWriteToOutputString(true);
   writer->SetDataModeToBinary();
   if (writer->Write() != 1) throw Error("could not encode the lattice as VTK PolyData");
-  return writer->GetOutputStdString();
+  return writer->GetOutputString();
 }
 
 void writeDistortionVtp(const Snapshot& snapshot, const FitState* state, const std::string& path) {

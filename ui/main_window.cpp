@@ -29,6 +29,9 @@
 #include "sample_data.h"
 #include "window_grab.h"
 
+// Resources of a static library must be registered explicitly (outside any namespace).
+static void initFieldcalResources() { Q_INIT_RESOURCE(fieldcal); }
+
 namespace fieldcal::ui {
 
 namespace {
@@ -56,6 +59,7 @@ const char* const kLayerKeys[] = {"measured", "true", "vectors", "tracks", "comp
 }  // namespace
 
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
+  initFieldcalResources();
   setObjectName(QStringLiteral("fieldcalMainWindow"));
   setWindowIcon(QIcon(QStringLiteral(":/fieldcal/icons/fieldcal.svg")));
   setAcceptDrops(true);
@@ -76,7 +80,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   auto* panelDock = new QDockWidget(tr("Calibration"), this);
   panelDock->setObjectName(QStringLiteral("calibrationDock"));
   panelDock->setWidget(panelScroll);
-  panelDock->setMinimumWidth(360);
+  panelDock->setMinimumWidth(400);
   addDockWidget(Qt::RightDockWidgetArea, panelDock);
 
   plots_ = new PlotPanel(doc_, this);

@@ -205,7 +205,7 @@ void PlotWidget::paintEvent(QPaintEvent*) {
     if (!markerLabel_.isEmpty()) {
       p.setPen(QColor(200, 30, 30));
       const bool right = x < plot.center().x();
-      p.drawText(QRectF(right ? x + 4 : x - 204, plot.top() + 2, 200, th),
+      p.drawText(QRectF(right ? x + 4 : x - 204, plot.bottom() - th - 2, 200, th),
                  (right ? Qt::AlignLeft : Qt::AlignRight) | Qt::AlignVCenter, markerLabel_);
     }
   }

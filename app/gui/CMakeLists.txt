@@ -1,4 +1,7 @@
 # fieldcal: the desktop application, a thin main() over fieldcal_ui.
+# VTK's and Qt's imported targets are directory-scoped: find them here too.
+find_package(Qt5 5.12 REQUIRED COMPONENTS Widgets)
+find_package(VTK 9.1 REQUIRED COMPONENTS ${FIELDCAL_VTK_COMPONENTS})
 add_executable(fieldcal main.cpp)
 target_link_libraries(fieldcal PRIVATE fieldcal_ui)
 fieldcal_warnings(fieldcal)
