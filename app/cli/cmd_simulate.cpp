@@ -1,9 +1,127 @@
-// Placeholder replaced by the simulator work (issue 3).
+// fieldcal-cli simulate: a physically modelled tracking site (docs/SIMULATOR.md) written
+// as a snapshot, straight-line tracks and a README.
 #include <cstdio>
+#include <filesystem>
+#include <sstream>
+#include <string>
+
+#include "cli_common.h"
 #include "commands.h"
+#include "fieldcal/io_util.h"
+#include "fieldcal/sim/site.h"
+#include "fieldcal/snapshot.h"
+#include "fieldcal/tracks.h"
+
 namespace fieldcal::cli {
-int cmdSimulate(int, char**) {
-  std::fprintf(stderr, "fieldcal-cli simulate: not built yet\n");
-  return 1;
+
+namespace {
+const char* kUsage =
+    "usage: fieldcal-cli simulate --profile ac|dc --seed S -o DIR [options]\n"
+    "\n"
+    "Simulates measuring a (2.4 m)^3 cave with an electromagnetic tracker: a dipole\n"
+    "transmitter, metal objects as induced dipoles, the tracker's own pose solution, a lattice\n"
+    "snapshot (averaged readings at nodes placed with limited accuracy) and straight-line\n"
+    "tracks. Writes DIR/snapshot.csv, DIR/tracks.csv and DIR/README.md (lengths in cm).\n"
+    "The same options and seed always give the same files.\n"
+    "\n"
+    "options:\n"
+    "  --profile ac|dc       ac: Polhemus-like (eddy currents + ferromagnetism);\n"
+    "                        dc: Ascension-like (pulsed DC, ferromagnetism only)\n"
+    "  --seed S              noise and placement seed, integer >= 0 (default 1)\n"
+    "  -o, --output DIR      output directory (created if missing)\n"
+    "  --lattice NXxNYxNZ    lattice nodes along x, y, z (default 6x6x4)\n"
+    "  --samples N           readings averaged per node (default 50)\n"
+    "  --placement-sd CM     sd of the sensor placement error per axis (default 0.5)\n"
+    "  --noise F             per-sample coil-coupling noise, fraction of a coil's field\n"
+    "                        at 1 m (default 0.00005)\n"
+    "  --tracks N            straight lines per axis (default 3)\n"
+    "  --track-points N      single readings per line (default 30)\n"
+    "  --no-metal            the same transmitter in an empty room (no distortion)\n";
+
+std::array<int, 3> parseLattice(const std::string& text) {
+  std::array<int, 3> n{{0, 0, 0}};
+  std::size_t pos = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    const std::size_t end = axis < 2 ? text.find('x', pos) : text.size();
+    if (end == std::string::npos) throw UsageError("--lattice must look like 6x6x4");
+    long v = 0;
+    if (!parseInt(std::string_view(text).substr(pos, end - pos), v) || v < 1 || v > 100)
+      throw UsageError("--lattice sizes must be integers between 1 and 100");
+    n[static_cast<std::size_t>(axis)] = static_cast<int>(v);
+    pos = end + 1;
+  }
+  return n;
 }
+
+// The canonical command (every option spelt out, output as DIR) recorded in the README.
+std::string canonicalCommand(const sim::SiteOptions& o) {
+  std::ostringstream c;
+  c << "fieldcal-cli simulate --profile " << sim::profileName(o.profile) << " --seed " << o.seed << " --lattice "
+    << o.lattice[0] << "x" << o.lattice[1] << "x" << o.lattice[2] << " --samples " << o.samples
+    << " --placement-sd " << formatDouble(o.placementSd) << " --noise " << formatDouble(o.noise) << " --tracks "
+    << o.tracksPerAxis << " --track-points " << o.trackPoints << (o.metal ? "" : " --no-metal") << " -o DIR";
+  return c.str();
+}
+}  // namespace
+
+int cmdSimulate(int argc, char** argv) {
+  return guarded("fieldcal-cli simulate", kUsage, [&]() -> int {
+    Args args(argc, argv, kFirstOption,
+              {{"profile", true, ""},
+               {"seed", true, ""},
+               {"output", true, "o"},
+               {"lattice", true, ""},
+               {"samples", true, ""},
+               {"placement-sd", true, ""},
+               {"noise", true, ""},
+               {"tracks", true, ""},
+               {"track-points", true, ""},
+               {"no-metal", false, ""}});
+    if (printHelpIfAsked(args, kUsage)) return 0;
+    if (!args.positionals().empty()) throw UsageError("unexpected argument '" + args.positionals()[0] + "'");
+    sim::SiteOptions o;
+    const auto profile = args.value("profile");
+    if (!profile) throw UsageError("--profile ac|dc is required");
+    if (!sim::parseProfile(*profile, o.profile)) throw UsageError("--profile must be ac or dc");
+    const auto out = args.value("output");
+    if (!out || out->empty()) throw UsageError("-o DIR is required");
+    const long seed = args.integer("seed").value_or(1);
+    if (seed < 0) throw UsageError("--seed must be >= 0");
+    o.seed = static_cast<std::uint64_t>(seed);
+    if (args.has("lattice")) o.lattice = parseLattice(*args.value("lattice"));
+    const long samples = args.integer("samples").value_or(o.samples);
+    if (samples < 1 || samples > 100000) throw UsageError("--samples must be between 1 and 100000");
+    o.samples = static_cast<int>(samples);
+    o.placementSd = args.number("placement-sd").value_or(o.placementSd);
+    if (o.placementSd < 0.0 || o.placementSd > 50.0) throw UsageError("--placement-sd must be between 0 and 50 cm");
+    o.noise = args.number("noise").value_or(o.noise);
+    if (o.noise < 0.0 || o.noise > 0.1) throw UsageError("--noise must be between 0 and 0.1");
+    const long tracks = args.integer("tracks").value_or(o.tracksPerAxis);
+    if (tracks < 0 || tracks > 100) throw UsageError("--tracks must be between 0 and 100");
+    o.tracksPerAxis = static_cast<int>(tracks);
+    const long points = args.integer("track-points").value_or(o.trackPoints);
+    if (points < 2 || points > 100000) throw UsageError("--track-points must be between 2 and 100000");
+    o.trackPoints = static_cast<int>(points);
+    o.metal = !args.flag("no-metal");
+
+    const sim::Site site = sim::simulateSite(o);
+    const std::filesystem::path dir(*out);
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec || !std::filesystem::is_directory(dir))
+      throw Error("cannot create output directory '" + dir.string() + "'" + (ec ? ": " + ec.message() : ""));
+    writeSnapshotFile(sim::toSnapshot(site), (dir / "snapshot.csv").string());
+    writeTracksFile(sim::toTrackSet(site), (dir / "tracks.csv").string());
+    writeFileAtomically((dir / "README.md").string(), sim::siteReadme(site, canonicalCommand(o)));
+
+    const sim::ErrorStats st = sim::latticeErrorStats(site);
+    std::size_t trackSamples = 0;
+    for (const auto& t : site.tracks) trackSamples += t.samples.size();
+    std::printf("wrote %s/{snapshot.csv,tracks.csv,README.md}: %zu nodes, %zu tracks (%zu samples)\n",
+                dir.string().c_str(), site.nodes.size(), site.tracks.size(), trackSamples);
+    std::printf("lattice error (cm): max %.2f  mean %.2f  median %.2f\n", st.max, st.mean, st.median);
+    return 0;
+  });
+}
+
 }  // namespace fieldcal::cli

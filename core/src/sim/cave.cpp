@@ -14,8 +14,8 @@ constexpr double kPi = 3.14159265358979323846;
 // by such an "equivalent radius" (m) and then shaped by axialPolarisability.
 // kFerroScale and kEddyScale tune the room's overall strength to the paper's cave
 // (docs/SIMULATOR.md reports the resulting error statistics).
-constexpr double kFerroScale = 2.6;
-constexpr double kEddyScale = 3.0;
+constexpr double kFerroScale = 3.6;
+constexpr double kEddyScale = 4.2;
 double ferroSphere(double radius) { return kFerroScale * 4.0 * kPi * radius * radius * radius; }
 // A perfectly conducting sphere in an AC field: -2 pi a^3 (eddy currents oppose the field).
 double eddySphere(double radius) { return kEddyScale * -2.0 * kPi * radius * radius * radius; }
@@ -25,12 +25,12 @@ void addDipole(Room& room, const std::string& object, const Eigen::Vector3d& pos
   room.dipoles.push_back(InducedDipole{object, position, alpha});
 }
 
-// An elongated object from `a` to `b` as `count` dipoles along it, each with the given
-// polarisability along and across the axis.
+// An elongated object from `a` to `b` as `count` dipoles along it; `along` and `across`
+// are the whole object's polarisabilities, shared equally by its dipoles.
 void addRod(Room& room, const std::string& object, const Eigen::Vector3d& a, const Eigen::Vector3d& b, int count,
             double along, double across) {
   const Eigen::Vector3d axis = (b - a).normalized();
-  const Eigen::Matrix3d alpha = axialPolarisability(axis, along, across);
+  const Eigen::Matrix3d alpha = axialPolarisability(axis, along, across) / static_cast<double>(count);
   for (int n = 0; n < count; ++n) {
     const double t = (static_cast<double>(n) + 0.5) / static_cast<double>(count);
     addDipole(room, object, a + t * (b - a), alpha);
@@ -74,40 +74,43 @@ Room makeCaveRoom(Profile profile, bool metal) {
 
   // Eddy-current strength relative to the ferromagnetic response: AC only.
   const double eddy = ac ? 1.0 : 0.0;
+  // The scatterers sit at least ~0.8 m from the lattice and extended ones are finely
+  // subdivided, so the distortion varies smoothly on the scale of the node spacing (as
+  // in the paper's cave, whose 144-node snapshot corrected to a few cm).
 
   room.objects.push_back({"projector",
-                          "CRT projector right behind the back wall (steel chassis and transformer: "
+                          "CRT projector behind the back wall (steel chassis and transformer: "
                           "ferromagnetic; aluminium housing and deflection yoke: eddy currents in AC)"});
-  addDipole(room, "projector", Eigen::Vector3d(1.05, 1.25, -0.45),
-            axialPolarisability(Eigen::Vector3d::UnitZ(), ferroSphere(0.24), ferroSphere(0.20)));
-  addDipole(room, "projector", Eigen::Vector3d(1.40, 1.40, -0.55),
-            eddy * axialPolarisability(Eigen::Vector3d::UnitX(), eddySphere(0.52), eddySphere(0.42)));
+  addDipole(room, "projector", Eigen::Vector3d(1.10, 1.25, -1.30),
+            axialPolarisability(Eigen::Vector3d::UnitZ(), ferroSphere(0.45), ferroSphere(0.38)));
+  addDipole(room, "projector", Eigen::Vector3d(1.35, 1.35, -1.40),
+            eddy * axialPolarisability(Eigen::Vector3d::UnitX(), eddySphere(0.86), eddySphere(0.73)));
 
   room.objects.push_back({"floor rebar",
-                          "steel reinforcement mesh in the concrete slab 25 cm below the floor "
+                          "steel reinforcement mesh in the concrete slab 35 cm below the floor "
                           "(horizontal response; in AC the mesh loops carry eddy currents against vertical fields)"});
-  for (int ix = 0; ix < 4; ++ix) {
-    for (int iz = 0; iz < 4; ++iz) {
-      const Eigen::Vector3d p(-0.3 + 1.0 * ix, -0.25, -0.3 + 1.0 * iz);
-      const double h = ferroSphere(0.19);
-      Eigen::Matrix3d alpha = Eigen::Matrix3d::Zero();
-      alpha(0, 0) = h;
-      alpha(2, 2) = h;
-      alpha(1, 1) = ferroSphere(0.05) + eddy * eddySphere(0.16);
-      addDipole(room, "floor rebar", p, alpha);
-    }
+  {
+    constexpr int kMesh = 7;
+    constexpr double kCells = kMesh * kMesh;
+    Eigen::Matrix3d alpha = Eigen::Matrix3d::Zero();
+    alpha(0, 0) = 16.0 * ferroSphere(0.19) / kCells;
+    alpha(2, 2) = alpha(0, 0);
+    alpha(1, 1) = 16.0 * (ferroSphere(0.05) + eddy * eddySphere(0.16)) / kCells;
+    for (int ix = 0; ix < kMesh; ++ix)
+      for (int iz = 0; iz < kMesh; ++iz)
+        addDipole(room, "floor rebar", Eigen::Vector3d(-0.3 + 0.5 * ix, -0.35, -0.3 + 0.5 * iz), alpha);
   }
 
   room.objects.push_back({"ceiling girder",
-                          "steel I-beam along x, 70 cm above the ceiling over the back of the cave"});
-  addRod(room, "ceiling girder", Eigen::Vector3d(-1.0, 3.1, 0.4), Eigen::Vector3d(3.4, 3.1, 0.4), 5,
-         ferroSphere(0.24) + eddy * eddySphere(0.10), ferroSphere(0.10));
+                          "steel I-beam along x, 80 cm above the ceiling over the back of the cave"});
+  addRod(room, "ceiling girder", Eigen::Vector3d(-1.0, 3.2, 0.4), Eigen::Vector3d(3.4, 3.2, 0.4), 9,
+         5.0 * (ferroSphere(0.24) + eddy * eddySphere(0.10)), 5.0 * ferroSphere(0.10));
 
   room.objects.push_back({"building columns",
                           "two steel columns of the building behind the cave, floor to ceiling"});
-  for (double x : {-0.5, 2.9}) {
-    addRod(room, "building columns", Eigen::Vector3d(x, -0.3, -0.7), Eigen::Vector3d(x, 3.3, -0.7), 4,
-           ferroSphere(0.36), ferroSphere(0.14) + eddy * eddySphere(0.12));
+  for (double x : {-0.6, 3.0}) {
+    addRod(room, "building columns", Eigen::Vector3d(x, -0.3, -0.8), Eigen::Vector3d(x, 3.3, -0.8), 8,
+           4.0 * ferroSphere(0.36), 4.0 * (ferroSphere(0.14) + eddy * eddySphere(0.12)));
   }
 
   room.objects.push_back({"steel desk", "operator's desk with a steel frame, in front of the cave on the left"});
@@ -115,19 +118,10 @@ Room makeCaveRoom(Profile profile, bool metal) {
             axialPolarisability(Eigen::Vector3d::UnitX(), ferroSphere(0.30), ferroSphere(0.20)));
 
   if (ac) {
-    room.objects.push_back({"cave frame",
-                            "aluminium frame of the screens (back vertical edges and top back edge): "
-                            "non-magnetic, eddy currents only (AC)"});
-    addRod(room, "cave frame", Eigen::Vector3d(-0.05, 0.0, -0.05), Eigen::Vector3d(-0.05, 2.4, -0.05), 3,
-           eddySphere(0.18), eddySphere(0.10));
-    addRod(room, "cave frame", Eigen::Vector3d(2.45, 0.0, -0.05), Eigen::Vector3d(2.45, 2.4, -0.05), 3,
-           eddySphere(0.18), eddySphere(0.10));
-    addRod(room, "cave frame", Eigen::Vector3d(0.0, 2.45, -0.05), Eigen::Vector3d(2.4, 2.45, -0.05), 3,
-           eddySphere(0.18), eddySphere(0.10));
     room.objects.push_back({"lighting truss",
                             "aluminium lighting truss along x above the front of the cave: eddy currents only (AC)"});
-    addRod(room, "lighting truss", Eigen::Vector3d(-0.5, 2.85, 2.0), Eigen::Vector3d(2.9, 2.85, 2.0), 5,
-           eddySphere(0.21), eddySphere(0.15));
+    addRod(room, "lighting truss", Eigen::Vector3d(-0.5, 3.2, 2.0), Eigen::Vector3d(2.9, 3.2, 2.0), 9,
+           7.0 * eddySphere(0.21), 7.0 * eddySphere(0.15));
   }
   return room;
 }

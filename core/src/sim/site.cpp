@@ -31,10 +31,15 @@ Eigen::Matrix3d normal33(NormalRng& rng) {
 
 double lerp(double a, double b, double t) { return a + (b - a) * t; }
 
+// Rounds to 1/perUnit; dividing the integer by perUnit gives the double nearest to the
+// decimal, so the shortest round-trip text is the short decimal.
+double roundTo(double value, double perUnit) { return std::round(value * perUnit) / perUnit; }
+
 double latticeCoordinate(const SiteOptions& o, int axis, int index) {
   const int n = o.lattice[static_cast<std::size_t>(axis)];
-  if (n == 1) return 0.5 * (o.latticeMin + o.latticeMax);
-  return lerp(o.latticeMin, o.latticeMax, static_cast<double>(index) / static_cast<double>(n - 1));
+  // Nominal nodes are recorded to 1e-4 cm (what one would write down).
+  if (n == 1) return roundTo(0.5 * (o.latticeMin + o.latticeMax), 1e4);
+  return roundTo(lerp(o.latticeMin, o.latticeMax, static_cast<double>(index) / static_cast<double>(n - 1)), 1e4);
 }
 
 Eigen::Quaterniond canonical(Eigen::Quaterniond q) {
@@ -68,14 +73,12 @@ Reading readOnce(const TrackerModel& model, const Eigen::Matrix3d& clean, double
   return Reading{sol.pose.position * kCmPerM, canonical(Eigen::Quaterniond(sol.pose.rotation))};
 }
 
-double roundTo(double value, double step) { return std::round(value / step) * step; }
-
 Eigen::Vector3d roundCm(const Eigen::Vector3d& v) {
-  return Eigen::Vector3d(roundTo(v.x(), 1e-4), roundTo(v.y(), 1e-4), roundTo(v.z(), 1e-4));
+  return Eigen::Vector3d(roundTo(v.x(), 1e4), roundTo(v.y(), 1e4), roundTo(v.z(), 1e4));
 }
 
 Eigen::Quaterniond roundQuat(const Eigen::Quaterniond& q) {
-  return Eigen::Quaterniond(roundTo(q.w(), 1e-9), roundTo(q.x(), 1e-9), roundTo(q.y(), 1e-9), roundTo(q.z(), 1e-9));
+  return Eigen::Quaterniond(roundTo(q.w(), 1e9), roundTo(q.x(), 1e9), roundTo(q.y(), 1e9), roundTo(q.z(), 1e9));
 }
 
 // The fixed orientation of the sensor on the plummet during the lattice measurement.
@@ -109,7 +112,7 @@ void validate(const SiteOptions& o) {
 
 const char* axisName(int axis) { return axis == 0 ? "x" : (axis == 1 ? "y" : "z"); }
 
-std::string fmt(double v) { return formatDouble(roundTo(v, 1e-4)); }
+std::string fmt(double v) { return formatDouble(roundTo(v, 1e2)); }
 
 }  // namespace
 
@@ -186,6 +189,7 @@ Site simulateSite(const SiteOptions& options) {
         p[axis] = lerp(lo, hi, static_cast<double>(n) / static_cast<double>(options.trackPoints - 1));
         p[b] = lerp(lo, hi, fb);
         p[c] = lerp(lo, hi, 0.15 + 0.7 * fc);
+        p = roundCm(p);  // the rail's positions as recorded
         const Eigen::Matrix3d clean = sensorMeasurement(distortedCoilFields(site.room, p / kCmPerM), rot);
         const Reading r = readOnce(model, clean, noiseSd, trackRng);
         track.samples.push_back(SiteTrackSample{p, r.positionCm, q, r.quat});
@@ -321,9 +325,9 @@ std::string siteReadme(const Site& site, const std::string& command) {
   out << "- all " << all.count << " nodes: max " << fmt(all.max) << " cm, mean " << fmt(all.mean) << " cm, median "
       << fmt(all.median) << " cm\n";
   if (o.metal) {
-    const ErrorStats nearP = latticeErrorStatsNear(site, projectorPositionCm(), 150.0, true);
-    const ErrorStats farP = latticeErrorStatsNear(site, projectorPositionCm(), 150.0, false);
-    out << "- within 150 cm of the projector (" << nearP.count << " nodes): max " << fmt(nearP.max) << " cm, mean "
+    const ErrorStats nearP = latticeErrorStatsNear(site, projectorPositionCm(), kNearProjectorCm, true);
+    const ErrorStats farP = latticeErrorStatsNear(site, projectorPositionCm(), kNearProjectorCm, false);
+    out << "- within " << formatDouble(kNearProjectorCm) << " cm of the projector (" << nearP.count << " nodes): max " << fmt(nearP.max) << " cm, mean "
         << fmt(nearP.mean) << " cm\n";
     out << "- elsewhere (" << farP.count << " nodes): max " << fmt(farP.max) << " cm, mean " << fmt(farP.mean)
         << " cm\n";

@@ -25,7 +25,7 @@ struct SiteOptions {
   double latticeMax = 220.0;
   int samples = 50;           // readings averaged per node
   double placementSd = 0.5;   // cm, per axis: where the sensor really was vs the nominal node
-  double noise = 1.5e-4;      // per-sample field noise sd, as a fraction of the field at 1 m
+  double noise = 5e-5;       // per-sample field noise sd, as a fraction of the field at 1 m
   int tracksPerAxis = 3;      // straight lines along each of x, y, z
   int trackPoints = 30;       // single readings per line
   bool metal = true;          // false: the same transmitter in an empty room
@@ -83,9 +83,11 @@ struct ErrorStats {
   std::size_t count = 0;
 };
 ErrorStats latticeErrorStats(const Site& site);
-// The same restricted to nodes within `radius` cm of the projector (or outside it).
+// The same restricted to nodes within `radiusCm` of `centreCm` (or outside it).
 ErrorStats latticeErrorStatsNear(const Site& site, const Eigen::Vector3d& centreCm, double radiusCm, bool inside);
-// Position of the projector (the strongest local scatterer) in room cm.
+// Position of the projector (the strongest local scatterer) in room cm, and the radius
+// within which nodes count as "near the projector" in the statistics.
 Eigen::Vector3d projectorPositionCm();
+constexpr double kNearProjectorCm = 100.0;
 
 }  // namespace fieldcal::sim
