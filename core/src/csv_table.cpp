@@ -116,6 +116,7 @@ CsvTable parseCsvTable(std::string_view text, const std::string& source) {
   size_t pos = 0;
   std::vector<CsvField> fields;
   bool sawAnything = false;
+  long lastContentLine = 0;
   while (pos <= text.size()) {
     size_t nl = text.find('\n', pos);
     if (nl == std::string_view::npos) nl = text.size();
@@ -131,6 +132,7 @@ CsvTable parseCsvTable(std::string_view text, const std::string& source) {
       continue;
     }
     sawAnything = true;
+    lastContentLine = lineNo;
     if (t[0] == '#') {
       CsvComment c;
       c.line = lineNo;
@@ -179,7 +181,8 @@ CsvTable parseCsvTable(std::string_view text, const std::string& source) {
     if (last) break;
   }
   if (!sawAnything) throw InputError(source, 0, 0, "file is empty (expected a header row)");
-  if (table.header.empty()) throw InputError(source, lineNo, 0, "no header row (only comments)");
+  if (table.header.empty())
+    throw InputError(source, lastContentLine, 0, "no header row (only comments)");
   if (table.rows.empty()) throw InputError(source, table.headerLine, 0, "header but no data rows");
   return table;
 }

@@ -99,25 +99,39 @@ void validateFitOptions(const FitOptions& o, std::size_t nodes,
   }
 }
 
-Eigen::MatrixXd assembleSystem(const Eigen::MatrixXd& dist2,
-                               const std::vector<Eigen::Vector3d>& measured,
-                               const FitOptions& o) {
+ScaledSystem assembleSystem(const Eigen::MatrixXd& dist2,
+                            const std::vector<Eigen::Vector3d>& measured, const FitOptions& o) {
   const long n = dist2.rows();
   const long m = polyTermCount(o.poly);
-  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n + m, n + m);
+  ScaledSystem sys;
+  Eigen::MatrixXd& M = sys.matrix;
+  M = Eigen::MatrixXd::Zero(n + m, n + m);
+  double maxKernel = 0;
   for (long j = 0; j < n; ++j)
     for (long i = j; i < n; ++i) {
       double v = o.kernel(dist2(i, j), o.r2);
       M(i, j) = v;
       M(j, i) = v;
+      maxKernel = std::max(maxKernel, std::abs(v));
     }
   if (o.smoothing > 0) M.topLeftCorner(n, n).diagonal().array() += o.smoothing;
-  for (long i = 0; i < n && m > 0; ++i) {
-    M(i, n) = M(n, i) = 1.0;
+  sys.scale = Eigen::VectorXd::Ones(n + m);
+  if (m == 0) return sys;
+  if (!(maxKernel > 0)) maxKernel = 1;
+  sys.scale(n) = maxKernel;  // the constant column's entries are 1
+  if (m == 4)
+    for (long k = 0; k < 3; ++k) {
+      double maxAbs = 0;
+      for (const auto& p : measured) maxAbs = std::max(maxAbs, std::abs(p[k]));
+      sys.scale(n + 1 + k) = maxAbs > 0 ? maxKernel / maxAbs : 1.0;
+    }
+  for (long i = 0; i < n; ++i) {
+    M(i, n) = M(n, i) = sys.scale(n);
     if (m == 4)
-      for (long k = 0; k < 3; ++k) M(i, n + 1 + k) = M(n + 1 + k, i) = measured[size_t(i)][k];
+      for (long k = 0; k < 3; ++k)
+        M(i, n + 1 + k) = M(n + 1 + k, i) = measured[size_t(i)][k] * sys.scale(n + 1 + k);
   }
-  return M;
+  return sys;
 }
 
 Eigen::MatrixXd assembleTargets(const std::vector<Eigen::Vector3d>& measured,
@@ -172,17 +186,20 @@ FitResult FitProblem::fit(const FitOptions& o) const {
   detail::validateFitOptions(o, size(), measured_);
   const long n = long(size());
   const int m = polyTermCount(o.poly);
-  Eigen::MatrixXd M = detail::assembleSystem(dist2_, measured_, o);
+  detail::ScaledSystem sys = detail::assembleSystem(dist2_, measured_, o);
+  const Eigen::MatrixXd& M = sys.matrix;
+  // The targets' polynomial rows are zero, so D y = y.
   Eigen::MatrixXd Y = detail::assembleTargets(measured_, truth_, o.target, m);
   Eigen::PartialPivLU<Eigen::MatrixXd> lu(M);
-  Eigen::MatrixXd X = lu.solve(Y);  // one factorisation, three right-hand sides
+  Eigen::MatrixXd Z = lu.solve(Y);  // one factorisation, three right-hand sides
+  Eigen::MatrixXd X = sys.scale.asDiagonal() * Z;
   FitResult r;
   r.diagnostics.rcond = lu.rcond();
   if (!X.allFinite() || !(r.diagnostics.rcond >= detail::kMinRcond))
     throw FitError("the interpolation system is singular or too ill-conditioned (rcond " +
                    formatDouble(r.diagnostics.rcond) + "); try a smaller R^2, smoothing, or " +
                    "a different kernel/polynomial");
-  Eigen::MatrixXd resid = M * X - Y;
+  Eigen::MatrixXd resid = M * Z - Y;  // node rows: the same as the unscaled residual
   double maxRes = 0, sumSq = 0;
   for (long i = 0; i < n + m; ++i) {
     double e = resid.row(i).norm();
@@ -214,12 +231,12 @@ LeaveOneOut FitProblem::leaveOneOut(const FitOptions& o) const {
   detail::validateFitOptions(o, size(), measured_);
   const long n = long(size());
   const int m = polyTermCount(o.poly);
-  Eigen::MatrixXd M = detail::assembleSystem(dist2_, measured_, o);
+  detail::ScaledSystem sys = detail::assembleSystem(dist2_, measured_, o);
   Eigen::MatrixXd Y = detail::assembleTargets(measured_, truth_, o.target, m);
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu(M);
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu(sys.matrix);
   if (!(lu.rcond() >= detail::kMinRcond))
     throw FitError("the interpolation system is singular or too ill-conditioned");
-  Eigen::MatrixXd X = lu.solve(Y);
+  Eigen::MatrixXd X = lu.solve(Y);  // kernel rows need no unscaling (D = 1 there)
   Eigen::MatrixXd Minv = lu.inverse();
   // Rippa (1999): the error of the interpolant built without node k, at node k, is
   // c_k / (M^-1)_kk for the full (augmented) system M c = y.

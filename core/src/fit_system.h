@@ -20,9 +20,18 @@ namespace fieldcal::detail {
 void validateFitOptions(const FitOptions& options, std::size_t nodes,
                         const std::vector<Eigen::Vector3d>& measured);
 
-Eigen::MatrixXd assembleSystem(const Eigen::MatrixXd& dist2,
-                               const std::vector<Eigen::Vector3d>& measured,
-                               const FitOptions& options);
+// The system is equilibrated symmetrically, M' = D M D with D = 1 on the kernel block and
+// D = s_j on the polynomial block, so that kernel values (r^3 reaches 1e7 cm^3) and
+// polynomial entries (1 and x) have comparable magnitude. Solutions of M' z = D y map back
+// as x = D z; the kernel block of the inverse (Rippa's diagonal) is unchanged.
+struct ScaledSystem {
+  Eigen::MatrixXd matrix;  // M'
+  Eigen::VectorXd scale;   // diagonal of D
+};
+
+ScaledSystem assembleSystem(const Eigen::MatrixXd& dist2,
+                            const std::vector<Eigen::Vector3d>& measured,
+                            const FitOptions& options);
 
 // Right-hand sides (N + m) x 3: the targets, then zeros for the side conditions.
 Eigen::MatrixXd assembleTargets(const std::vector<Eigen::Vector3d>& measured,

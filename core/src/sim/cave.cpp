@@ -82,9 +82,9 @@ Room makeCaveRoom(Profile profile, bool metal) {
                           "CRT projector behind the back wall (steel chassis and transformer: "
                           "ferromagnetic; aluminium housing and deflection yoke: eddy currents in AC)"});
   addDipole(room, "projector", Eigen::Vector3d(1.10, 1.25, -1.30),
-            axialPolarisability(Eigen::Vector3d::UnitZ(), ferroSphere(0.45), ferroSphere(0.38)));
+            axialPolarisability(Eigen::Vector3d::UnitZ(), ferroSphere(0.44), ferroSphere(0.37)));
   addDipole(room, "projector", Eigen::Vector3d(1.35, 1.35, -1.40),
-            eddy * axialPolarisability(Eigen::Vector3d::UnitX(), eddySphere(0.86), eddySphere(0.73)));
+            eddy * axialPolarisability(Eigen::Vector3d::UnitX(), eddySphere(0.83), eddySphere(0.70)));
 
   room.objects.push_back({"floor rebar",
                           "steel reinforcement mesh in the concrete slab 35 cm below the floor "

@@ -1,0 +1,22 @@
+# Tests that run the real fieldcal-cli binary.
+add_executable(fieldcal_cli_reference_tests test_cli_reference.cpp)
+target_include_directories(fieldcal_cli_reference_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
+target_link_libraries(fieldcal_cli_reference_tests PRIVATE fieldcal::core GTest::gtest_main)
+target_compile_definitions(fieldcal_cli_reference_tests PRIVATE
+  FIELDCAL_CLI="$<TARGET_FILE:fieldcal-cli>")
+fieldcal_warnings(fieldcal_cli_reference_tests)
+gtest_discover_tests(fieldcal_cli_reference_tests DISCOVERY_TIMEOUT 60)
+
+find_program(BASH bash REQUIRED)
+foreach(script bad_inputs pipeline streaming)
+  add_test(NAME cli.${script}
+    COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/${script}.sh $<TARGET_FILE:fieldcal-cli>
+            ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work-${script})
+endforeach()
+
+# A C program built against the installed package, through find_package and pkg-config.
+add_test(NAME consumer.c_api_installed
+  COMMAND ${BASH} ${PROJECT_SOURCE_DIR}/tests/consumer/run_consumer_test.sh
+          ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/tests/consumer
+          ${CMAKE_CURRENT_BINARY_DIR}/work-consumer $<TARGET_FILE:fieldcal-cli>)
+set_tests_properties(consumer.c_api_installed PROPERTIES TIMEOUT 300)

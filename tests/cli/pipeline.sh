@@ -1,0 +1,87 @@
+#!/usr/bin/env bash
+# The whole pipeline on a synthetic snapshot: fit (defaults and each R^2 method), correct
+# (pass-through columns, round-trip numbers, unit conversion), evaluate, compare.
+source "$(dirname "$0")/lib.sh" "$@"
+
+python3 - <<'PY'
+import math, random
+random.seed(3)
+def warp(x, y, z):
+    return (x + 0.08*(y-120) + 10*math.sin(z/80), y + 0.05*x + 8*math.cos(x/70), z + 0.0004*(x-120)**2)
+with open("snap.csv", "w") as f, open("repeat.csv", "w") as g:
+    for out in (f, g):
+        out.write("# units: cm\ni,j,k,true_x,true_y,true_z,meas_x,meas_y,meas_z\n")
+    for i in range(6):
+        for j in range(6):
+            for k in range(4):
+                p = (i*48, j*48, 30 + k*60)
+                m = warp(*p)
+                f.write("%d,%d,%d,%r,%r,%r,%r,%r,%r\n" % (i, j, k, *p, *[c + random.gauss(0, 0.3) for c in m]))
+                g.write("%d,%d,%d,%r,%r,%r,%r,%r,%r\n" % (i, j, k, *p, *[c + random.gauss(0, 0.3) for c in m]))
+with open("tracks.csv", "w") as f:
+    f.write("track,axis,meas_x,meas_y,meas_z,true_x,true_y,true_z\n")
+    for t, (ax, c) in enumerate([(0, (0, 100, 90)), (1, (130, 0, 150)), (2, (60, 170, 0))]):
+        for s in range(30):
+            p = list(c); p[ax] = 10 + s*7
+            m = warp(*p)
+            p[ax] = ""
+            f.write("L%d,%s,%r,%r,%r,%s,%s,%s\n" % (t, "xyz"[ax], *m, *p))
+with open("readings.csv", "w") as f:
+    f.write("t,x,y,z,quality\n")
+    for s in range(50):
+        p = warp(20 + s*4, 100, 120)
+        f.write('%d,%r,%r,%r,"ok, good"\n' % (s, *p))
+with open("readings_mm.csv", "w") as f:
+    f.write("# units: mm\nx,y,z\n")
+    p = warp(100, 100, 100)
+    f.write("%r,%r,%r\n" % tuple(10*c for c in p))
+PY
+
+expect_ok "fit defaults" "$CLI" fit snap.csv -o cal.json
+checks=$((checks + 1)); grep -q '"format": "fieldcal-calibration"' cal.json || fail "format key"
+checks=$((checks + 1)); grep -q '"method": "auto"' cal.json || fail "default r2 method is auto"
+for m in franke loocv 250; do expect_ok "fit --r2 $m" "$CLI" fit snap.csv -o cal_$m.json --r2 $m; done
+expect_ok "fit --r2 tracks" "$CLI" fit snap.csv -o cal_tracks.json --r2 tracks --tracks tracks.csv
+expect_ok "fit json" "$CLI" fit snap.csv -o cal2.json --json --kernel rmq --target position --poly none --smoothing 0.01
+checks=$((checks + 1)); "$CLI" fit snap.csv -o cal3.json --json | python3 -c 'import json,sys; d=json.load(sys.stdin); assert d["r2_method"]=="auto" and d["nodes"]==144' || fail "fit --json fields"
+
+expect_ok "correct file" "$CLI" correct cal.json readings.csv -o corrected.csv
+checks=$((checks + 1)); [ "$(head -1 corrected.csv)" = "t,x,y,z,quality" ] || fail "header passes through"
+checks=$((checks + 1)); [ "$(wc -l < corrected.csv)" -eq 51 ] || fail "row count"
+checks=$((checks + 1)); grep -q '^7,.*,"ok, good"$' corrected.csv || fail "other columns pass through, in order"
+# Corrected readings lie on the true line y=100, z=120 to well under 1 cm.
+checks=$((checks + 1))
+python3 - <<'PY' || fail "corrected line accuracy"
+import csv
+rows = list(csv.DictReader(open("corrected.csv")))
+worst = max(max(abs(float(r["y"]) - 100), abs(float(r["z"]) - 120)) for r in rows)
+print("worst corrected deviation on the readings line: %.4f cm" % worst)
+assert worst < 1.0
+PY
+# stdin and stdout, and the same numbers as from a file.
+checks=$((checks + 1)); "$CLI" correct cal.json - < readings.csv | cmp -s - corrected.csv || fail "stdin path differs from file path"
+checks=$((checks + 1)); "$CLI" correct cal.json < readings.csv | cmp -s - corrected.csv || fail "implicit stdin differs"
+# Units: input in mm is corrected in cm and written back in mm.
+checks=$((checks + 1))
+out=$("$CLI" correct cal.json readings_mm.csv | tail -1)
+python3 -c "
+x,y,z = map(float, '$out'.split(','))
+assert abs(x - 1000) < 10 and abs(y - 1000) < 10 and abs(z - 1000) < 10, (x, y, z)" || fail "mm input corrected in mm: $out"
+
+expect_ok "evaluate" "$CLI" evaluate cal.json tracks.csv
+checks=$((checks + 1))
+"$CLI" evaluate cal.json tracks.csv --json | python3 -c '
+import json, sys
+d = json.load(sys.stdin)
+b, a = d["overall"]["before"]["max"], d["overall"]["after"]["max"]
+print("evaluate: before %.3f after %.3f cm" % (b, a))
+assert len(d["lines"]) == 3 and b > 10 and a < b / 5' || fail "evaluate --json improvement"
+expect_ok "compare" "$CLI" compare snap.csv repeat.csv
+checks=$((checks + 1))
+"$CLI" compare snap.csv repeat.csv --json | python3 -c '
+import json, sys
+d = json.load(sys.stdin)
+assert d["pairs"] == 144 and d["matched_by"] == "ijk"
+assert 0.2 < d["median"] < 1.2 and d["p95"] >= d["median"] and d["max"] >= d["p95"], d
+assert sum(d["histogram"]["counts"]) == 144' || fail "compare --json statistics"
+finish

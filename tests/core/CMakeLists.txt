@@ -1,0 +1,15 @@
+# Unit tests of the correction core (GoogleTest), against independent ground truth.
+add_executable(fieldcal_core_tests
+  test_csv.cpp
+  test_fit.cpp
+  test_corrector.cpp
+  test_calibration.cpp
+  test_r2_select.cpp
+  test_evaluate_compare.cpp
+  test_c_api.cpp
+  test_io_util.cpp
+)
+target_include_directories(fieldcal_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
+target_link_libraries(fieldcal_core_tests PRIVATE fieldcal::core GTest::gtest_main Threads::Threads)
+fieldcal_warnings(fieldcal_core_tests)
+gtest_discover_tests(fieldcal_core_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,157 @@
+// Snapshot and tracks CSV: the contract's dialect, and a table of malformed inputs that
+// must each give a message naming the line (and column) and what was wrong.
+#include <gtest/gtest.h>
+
+#include "fieldcal/errors.h"
+#include "fieldcal/snapshot.h"
+#include "fieldcal/tracks.h"
+#include "synthetic.h"
+
+using namespace fieldcal;
+
+namespace {
+const char* kHeader = "true_x,true_y,true_z,meas_x,meas_y,meas_z\n";
+
+std::string rows(int n) {
+  std::string s;
+  for (int i = 0; i < n; ++i)
+    s += std::to_string(i * 10) + "," + std::to_string(i % 3) + ",5," + std::to_string(i * 10 + 1 + (i * i) % 7) + ",1,6\n";
+  return s;
+}
+
+struct BadCase {
+  const char* name;
+  std::string text;
+  long line;
+  long column;  // 0: not checked
+  const char* fragment;
+};
+}  // namespace
+
+TEST(SnapshotCsv, ReadsTheContractDialect) {
+  std::string text =
+      "\xEF\xBB\xBF# a comment\r\n# units: in\r\n# transmitter: 90, 90, 0\r\n# site: lab 3\r\n"
+      "I,J,K,meas_x,meas_y,meas_z,true_x,true_y,true_z,meas_qw,meas_qx,meas_qy,meas_qz,sd_x,sd_y,sd_z,samples,sensor,extra\r\n"
+      "0,0,0,1.5,2,3,1,2,3,1,0,0,0,0.1,0.1,0.2,50,\"s, 1\",ignored\r\n"
+      "1,0,0,11.5,2,3,10,2,3,0.70710678,0.70710678,0,0,0.1,0.1,0.2,50,s2,x\r\n";
+  Snapshot s = parseSnapshot(text, "snap.csv");
+  EXPECT_EQ(s.unit, Unit::Inch);
+  ASSERT_TRUE(s.transmitter);
+  EXPECT_EQ(*s.transmitter, Eigen::Vector3d(90, 90, 0));
+  ASSERT_EQ(s.nodes.size(), 2u);
+  EXPECT_TRUE(s.hasLattice());
+  EXPECT_FALSE(s.hasOrientation());  // no true_q columns
+  EXPECT_EQ(s.nodes[1].measPos, Eigen::Vector3d(11.5, 2, 3));
+  EXPECT_EQ(s.nodes[1].truePos, Eigen::Vector3d(10, 2, 3));
+  EXPECT_EQ(s.nodes[0].sensor, "s, 1");
+  EXPECT_EQ(*s.nodes[0].samples, 50);
+  EXPECT_EQ(s.nodes[1].line, 7);
+  EXPECT_NEAR(s.nodes[1].measQuat->norm(), 1.0, 1e-15);
+  ASSERT_EQ(s.metadata.size(), 1u);
+  EXPECT_EQ(s.metadata[0].second, "lab 3");
+}
+
+TEST(SnapshotCsv, WriteReadRoundTripIsExact) {
+  Snapshot s = fieldcal::testing::latticeSnapshot(3, 3, 2, 0.37, 4);
+  s.transmitter = Eigen::Vector3d(0.1, 1.0 / 3.0, 2e-17);
+  s.nodes[0].measQuat = s.nodes[0].trueQuat = Eigen::Quaterniond::Identity();
+  Snapshot back = parseSnapshot(formatSnapshot(s), "x.csv");
+  ASSERT_EQ(back.nodes.size(), s.nodes.size());
+  for (std::size_t i = 0; i < s.nodes.size(); ++i) {
+    EXPECT_EQ(back.nodes[i].measPos, s.nodes[i].measPos);
+    EXPECT_EQ(back.nodes[i].truePos, s.nodes[i].truePos);
+    EXPECT_EQ(back.nodes[i].ijk, s.nodes[i].ijk);
+  }
+  EXPECT_EQ(*back.transmitter, *s.transmitter);
+}
+
+TEST(SnapshotCsv, MalformedInputsNameLineColumnAndReason) {
+  const std::vector<BadCase> cases = {
+      {"empty file", "", 0, 0, "file is empty"},
+      {"only comments", "# units: cm\n", 1, 0, "no header row"},
+      {"header only", kHeader, 1, 0, "header but no data rows"},
+      {"missing column", "true_x,true_y,meas_x,meas_y,meas_z\n1,2,3,4,5\n", 1, 0, "missing required column 'true_z'"},
+      {"word", std::string(kHeader) + rows(2) + "1,2,3,four,5,6\n", 4, 7, "expected a number in column 'meas_x', got 'four'"},
+      {"nan", std::string(kHeader) + "1,2,nan,4,5,6\n", 2, 5, "non-finite value in column 'true_z'"},
+      {"inf", std::string(kHeader) + rows(1) + "1,2,3,4,-inf,6\n", 3, 9, "non-finite value in column 'meas_y'"},
+      {"overflow", std::string(kHeader) + "1e999,2,3,4,5,6\n", 2, 1, "number out of range in column 'true_x'"},
+      {"short row", std::string(kHeader) + "1,2,3,4,5\n", 2, 10, "expected 6 fields, got 5"},
+      {"long row", std::string(kHeader) + "1,2,3,4,5,6,7\n", 2, 13, "expected 6 fields, got 7"},
+      {"empty value", std::string(kHeader) + "1,,3,4,5,6\n", 2, 3, "empty value in column 'true_y'"},
+      {"duplicate nodes", std::string(kHeader) + "1,2,3,4,5,6\n7,8,9,4,5,6\n", 3, 0, "duplicate node"},
+      {"unknown units", std::string("# units: furlongs\n") + kHeader + rows(2), 1, 10, "unknown units 'furlongs'"},
+      {"binary garbage", std::string(kHeader) + std::string("1,2,\0\x01\x02", 7), 2, 0, "binary data"},
+      {"unterminated quote", std::string("true_x,true_y,true_z,meas_x,meas_y,meas_z,sensor\n1,2,3,4,5,6,\"abc\n"), 2, 13, "unterminated"},
+      {"partial ijk", std::string("i,j,true_x,true_y,true_z,meas_x,meas_y,meas_z\n0,0,1,2,3,4,5,6\n"), 1, 0, "i,j,k"},
+      {"bad index", std::string("i,j,k,true_x,true_y,true_z,meas_x,meas_y,meas_z\n0,0.5,0,1,2,3,4,5,6\n"), 2, 3, "integer lattice index"},
+      {"duplicate ijk", std::string("i,j,k,true_x,true_y,true_z,meas_x,meas_y,meas_z\n0,0,0,1,2,3,4,5,6\n0,0,0,7,8,9,10,11,12\n"), 3, 0, "duplicate lattice index"},
+      {"bad quaternion", std::string("true_x,true_y,true_z,meas_x,meas_y,meas_z,meas_qw,meas_qx,meas_qy,meas_qz\n1,2,3,4,5,6,2,0,0,0\n"), 2, 13, "not a unit quaternion"},
+      {"duplicate column", std::string("true_x,true_x,true_y,true_z,meas_x,meas_y,meas_z\n1,1,2,3,4,5,6\n"), 1, 8, "duplicate column"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    try {
+      parseSnapshot(c.text, "bad.csv");
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), "bad.csv");
+      EXPECT_EQ(e.line(), c.line) << e.what();
+      if (c.column) {
+        EXPECT_EQ(e.column(), c.column) << e.what();
+      }
+      EXPECT_NE(std::string(e.what()).find(c.fragment), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(SnapshotCsv, FileLevelErrors) {
+  EXPECT_THROW(readSnapshotFile("/nonexistent/snap.csv"), InputError);
+  try {
+    readSnapshotFile("/tmp");
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos);
+  }
+}
+
+TEST(TracksCsv, ReadsGroupsAndOptionalAxisValue) {
+  std::string text =
+      "# units: mm\ntrack,axis,meas_x,meas_y,meas_z,true_x,true_y,true_z\n"
+      "a,x,1,2,3,,20,30\nb,Y,4,5,6,40,,60\na,x,7,8,9,5,20,30\n";
+  TrackSet t = parseTracks(text, "t.csv");
+  EXPECT_EQ(t.unit, Unit::Millimetre);
+  ASSERT_EQ(t.tracks.size(), 2u);
+  EXPECT_EQ(t.tracks[0].name, "a");
+  EXPECT_EQ(t.tracks[0].samples.size(), 2u);
+  EXPECT_TRUE(std::isnan(t.tracks[0].samples[0].truth.x()));
+  EXPECT_EQ(t.tracks[1].axis, 1);
+  EXPECT_EQ(t.sampleCount(), 3u);
+  TrackSet back = parseTracks(formatTracks(t), "t2.csv");
+  EXPECT_EQ(back.tracks[0].samples[1].meas, t.tracks[0].samples[1].meas);
+  convertUnits(t, Unit::Centimetre);
+  EXPECT_DOUBLE_EQ(t.tracks[1].samples[0].meas.x(), 0.4);
+}
+
+TEST(TracksCsv, MalformedInputs) {
+  const std::string h = "track,axis,meas_x,meas_y,meas_z,true_x,true_y,true_z\n";
+  const std::vector<BadCase> cases = {
+      {"bad axis", h + "a,w,1,2,3,4,5,6\n", 2, 3, "axis must be x, y or z"},
+      {"axis change", h + "a,x,1,2,3,4,5,6\na,y,1,2,3,4,5,6\n", 3, 3, "changes axis"},
+      {"missing fixed coord", h + "a,x,1,2,3,4,,6\n", 2, 13, "empty value in column 'true_y'"},
+      {"no track column", "axis,meas_x,meas_y,meas_z,true_x,true_y,true_z\nx,1,2,3,4,5,6\n", 1, 0, "'track'"},
+      {"empty name", h + ",x,1,2,3,4,5,6\n", 2, 1, "empty track name"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    try {
+      parseTracks(c.text, "t.csv");
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.line(), c.line) << e.what();
+      if (c.column) {
+        EXPECT_EQ(e.column(), c.column) << e.what();
+      }
+      EXPECT_NE(std::string(e.what()).find(c.fragment), std::string::npos) << e.what();
+    }
+  }
+}
