@@ -19,6 +19,7 @@
 #include <vtkRenderer.h>
 #include <vtkScalarBarActor.h>
 #include <vtkSphereSource.h>
+#include <vtkTextActor.h>
 #include <vtkTextProperty.h>
 
 #include <algorithm>
@@ -61,8 +62,8 @@ vtkSmartPointer<vtkScalarBarActor> makeBar(vtkLookupTable* lut, double x) {
   bar->SetLookupTable(lut);
   bar->SetNumberOfLabels(5);
   bar->SetLabelFormat("%.3g");
-  bar->SetPosition(x, 0.08);
-  bar->SetWidth(0.09);
+  bar->SetPosition(x, 0.06);
+  bar->SetWidth(0.075);
   bar->SetHeight(0.55);
   bar->UnconstrainedFontSizeOn();
   for (vtkTextProperty* tp : {bar->GetTitleTextProperty(), bar->GetLabelTextProperty()}) {
@@ -126,14 +127,39 @@ DistortionView::DistortionView(QWidget* parent) : QVTKOpenGLNativeWidget(parent)
   otherLattice_->GetProperty()->SetPointSize(5.0f);
   otherLattice_->GetProperty()->RenderPointsAsSpheresOn();
   diffLut_ = makeLut();
-  diffLut_->SetHueRange(0.35, 0.83);  // green -> magenta, distinct from the error colours
+  // Heat scale (pale yellow -> dark red) for the differences, apart from A's blue and B's magenta.
+  diffLut_->SetHueRange(0.16, 0.0);
+  diffLut_->SetSaturationRange(0.45, 1.0);
+  diffLut_->SetValueRange(1.0, 0.6);
   diffLut_->Build();
   links_ = makeActor(0, 0, 0, 4.0);
   auto linkMapper = vtkPolyDataMapper::SafeDownCast(links_->GetMapper());
   linkMapper->SetLookupTable(diffLut_);
   linkMapper->SetScalarModeToUseCellData();
   linkMapper->ScalarVisibilityOn();
-  diffBar_ = makeBar(diffLut_, 0.01);
+  diffBar_ = makeBar(diffLut_, 0.015);
+  diffNodes_ = makeActor(0, 0, 0);
+  diffNodes_->GetProperty()->SetPointSize(11.0f);
+  diffNodes_->GetProperty()->RenderPointsAsSpheresOn();
+  auto diffMapper = vtkPolyDataMapper::SafeDownCast(diffNodes_->GetMapper());
+  diffMapper->SetLookupTable(diffLut_);
+  diffMapper->SetScalarModeToUsePointData();
+  diffMapper->ScalarVisibilityOn();
+
+  // Legend of the track line styles (top left).
+  const char* legend[3] = {"- - -  raw tracker readings", "-  .  -  corrected", "-----  true line"};
+  const double colors[3][3] = {{0.90, 0.45, 0.05}, {0.05, 0.60, 0.20}, {0.05, 0.05, 0.05}};
+  for (std::size_t i = 0; i < 3; ++i) {
+    auto text = vtkSmartPointer<vtkTextActor>::New();
+    text->SetInput(legend[i]);
+    text->GetTextProperty()->SetColor(colors[i][0], colors[i][1], colors[i][2]);
+    text->GetTextProperty()->SetFontSize(13);
+    text->GetTextProperty()->BoldOn();
+    text->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+    text->SetPosition(0.015, 0.95 - 0.045 * static_cast<double>(i));
+    text->PickableOff();
+    trackLegend_[i] = text;
+  }
 
   transmitter_ = makeActor(0.85, 0.1, 0.1);
   transmitterLabel_ = vtkSmartPointer<vtkBillboardTextActor3D>::New();
@@ -169,11 +195,13 @@ DistortionView::DistortionView(QWidget* parent) : QVTKOpenGLNativeWidget(parent)
                         static_cast<vtkProp*>(measured_), static_cast<vtkProp*>(arrows_),
                         static_cast<vtkProp*>(trueTracks_), static_cast<vtkProp*>(rawTracks_),
                         static_cast<vtkProp*>(correctedTracks_), static_cast<vtkProp*>(otherLattice_),
-                        static_cast<vtkProp*>(links_), static_cast<vtkProp*>(transmitter_),
+                        static_cast<vtkProp*>(links_), static_cast<vtkProp*>(diffNodes_),
+                        static_cast<vtkProp*>(transmitter_),
                         static_cast<vtkProp*>(transmitterLabel_), static_cast<vtkProp*>(highlight_),
                         static_cast<vtkProp*>(errorBar_), static_cast<vtkProp*>(diffBar_)}) {
     renderer_->AddViewProp(prop);
   }
+  for (auto& t : trackLegend_) renderer_->AddViewProp(t);
 
   picker_ = vtkSmartPointer<vtkPointPicker>::New();
   picker_->SetTolerance(0.015);
@@ -224,10 +252,12 @@ void DistortionView::applyVisibility() {
   const bool tracks = hasTracks && layerVisible(Tracks);
   rawTracks_->SetVisibility(tracks);
   trueTracks_->SetVisibility(tracks);
+  for (auto& t : trackLegend_) t->SetVisibility(tracks);
   const auto state = document_ ? document_->fitState() : nullptr;
   correctedTracks_->SetVisibility(tracks && state && state->ok());
   otherLattice_->SetVisibility(hasCmp && layerVisible(Comparison));
   links_->SetVisibility(hasCmp && layerVisible(Comparison));
+  diffNodes_->SetVisibility(hasCmp && layerVisible(Comparison));
   diffBar_->SetVisibility(hasCmp && layerVisible(Comparison));
   axes_->SetVisibility(hasSnap && layerVisible(Axes));
   const bool tx = hasSnap && snap->transmitter.has_value() && layerVisible(Transmitter);
@@ -288,10 +318,12 @@ void DistortionView::rebuildScene() {
       setInput(otherLattice_, makeLattice(*other, LatticeSide::Measured, unitFactor(other->unit, snap->unit)));
       auto links = makeComparisonLinks(*snap, *other, *cmp);
       setInput(links_, links);
+      setInput(diffNodes_, makeComparisonNodes(*snap, *other, *cmp));
       double dr[2] = {0.0, std::max(cmp->stats.max, 1e-12)};
       diffLut_->SetTableRange(dr);
       links_->GetMapper()->SetScalarRange(dr);
-      diffBar_->SetTitle(QStringLiteral("difference (%1)").arg(unit).toUtf8().constData());
+      diffNodes_->GetMapper()->SetScalarRange(dr);
+      diffBar_->SetTitle(QStringLiteral("|A-B| (%1)").arg(unit).toUtf8().constData());
     }
     if (picked_ >= 0 && static_cast<std::size_t>(picked_) < snap->nodes.size()) {
       auto sphere = vtkSmartPointer<vtkSphereSource>::New();
@@ -330,7 +362,7 @@ void DistortionView::resetCamera() {
     cam->SetPosition(c[0] + 1.3, c[1] - 2.2, c[2] + 1.1);
     cam->SetViewUp(0, 0, 1);
     renderer_->ResetCamera(b);
-    cam->Zoom(1.15);
+    cam->Zoom(1.05);
   }
   requestRender();
 }

@@ -14,6 +14,7 @@
 #include <array>
 
 class vtkActor;
+class vtkActor2D;
 class vtkBillboardTextActor3D;
 class vtkCubeAxesActor;
 class vtkGenericOpenGLRenderWindow;
@@ -72,7 +73,8 @@ class DistortionView : public QVTKOpenGLNativeWidget {
   vtkSmartPointer<vtkGenericOpenGLRenderWindow> window_;
   vtkSmartPointer<vtkRenderer> renderer_;
   vtkSmartPointer<vtkActor> measured_, true_, arrows_, rawTracks_, correctedTracks_, trueTracks_;
-  vtkSmartPointer<vtkActor> otherLattice_, links_, transmitter_, highlight_;
+  vtkSmartPointer<vtkActor> otherLattice_, links_, diffNodes_, transmitter_, highlight_;
+  std::array<vtkSmartPointer<vtkActor2D>, 3> trackLegend_;
   vtkSmartPointer<vtkBillboardTextActor3D> transmitterLabel_;
   vtkSmartPointer<vtkGlyph3D> glyphs_;
   vtkSmartPointer<vtkLookupTable> errorLut_, diffLut_;

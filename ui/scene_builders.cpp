@@ -213,6 +213,25 @@ vtkSmartPointer<vtkPolyData> makeComparisonLinks(const Snapshot& a, const Snapsh
   return pd;
 }
 
+vtkSmartPointer<vtkPolyData> makeComparisonNodes(const Snapshot& a, const Snapshot& b,
+                                                 const SnapshotComparison& comparison) {
+  const double f = unitFactor(b.unit, a.unit);
+  auto pd = vtkSmartPointer<vtkPolyData>::New();
+  auto pts = vtkSmartPointer<vtkPoints>::New();
+  pts->SetDataTypeToDouble();
+  auto diff = makeArray("difference", 1, comparison.pairs.size());
+  vtkIdType c = 0;
+  for (const auto& pair : comparison.pairs) {
+    const Eigen::Vector3d p = b.nodes[pair.b].measPos * f;
+    pts->InsertNextPoint(p.data());
+    diff->SetValue(c++, pair.distance);
+  }
+  pd->SetPoints(pts);
+  addVertices(pd, comparison.pairs.size());
+  pd->GetPointData()->SetScalars(diff);
+  return pd;
+}
+
 vtkSmartPointer<vtkPolyData> makeDistortionPolyData(const Snapshot& snapshot,
                                                     const std::vector<Eigen::Vector3d>* corrected) {
   auto pd = makeLattice(snapshot, LatticeSide::Measured);

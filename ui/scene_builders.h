@@ -51,6 +51,11 @@ std::vector<std::vector<Eigen::Vector3d>> trueTrackPoints(const TrackSet& tracks
 vtkSmartPointer<vtkPolyData> makeComparisonLinks(const Snapshot& a, const Snapshot& b,
                                                  const SnapshotComparison& comparison);
 
+// B's matched nodes (converted to A's units) as vertices with point data "difference",
+// so the comparison can colour each node by how far it moved.
+vtkSmartPointer<vtkPolyData> makeComparisonNodes(const Snapshot& a, const Snapshot& b,
+                                                 const SnapshotComparison& comparison);
+
 // The export for ParaView: measured lattice (vertices + edges) with point data
 // "true_position", "error", "error_magnitude" and, when given, "corrected_position".
 vtkSmartPointer<vtkPolyData> makeDistortionPolyData(

@@ -1,0 +1,43 @@
+# GUI tests (QtTest). The document and scene-builder tests need no display; the widget
+# and rendering tests run under Xvfb (Mesa llvmpipe), as the README's headless runs do.
+find_package(Qt5 5.12 REQUIRED COMPONENTS Test Widgets)
+find_package(VTK 9.1 REQUIRED COMPONENTS ${FIELDCAL_VTK_COMPONENTS})
+find_program(XVFB_RUN xvfb-run)
+
+set(FIELDCAL_UI_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
+set(FIELDCAL_UI_BASELINES ${CMAKE_CURRENT_SOURCE_DIR}/baselines)
+
+function(fieldcal_ui_test name)
+  cmake_parse_arguments(T "DISPLAY" "" "" ${ARGN})
+  add_executable(${name} ${name}.cpp test_support.h)
+  set_target_properties(${name} PROPERTIES AUTOMOC ON)
+  target_link_libraries(${name} PRIVATE fieldcal_ui Qt5::Test)
+  target_compile_definitions(${name} PRIVATE
+    FIELDCAL_UI_TEST_DATA="${FIELDCAL_UI_TEST_DATA}"
+    FIELDCAL_UI_BASELINES="${FIELDCAL_UI_BASELINES}"
+    FIELDCAL_UI_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}"
+    FIELDCAL_CLI_EXE="$<TARGET_FILE:fieldcal-cli>"
+    FIELDCAL_GUI_EXE="$<TARGET_FILE:fieldcal>")
+  add_dependencies(${name} fieldcal-cli fieldcal)
+  fieldcal_warnings(${name})
+  vtk_module_autoinit(TARGETS ${name} MODULES ${VTK_LIBRARIES})
+  if(T_DISPLAY)
+    if(NOT XVFB_RUN)
+      message(STATUS "xvfb-run not found: ${name} is built but not registered with ctest")
+      return()
+    endif()
+    add_test(NAME ui.${name}
+      COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:${name}>)
+  else()
+    add_test(NAME ui.${name} COMMAND ${name})
+  endif()
+  # Keep the user's QSettings out of it; widgets without a display use offscreen.
+  set_tests_properties(ui.${name} PROPERTIES
+    ENVIRONMENT "XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config;XDG_RUNTIME_DIR=${CMAKE_CURRENT_BINARY_DIR}/runtime"
+    TIMEOUT 180 LABELS gui)
+endfunction()
+
+fieldcal_ui_test(test_scene_builders)
+fieldcal_ui_test(test_document)
+fieldcal_ui_test(test_widgets DISPLAY)
+fieldcal_ui_test(test_rendering DISPLAY)

@@ -1,0 +1,267 @@
+// The document/controller: loading (and refusing bad files without touching the
+// session), off-thread refits with stale results dropped, R^2 selection, compare mode,
+// and exports — the calibration is checked against the core, the C API and fieldcal-cli.
+#include <QtTest>
+
+#include <QProcess>
+#include <QTemporaryDir>
+
+#include <cmath>
+#include <fstream>
+
+#include "document.h"
+#include "fieldcal/calibration.h"
+#include "fieldcal/corrector.h"
+#include "fieldcal/fieldcal.h"
+#include "test_support.h"
+
+using namespace fieldcal;
+using namespace fieldcal::ui;
+
+class TestDocument : public QObject {
+  Q_OBJECT
+
+  static bool load(Document& doc, bool withTracks = true) {
+    QString error;
+    if (!doc.openSnapshot(test::dataFile("snapshot.csv"), &error)) return false;
+    if (withTracks && !doc.openTracks(test::dataFile("tracks.csv"), &error)) return false;
+    return doc.waitForIdle(20000);
+  }
+
+  // A few readings inside and around the lattice.
+  static std::vector<Eigen::Vector3d> probes() {
+    std::vector<Eigen::Vector3d> p;
+    for (int i = 0; i < 9; ++i) p.emplace_back(3.0 + 14.7 * i, 7.5 + 11.1 * i, 2.0 + 9.3 * i);
+    p.emplace_back(-20.0, 140.0, 95.0);
+    return p;
+  }
+
+ private slots:
+  void opensSnapshotAndFits() {
+    Document doc;
+    QSignalSpy fits(&doc, &Document::fitFinished);
+    QSignalSpy changed(&doc, &Document::snapshotChanged);
+    QVERIFY(load(doc, false));
+    QCOMPARE(changed.count(), 1);
+    QVERIFY(fits.count() >= 1);
+    QVERIFY(doc.snapshot()->hasLattice());
+    QCOMPARE(doc.snapshot()->nodes.size(), std::size_t(48));
+    QCOMPARE(doc.unitName(), QStringLiteral("cm"));
+    auto state = doc.fitState();
+    QVERIFY(state && state->ok());
+    QCOMPARE(state->generation, doc.generation());
+    QCOMPARE(state->options.r2, doc.options().r2);
+    QVERIFY(doc.nodeSpacing() > 30.0 && doc.nodeSpacing() < 50.0);
+    QVERIFY(!doc.isModified());  // the automatic choice at load is not a user choice
+    QCOMPARE(QString::fromStdString(doc.selectionInfo().method), QStringLiteral("auto"));
+  }
+
+  void badSnapshotLeavesSessionUnchanged() {
+    Document doc;
+    QVERIFY(load(doc));
+    const auto before = doc.fitState();
+    const QString path = doc.snapshotPath();
+    QSignalSpy changed(&doc, &Document::snapshotChanged);
+    QString error;
+    QVERIFY(!doc.openSnapshot(test::dataFile("bad.csv"), &error));
+    QVERIFY2(error.contains(QStringLiteral("bad.csv:4")), qPrintable(error));
+    QVERIFY(!doc.openSnapshot(test::dataFile("does-not-exist.csv"), &error));
+    QVERIFY(error.contains(QStringLiteral("does-not-exist.csv")));
+    QVERIFY(!doc.openTracks(test::dataFile("bad.csv"), &error));
+    QCOMPARE(changed.count(), 0);
+    QCOMPARE(doc.snapshotPath(), path);
+    QVERIFY(doc.tracks() != nullptr);
+    QCOMPARE(doc.fitState(), before);
+    QVERIFY(!doc.busy());
+  }
+
+  void rapidRefitsKeepOnlyTheLatest() {
+    Document doc;
+    QVERIFY(load(doc));
+    QSignalSpy started(&doc, &Document::fitStarted);
+    QSignalSpy finished(&doc, &Document::fitFinished);
+    const auto range = doc.r2Range();
+    double last = 0.0;
+    for (int i = 0; i < 200; ++i) {  // a fast slider drag, no event processing in between
+      last = range.first * std::pow(range.second / range.first, i / 199.0);
+      doc.setR2(last);
+    }
+    QVERIFY(doc.busy());
+    QVERIFY(doc.waitForIdle(20000));
+    // Requests that arrived while a fit ran were coalesced: far fewer fits than requests.
+    QVERIFY2(started.count() < 50, qPrintable(QString::number(started.count())));
+    QVERIFY(finished.count() >= 1);
+    auto state = doc.fitState();
+    QVERIFY(state && state->ok());
+    QCOMPARE(state->options.r2, last);
+    QCOMPARE(state->generation, doc.generation());
+    QVERIFY(doc.isModified());
+    QCOMPARE(QString::fromStdString(doc.selectionInfo().method), QStringLiteral("fixed"));
+  }
+
+  void tracksAreCorrected() {
+    Document doc;
+    QVERIFY(load(doc));
+    auto state = doc.fitState();
+    QVERIFY(state->evaluation.has_value());
+    QCOMPARE(state->evaluation->lines.size(), doc.tracks()->tracks.size());
+    QCOMPARE(state->correctedTracks.size(), doc.tracks()->tracks.size());
+    QVERIFY(state->evaluation->after.max < 0.25 * state->evaluation->before.max);
+    // The corrected samples are the corrector's output.
+    const TrackSample& s = doc.tracks()->tracks[1].samples[3];
+    QCOMPARE(state->correctedTracks[1][3], state->corrector->correct(s.meas));
+    QVERIFY(!doc.curves().loocv.r2.empty());
+    QVERIFY(!doc.curves().tracks.r2.empty());
+  }
+
+  void selectsR2OffThread() {
+    Document doc;
+    QVERIFY(load(doc));
+    doc.setR2(doc.r2Range().first);  // start from an extreme
+    QVERIFY(doc.waitForIdle());
+    QSignalSpy done(&doc, &Document::selectionFinished);
+    doc.selectR2(R2Method::Loocv);
+    QVERIFY(doc.busy());
+    QVERIFY(done.wait(20000) || done.count() == 1);
+    QVERIFY(doc.waitForIdle());
+    const double r2 = done.at(0).at(1).toDouble();
+    QCOMPARE(doc.options().r2, r2);
+    QCOMPARE(doc.fitState()->options.r2, r2);
+    QCOMPARE(QString::fromStdString(doc.selectionInfo().method), QStringLiteral("loocv"));
+    QCOMPARE(QString::fromStdString(doc.selectionInfo().objective), QStringLiteral("loocv_rms"));
+
+    // A selection overtaken by a user change is dropped: the user's R^2 stays.
+    doc.selectR2(R2Method::Franke);
+    doc.setR2(123.0);
+    QVERIFY(doc.waitForIdle());
+    QCOMPARE(doc.options().r2, 123.0);
+  }
+
+  void comparesSnapshots() {
+    Document doc;
+    QVERIFY(load(doc));
+    QSignalSpy spy(&doc, &Document::comparisonChanged);
+    QString error;
+    QVERIFY(!doc.openComparison(test::dataFile("bad.csv"), &error));
+    QVERIFY(doc.comparison() == nullptr);
+    QVERIFY2(doc.openComparison(test::dataFile("repeat.csv"), &error), qPrintable(error));
+    QCOMPARE(spy.count(), 1);
+    const SnapshotComparison* c = doc.comparison();
+    QVERIFY(c);
+    QCOMPARE(c->pairs.size(), std::size_t(48));
+    QCOMPARE(QString::fromStdString(c->matchedBy), QStringLiteral("ijk"));
+    QVERIFY(c->stats.max > 0.0 && c->stats.max < 2.0);
+    QVERIFY(c->stats.median <= c->stats.p95 && c->stats.p95 <= c->stats.max);
+    doc.closeComparison();
+    QVERIFY(doc.comparison() == nullptr);
+  }
+
+  void exportedCalibrationCorrectsLikeCoreCApiAndCli() {
+    Document doc;
+    QVERIFY(load(doc));
+    doc.setR2(2500.0);
+    QVERIFY(doc.waitForIdle());
+    QVERIFY(doc.isModified());
+    QTemporaryDir dir;
+    const QString cal = dir.filePath(QStringLiteral("cal.json"));
+    QString error;
+    QVERIFY2(doc.exportCalibration(cal, &error), qPrintable(error));
+    QVERIFY(!doc.isModified());
+
+    // The core loads (and verifies) it; the model is the fit's, bit for bit.
+    const Calibration loaded = readCalibrationFile(cal.toStdString());
+    QCOMPARE(loaded.model.r2, 2500.0);
+    QCOMPARE(loaded.unit, Unit::Centimetre);
+    QCOMPARE(loaded.provenance.sourceFile, std::string("snapshot.csv"));
+    QCOMPARE(loaded.provenance.sourceSha256, doc.snapshot()->sha256);
+    QCOMPARE(loaded.selection.method, std::string("fixed"));
+    const Corrector fromFile(loaded.model);
+    const Corrector& live = *doc.fitState()->corrector;
+
+    char err[256] = {0};
+    fieldcal_corrector* c = fieldcal_open(cal.toLocal8Bit().constData(), err, sizeof err);
+    QVERIFY2(c, err);
+    QCOMPARE(QString::fromLatin1(fieldcal_units(c)), QStringLiteral("cm"));
+
+    // The same readings through fieldcal-cli correct.
+    const QString in = dir.filePath(QStringLiteral("in.csv"));
+    const QString out = dir.filePath(QStringLiteral("out.csv"));
+    {
+      std::ofstream f(in.toStdString());
+      f << "x,y,z\n";
+      f.precision(17);
+      for (const auto& p : probes()) f << p.x() << ',' << p.y() << ',' << p.z() << '\n';
+    }
+    QProcess cli;
+    cli.start(QStringLiteral(FIELDCAL_CLI_EXE), {QStringLiteral("correct"), cal, in, QStringLiteral("-o"), out});
+    QVERIFY(cli.waitForFinished(20000));
+    QVERIFY2(cli.exitCode() == 0, cli.readAllStandardError().constData());
+    QFile outFile(out);
+    QVERIFY(outFile.open(QIODevice::ReadOnly | QIODevice::Text));
+    QStringList rows = QString::fromUtf8(outFile.readAll()).split(QLatin1Char('\n'), Qt::SkipEmptyParts);
+    QCOMPARE(rows.takeFirst(), QStringLiteral("x,y,z"));
+    QCOMPARE(rows.size(), int(probes().size()));
+
+    const auto ps = probes();
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      const Eigen::Vector3d a = live.correct(ps[i]);
+      const Eigen::Vector3d b = fromFile.correct(ps[i]);
+      double viaC[3];
+      QCOMPARE(fieldcal_correct(c, ps[i].data(), viaC), 0);
+      const QStringList cols = rows[static_cast<int>(i)].split(QLatin1Char(','));
+      QCOMPARE(cols.size(), 3);
+      for (int k = 0; k < 3; ++k) {
+        QCOMPARE(b[k], a[k]);     // exact: the file round-trips the model
+        QCOMPARE(viaC[k], a[k]);  // exact: the C API is the same corrector
+        QCOMPARE(cols[k].toDouble(), a[k]);  // exact: the CLI prints round-trip decimals
+      }
+    }
+    fieldcal_close(c);
+  }
+
+  void exportsTracksAndPolyData() {
+    Document doc;
+    QVERIFY(load(doc));
+    QTemporaryDir dir;
+    QString error;
+    const QString csv = dir.filePath(QStringLiteral("corrected.csv"));
+    QVERIFY2(doc.exportCorrectedTracks(csv, &error), qPrintable(error));
+    QFile f(csv);
+    QVERIFY(f.open(QIODevice::ReadOnly | QIODevice::Text));
+    const QStringList lines = QString::fromUtf8(f.readAll()).split(QLatin1Char('\n'), Qt::SkipEmptyParts);
+    QCOMPARE(lines.size(), int(doc.tracks()->sampleCount()) + 2);
+    QVERIFY(lines[1].startsWith(QStringLiteral("track,axis,meas_x,meas_y,meas_z,x,y,z,")));
+    const QStringList row = lines[2].split(QLatin1Char(','));
+    QCOMPARE(row[5].toDouble(), doc.fitState()->correctedTracks[0][0].x());
+
+    const QString vtp = dir.filePath(QStringLiteral("lattice.vtp"));
+    QVERIFY2(doc.exportPolyData(vtp, &error), qPrintable(error));
+    QFile v(vtp);
+    QVERIFY(v.open(QIODevice::ReadOnly));
+    const QByteArray xml = v.readAll();
+    QVERIFY(xml.contains("<VTKFile type=\"PolyData\""));
+    QVERIFY(xml.contains("Name=\"error_magnitude\""));
+    QVERIFY(xml.contains("Name=\"corrected_position\""));
+
+    // A failed export leaves nothing behind and reports the path.
+    QVERIFY(!doc.exportCalibration(dir.filePath(QStringLiteral("no/such/dir/cal.json")), &error));
+    QVERIFY(!error.isEmpty());
+  }
+
+  void fitErrorsAreReported() {
+    Document doc;
+    QVERIFY(load(doc));
+    FitOptions o = doc.options();
+    o.smoothing = -1.0;  // invalid: the core refuses it
+    doc.setOptions(o);
+    QVERIFY(doc.waitForIdle());
+    auto state = doc.fitState();
+    QVERIFY(state && !state->ok());
+    QVERIFY(!state->error.isEmpty());
+    QString error;
+    QVERIFY(!doc.exportCalibration(QDir::temp().filePath(QStringLiteral("never.json")), &error));
+  }
+};
+
+QTEST_GUILESS_MAIN(TestDocument)
+#include "test_document.moc"

@@ -1,0 +1,213 @@
+// Widgets under Xvfb: the R^2 slider drives a refit and the deviation readout follows;
+// the main window refuses bad input without losing the session; compare mode shows the
+// repeatability plot; picking a node reports it; the app's --screenshot works headless.
+#include <QtTest>
+
+#include <QAction>
+#include <QDoubleSpinBox>
+#include <QLabel>
+#include <QProcess>
+#include <QPushButton>
+#include <QSlider>
+#include <QSurfaceFormat>
+#include <QTableWidget>
+#include <QTemporaryDir>
+#include <QVTKOpenGLNativeWidget.h>
+
+#include <vtkRenderer.h>
+
+#include "control_panel.h"
+#include "distortion_view.h"
+#include "document.h"
+#include "main_window.h"
+#include "plot_panel.h"
+#include "plot_widget.h"
+#include "test_support.h"
+#include "window_grab.h"
+
+using namespace fieldcal;
+using namespace fieldcal::ui;
+
+class TestWidgets : public QObject {
+  Q_OBJECT
+
+  static void openTestSite(MainWindow& w) {
+    QVERIFY(w.openSnapshotFile(test::dataFile("snapshot.csv"), false));
+    QVERIFY(w.openTracksFile(test::dataFile("tracks.csv")));
+    QVERIFY(w.document()->waitForIdle(20000));
+  }
+
+ private slots:
+  void sliderRefitsAndUpdatesDeviation() {
+    Document doc;
+    ControlPanel panel(&doc);
+    panel.show();
+    QString error;
+    QVERIFY(doc.openSnapshot(test::dataFile("snapshot.csv"), &error));
+    QVERIFY(doc.openTracks(test::dataFile("tracks.csv"), &error));
+    QVERIFY(doc.waitForIdle(20000));
+    QTableWidget* table = panel.deviationTable();
+    QCOMPARE(table->rowCount(), int(doc.tracks()->tracks.size()) + 1);
+
+    QSignalSpy fits(&doc, &Document::fitFinished);
+    const QString before = panel.overallLabel()->text();
+    panel.r2Slider()->setValue(40);  // small R^2: a visibly different fit
+    QVERIFY(fits.wait(10000));
+    QVERIFY(doc.waitForIdle());
+    const double r2 = panel.sliderToR2(40);
+    QCOMPARE(doc.options().r2, r2);
+    QCOMPARE(doc.fitState()->options.r2, r2);
+    QVERIFY(std::abs(panel.r2SpinBox()->value() - r2) <= 1e-4 * r2 + 1e-4);
+    const auto& ev = *doc.fitState()->evaluation;
+    const int last = table->rowCount() - 1;
+    QCOMPARE(table->item(last, 0)->text(), QStringLiteral("overall"));
+    QCOMPARE(table->item(last, 3)->text(), QString::number(ev.after.max, 'f', 2));
+    QCOMPARE(table->item(0, 3)->text(), QString::number(ev.lines[0].after.max, 'f', 2));
+    QVERIFY(panel.overallLabel()->text() != before);
+    QVERIFY(panel.overallLabel()->text().contains(QString::number(ev.after.max, 'f', 2)));
+
+    // Slider and spin box agree both ways, on the log scale.
+    QCOMPARE(panel.r2ToSlider(panel.sliderToR2(777)), 777);
+    panel.r2SpinBox()->setValue(900.0);
+    QVERIFY(doc.waitForIdle());
+    QCOMPARE(doc.fitState()->options.r2, 900.0);
+    QCOMPARE(panel.r2Slider()->value(), panel.r2ToSlider(900.0));
+
+    // The automatic buttons run the core's selection.
+    QSignalSpy sel(&doc, &Document::selectionFinished);
+    QTest::mouseClick(panel.methodButton(QStringLiteral("franke")), Qt::LeftButton);
+    QVERIFY(sel.wait(10000) || sel.count() == 1);
+    QVERIFY(doc.waitForIdle());
+    QCOMPARE(doc.options().r2, frankeR2(*doc.problem()));
+  }
+
+  void mainWindowRefusesBadInputKeepingSession() {
+    MainWindow w;
+    w.setInteractive(false);
+    w.setPersistSettings(false);
+    w.show();
+    openTestSite(w);
+    const auto state = w.document()->fitState();
+    QVERIFY(!w.openSnapshotFile(test::dataFile("bad.csv")));
+    QVERIFY2(w.lastError().contains(QStringLiteral("bad.csv:4")), qPrintable(w.lastError()));
+    QCOMPARE(QFileInfo(w.document()->snapshotPath()).fileName(), QStringLiteral("snapshot.csv"));
+    QVERIFY(w.document()->tracks());
+    QCOMPARE(w.document()->fitState(), state);
+    QVERIFY(w.windowTitle().startsWith(QStringLiteral("snapshot.csv")));
+    QVERIFY(w.recentFiles().first().endsWith(QStringLiteral("snapshot.csv")));
+    // Non-interactive: closing with unsaved choices does not block.
+    w.document()->setR2(1000.0);
+    QVERIFY(w.document()->isModified());
+    QVERIFY(w.maybeSave());
+  }
+
+  void compareModeShowsRepeatability() {
+    MainWindow w;
+    w.setInteractive(false);
+    w.setPersistSettings(false);
+    w.show();
+    openTestSite(w);
+    PlotWidget* rep = w.plotPanel()->repeatabilityPlot();
+    QVERIFY(!rep->isVisible());
+    QVERIFY(w.openComparisonFile(test::dataFile("repeat.csv")));
+    QVERIFY(rep->isVisible());
+    QCOMPARE(rep->bars().counts.size(), int(w.document()->comparison()->histogram.counts.size()));
+    const QString notes = rep->notes().join(QLatin1Char('\n'));
+    for (const char* key : {"median", "95th", "max", "mean", "matched by ijk"})
+      QVERIFY2(notes.contains(QLatin1String(key)), qPrintable(notes));
+    // The distortion histogram and objective plot have data too.
+    QVERIFY(!w.plotPanel()->distortionPlot()->bars().counts.isEmpty());
+    QCOMPARE(w.plotPanel()->objectivePlot()->series().size(), 2);
+    QCOMPARE(*w.plotPanel()->objectivePlot()->marker(), w.document()->options().r2);
+  }
+
+  void pickingANodeShowsIt() {
+    MainWindow w;
+    w.setInteractive(false);
+    w.setPersistSettings(false);
+    w.show();
+    openTestSite(w);
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    DistortionView* view = w.view();
+    view->renderImage();
+    // Project a node to the screen and click there.
+    const int node = 21;
+    const Eigen::Vector3d p = w.document()->snapshot()->nodes[node].measPos;
+    vtkRenderer* ren = view->renderer();
+    ren->SetWorldPoint(p.x(), p.y(), p.z(), 1.0);
+    ren->WorldToDisplay();
+    double d[3];
+    ren->GetDisplayPoint(d);
+    const double dpr = view->devicePixelRatioF();
+    const QPoint pos(static_cast<int>(std::lround(d[0] / dpr)),
+                     static_cast<int>(std::lround(view->height() - 1 - d[1] / dpr)));
+    QCOMPARE(view->pickNode(pos), node);
+    QSignalSpy picked(view, &DistortionView::nodePicked);
+    QTest::mouseClick(view, Qt::LeftButton, Qt::NoModifier, pos);
+    QCOMPARE(picked.count(), 1);
+    QCOMPARE(picked.at(0).at(0).toInt(), node);
+    QVERIFY(w.controlPanel()->nodeLabel()->text().contains(QStringLiteral("Node 21")));
+  }
+
+  void windowGrabIncludesTheGlView() {
+    MainWindow w;
+    w.setInteractive(false);
+    w.setPersistSettings(false);
+    w.resize(1100, 760);
+    w.show();
+    openTestSite(w);
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    const QImage img = grabWindowWithViews(&w);
+    QCOMPARE(img.size(), w.size() * w.devicePixelRatioF());
+    // Inside the 3D view there must be rendered content (the lattice's dark blue), not a
+    // blank or black rectangle.
+    const QRect r(w.view()->mapTo(&w, QPoint(0, 0)), w.view()->size());
+    int blue = 0;
+    for (int y = r.top(); y < r.bottom(); y += 2)
+      for (int x = r.left(); x < r.right(); x += 2) {
+        const QColor c = img.pixelColor(x, y);
+        if (c.blue() > 100 && c.red() < 80 && c.green() < 110) ++blue;
+      }
+    QVERIFY2(blue > 50, qPrintable(QString::number(blue)));
+  }
+
+  void layerTogglesHideActors() {
+    MainWindow w;
+    w.setInteractive(false);
+    w.setPersistSettings(false);
+    w.show();
+    openTestSite(w);
+    QVERIFY(w.view()->layerVisible(DistortionView::ErrorVectors));
+    w.layerAction(DistortionView::ErrorVectors)->trigger();
+    QVERIFY(!w.view()->layerVisible(DistortionView::ErrorVectors));
+  }
+
+  void screenshotCommandLine() {
+    QTemporaryDir dir;
+    const QString out = dir.filePath(QStringLiteral("shot.png"));
+    QProcess app;
+    app.start(QStringLiteral(FIELDCAL_GUI_EXE),
+              {test::dataFile("snapshot.csv"), test::dataFile("tracks.csv"), QStringLiteral("--compare"),
+               test::dataFile("repeat.csv"), QStringLiteral("--screenshot"), out});
+    QVERIFY(app.waitForFinished(60000));
+    QVERIFY2(app.exitCode() == 0, app.readAllStandardError().constData());
+    QImage img(out);
+    QCOMPARE(img.size(), QSize(1280, 860));
+
+    // Bad input: exit 2, the error names file and line, an existing output survives.
+    QProcess bad;
+    bad.start(QStringLiteral(FIELDCAL_GUI_EXE), {test::dataFile("bad.csv"), QStringLiteral("--screenshot"), out});
+    QVERIFY(bad.waitForFinished(60000));
+    QCOMPARE(bad.exitCode(), 2);
+    QVERIFY(QString::fromLocal8Bit(bad.readAllStandardError()).contains(QStringLiteral("bad.csv:4")));
+    QCOMPARE(QImage(out).size(), QSize(1280, 860));
+  }
+};
+
+int main(int argc, char** argv) {
+  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  QApplication app(argc, argv);
+  TestWidgets t;
+  return QTest::qExec(&t, argc, argv);
+}
+#include "test_widgets.moc"
