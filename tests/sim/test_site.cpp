@@ -123,8 +123,8 @@ TEST(Site, RealismTargetsOfTheCave) {
   EXPECT_LE(a.mean, 25.0);
   EXPECT_LT(d.mean, a.mean / 1.5);
   EXPECT_LT(d.max, a.max);
-  EXPECT_GT(latticeErrorStatsNear(ac, projectorPositionCm(), kNearProjectorCm, true).mean,
-            1.15 * latticeErrorStatsNear(ac, projectorPositionCm(), kNearProjectorCm, false).mean);
+  EXPECT_GT(latticeErrorStatsNear(ac, projectorPositionCm(ac.room), kNearProjectorCm, true).mean,
+            1.15 * latticeErrorStatsNear(ac, projectorPositionCm(ac.room), kNearProjectorCm, false).mean);
   // Growth with distance from the transmitter: the far half of the nodes is worse.
   for (const Site* site : {&ac, &dc}) {
     const Eigen::Vector3d tx = site->room.transmitter.position * 100.0;

@@ -271,7 +271,18 @@ ErrorStats latticeErrorStats(const Site& site) {
   return latticeErrorStatsNear(site, Eigen::Vector3d::Zero(), 1e300, true);
 }
 
-Eigen::Vector3d projectorPositionCm() { return Eigen::Vector3d(120.0, 130.0, -50.0); }
+Eigen::Vector3d projectorPositionCm(const Room& room) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  int count = 0;
+  for (const InducedDipole& d : room.dipoles) {
+    if (d.object != "projector") continue;
+    sum += d.position;
+    ++count;
+  }
+  // An empty room has no projector: report the spot behind the back wall where it would be.
+  if (count == 0) return Eigen::Vector3d(122.5, 130.0, -135.0);
+  return sum * (kCmPerM / count);
+}
 
 std::string siteReadme(const Site& site, const std::string& command) {
   const SiteOptions& o = site.options;
@@ -298,10 +309,16 @@ std::string siteReadme(const Site& site, const std::string& command) {
   if (site.room.objects.empty()) out << "None (empty room).\n";
   for (const RoomObject& obj : site.room.objects) {
     int count = 0;
-    for (const InducedDipole& d : site.room.dipoles)
-      if (d.object == obj.name) ++count;
-    out << "- **" << obj.name << "** (" << count << " induced dipole" << (count == 1 ? "" : "s") << "): "
-        << obj.description << "\n";
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (const InducedDipole& d : site.room.dipoles) {
+      if (d.object != obj.name) continue;
+      ++count;
+      centre += d.position;
+    }
+    if (count > 0) centre *= kCmPerM / count;
+    out << "- **" << obj.name << "** (" << count << " induced dipole" << (count == 1 ? "" : "s") << ", centred at ("
+        << fmt(centre.x()) << ", " << fmt(centre.y()) << ", " << fmt(centre.z()) << ") cm): " << obj.description
+        << "\n";
   }
   out << "\nEach object is a set of induced point dipoles m = alpha B0 / mu0 driven by the transmitter's "
          "field (first-order Born approximation, no object-object coupling). "
@@ -325,8 +342,8 @@ std::string siteReadme(const Site& site, const std::string& command) {
   out << "- all " << all.count << " nodes: max " << fmt(all.max) << " cm, mean " << fmt(all.mean) << " cm, median "
       << fmt(all.median) << " cm\n";
   if (o.metal) {
-    const ErrorStats nearP = latticeErrorStatsNear(site, projectorPositionCm(), kNearProjectorCm, true);
-    const ErrorStats farP = latticeErrorStatsNear(site, projectorPositionCm(), kNearProjectorCm, false);
+    const ErrorStats nearP = latticeErrorStatsNear(site, projectorPositionCm(site.room), kNearProjectorCm, true);
+    const ErrorStats farP = latticeErrorStatsNear(site, projectorPositionCm(site.room), kNearProjectorCm, false);
     out << "- within " << formatDouble(kNearProjectorCm) << " cm of the projector (" << nearP.count << " nodes): max " << fmt(nearP.max) << " cm, mean "
         << fmt(nearP.mean) << " cm\n";
     out << "- elsewhere (" << farP.count << " nodes): max " << fmt(farP.max) << " cm, mean " << fmt(farP.mean)

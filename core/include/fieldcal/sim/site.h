@@ -85,9 +85,10 @@ struct ErrorStats {
 ErrorStats latticeErrorStats(const Site& site);
 // The same restricted to nodes within `radiusCm` of `centreCm` (or outside it).
 ErrorStats latticeErrorStatsNear(const Site& site, const Eigen::Vector3d& centreCm, double radiusCm, bool inside);
-// Position of the projector (the strongest local scatterer) in room cm, and the radius
-// within which nodes count as "near the projector" in the statistics.
-Eigen::Vector3d projectorPositionCm();
-constexpr double kNearProjectorCm = 100.0;
+// Centre of the projector's dipoles (the strongest local scatterer) in room cm, and the
+// radius within which nodes count as "near the projector" in the statistics (about the
+// ten back-layer nodes facing it).
+Eigen::Vector3d projectorPositionCm(const Room& room);
+constexpr double kNearProjectorCm = 170.0;
 
 }  // namespace fieldcal::sim
