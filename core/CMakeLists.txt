@@ -39,8 +39,9 @@ target_include_directories(fieldcal_core
   PRIVATE src)
 target_link_libraries(fieldcal_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 # -fopenmp-simd lets `#pragma omp simd reduction` vectorise the corrector's direct sum
-# without -ffast-math (no OpenMP runtime is linked).
-target_compile_options(fieldcal_core PRIVATE -fopenmp-simd)
+# without -ffast-math (no OpenMP runtime is linked); -fno-math-errno lets sqrt vectorise
+# (the core never reads errno after a math call).
+target_compile_options(fieldcal_core PRIVATE -fopenmp-simd -fno-math-errno)
 fieldcal_warnings(fieldcal_core)
 
 # ---- install: headers, library, CMake package, pkg-config ----

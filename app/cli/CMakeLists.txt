@@ -7,7 +7,11 @@ add_library(fieldcal_cli_lib STATIC
   cmd_evaluate.cpp
   cmd_compare.cpp
   cmd_simulate.cpp
+  cmd_bench.cpp
+  baseline_direct_sum.cpp
 )
+# The bench's reference kernel is built for this machine on purpose (see its header).
+set_source_files_properties(baseline_direct_sum.cpp PROPERTIES COMPILE_OPTIONS "-O3;-march=native;-ffast-math")
 target_include_directories(fieldcal_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fieldcal_cli_lib PUBLIC fieldcal::core PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 fieldcal_warnings(fieldcal_cli_lib)

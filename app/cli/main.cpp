@@ -19,6 +19,7 @@ const Command kCommands[] = {
     {"evaluate", fieldcal::cli::cmdEvaluate, "the paper's straight-line accuracy, before and after"},
     {"compare", fieldcal::cli::cmdCompare, "repeatability statistics of two snapshots"},
     {"simulate", fieldcal::cli::cmdSimulate, "write a physically simulated site (snapshot + tracks)"},
+    {"bench", fieldcal::cli::cmdBench, "time fitting and correction beside a direct-sum baseline"},
 };
 
 void usage(FILE* out) {
