@@ -166,3 +166,25 @@ TEST(Tracker, NoiseAveragesDownAsOneOverSqrtSamples) {
   EXPECT_NEAR(sd1 / sd16, 4.0, 4.0 * 0.15);
   EXPECT_NEAR(sd1 / sd64, 8.0, 8.0 * 0.15);
 }
+
+// In a distorted field the reported position does not depend on the sensor's
+// orientation, and the orientation error is the same left factor
+// for every orientation: R_meas = X(p) R_true, so G = R_true R_meas^T = X(p)^T.
+TEST(Tracker, DistortedOrientationErrorDependsOnPositionOnly) {
+  const Room room = makeCaveRoom(Profile::Ac, true);
+  const TrackerModel model = makeTrackerModel(room);
+  NormalRng rng(99);
+  for (int n = 0; n < 20; ++n) {
+    const Eigen::Vector3d p = randomCavePoint(rng);
+    const Eigen::Matrix3d f = distortedCoilFields(room, p);
+    const Eigen::Matrix3d r1 = randomRotation(rng);
+    const Eigen::Matrix3d r2 = randomRotation(rng);
+    const PoseSolution a = solvePose(model, sensorMeasurement(f, r1));
+    const PoseSolution b = solvePose(model, sensorMeasurement(f, r2));
+    EXPECT_GT((a.pose.position - p).norm(), 1e-3);  // really distorted (> 1 mm)
+    EXPECT_LT((a.pose.position - b.pose.position).norm(), 1e-9);
+    const Eigen::Matrix3d g1 = r1 * a.pose.rotation.transpose();
+    const Eigen::Matrix3d g2 = r2 * b.pose.rotation.transpose();
+    EXPECT_LT((g1 - g2).norm(), 1e-8);
+  }
+}
