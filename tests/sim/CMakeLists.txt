@@ -18,3 +18,17 @@ if(TARGET fieldcal-cli)
       -DWORK=${CMAKE_CURRENT_BINARY_DIR}/regenerated_samples
       -P ${CMAKE_CURRENT_SOURCE_DIR}/regenerate_samples.cmake)
 endif()
+
+# Issue 3's acceptance check: on the bundled sites, the recommended default fit cuts the
+# largest straight-line deviation at least 4x.
+if(TARGET fieldcal-cli)
+  foreach(site ac dc ac-repeat)
+    add_test(NAME sim.bundled_${site}_correction_4x
+      COMMAND ${CMAKE_COMMAND}
+        -DCLI=$<TARGET_FILE:fieldcal-cli>
+        -DSAMPLES=${PROJECT_SOURCE_DIR}/resources/samples
+        -DWORK=${CMAKE_CURRENT_BINARY_DIR}/bundled_correction
+        -DSITE=${site} -DMIN_FACTOR=4
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/bundled_correction.cmake)
+  endforeach()
+endif()
