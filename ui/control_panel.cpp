@@ -148,6 +148,7 @@ ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent
   connect(doc_, &Document::selectionFinished, this, [this](const QString& m, double r2) {
     selection_->setText(tr("%1 chose R² = %2 %3²").arg(m, num(r2, 4), doc_->unitName()));
   });
+  connect(doc_, &Document::selectionDropped, this, [this](const QString&) { selection_->clear(); });
   connect(doc_, &Document::selectionFailed, this, [this](const QString& m, const QString& msg) {
     selection_->setText(tr("<span style='color:#b00'>%1 failed: %2</span>").arg(m, msg.toHtmlEscaped()));
   });

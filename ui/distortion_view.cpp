@@ -100,9 +100,9 @@ DistortionView::DistortionView(QWidget* parent) : QVTKOpenGLNativeWidget(parent)
   auto arrow = vtkSmartPointer<vtkArrowSource>::New();
   arrow->SetTipResolution(12);
   arrow->SetShaftResolution(8);
-  arrow->SetShaftRadius(0.04);
-  arrow->SetTipRadius(0.12);
-  arrow->SetTipLength(0.3);
+  arrow->SetShaftRadius(0.025);
+  arrow->SetTipRadius(0.075);
+  arrow->SetTipLength(0.25);
   glyphs_->SetSourceConnection(arrow->GetOutputPort());
   glyphs_->SetVectorModeToUseVector();
   glyphs_->SetScaleModeToScaleByVector();
@@ -362,7 +362,7 @@ void DistortionView::resetCamera() {
     cam->SetPosition(c[0] + 1.3, c[1] - 2.2, c[2] + 1.1);
     cam->SetViewUp(0, 0, 1);
     renderer_->ResetCamera(b);
-    cam->Zoom(1.05);
+    cam->Zoom(0.95);
   }
   requestRender();
 }

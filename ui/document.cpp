@@ -288,6 +288,7 @@ void Document::onSelectionDone() {
   const SelectionOutcome out = selectionWatcher_.result();
   if (out.revision != optionsRevision_) {
     ++dropped_;  // the user changed something meanwhile: their choice wins
+    emit selectionDropped(selectionMethod_);
   } else if (!out.selection) {
     emit selectionFailed(selectionMethod_, out.error);
   } else {

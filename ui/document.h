@@ -109,6 +109,7 @@ class Document : public QObject {
   void selectionStarted(QString method);
   void selectionFinished(QString method, double r2);
   void selectionFailed(QString method, QString message);
+  void selectionDropped(QString method);  // overtaken by a user change: not applied
   void curvesChanged();
   void modifiedChanged(bool modified);
   void busyChanged(bool busy);

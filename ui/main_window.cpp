@@ -52,6 +52,12 @@ bool looksLikeTracks(const QString& path) {
   return false;
 }
 
+// "site/snapshot.csv": sample sites and repeat measurements share file names.
+QString displayName(const QString& path) {
+  const QFileInfo fi(path);
+  return fi.absoluteDir().dirName() + QLatin1Char('/') + fi.fileName();
+}
+
 const char* const kLayerNames[] = {"Measured lattice", "True lattice", "Error vectors", "Tracks",
                                    "Comparison", "Axes and grid", "Transmitter"};
 const char* const kLayerKeys[] = {"measured", "true", "vectors", "tracks", "comparison", "axes", "transmitter"};
@@ -104,6 +110,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(doc_, &Document::snapshotChanged, this, [this] { updateTitle(); updateActions(); updateStatus(); });
   connect(doc_, &Document::tracksChanged, this, &MainWindow::updateActions);
   connect(doc_, &Document::comparisonChanged, this, &MainWindow::updateActions);
+  connect(doc_, &Document::comparisonChanged, this, &MainWindow::updateTitle);
   connect(doc_, &Document::modifiedChanged, this, &MainWindow::updateTitle);
   connect(doc_, &Document::fitFinished, this, &MainWindow::updateStatus);
   connect(doc_, &Document::fitFinished, this, &MainWindow::updateActions);
@@ -328,7 +335,7 @@ bool MainWindow::openSnapshotFile(const QString& path, bool siblingTracks) {
   }
   lastDir_ = QFileInfo(path).absolutePath();
   addRecent(doc_->snapshotPath());
-  info(tr("Opened %1: %2 nodes").arg(QFileInfo(path).fileName()).arg(doc_->snapshot()->nodes.size()));
+  info(tr("Opened %1: %2 nodes").arg(displayName(path)).arg(doc_->snapshot()->nodes.size()));
   if (siblingTracks) {
     const QString tracks = QFileInfo(path).absoluteDir().absoluteFilePath(QStringLiteral("tracks.csv"));
     if (QFileInfo::exists(tracks) && QFileInfo(tracks) != QFileInfo(path)) openTracksFile(tracks);
@@ -342,7 +349,7 @@ bool MainWindow::openTracksFile(const QString& path) {
     report(tr("Cannot open tracks"), error);
     return false;
   }
-  info(tr("Opened tracks %1: %2 lines").arg(QFileInfo(path).fileName()).arg(doc_->tracks()->tracks.size()));
+  info(tr("Opened tracks %1: %2 lines").arg(displayName(path)).arg(doc_->tracks()->tracks.size()));
   return true;
 }
 
@@ -355,7 +362,7 @@ bool MainWindow::openComparisonFile(const QString& path) {
   addRecent(QFileInfo(path).absoluteFilePath());
   const SnapshotComparison* c = doc_->comparison();
   info(tr("Comparing with %1: %2 nodes matched by %3, median difference %4 %5")
-           .arg(QFileInfo(path).fileName()).arg(c->pairs.size())
+           .arg(displayName(path)).arg(c->pairs.size())
            .arg(QString::fromStdString(c->matchedBy)).arg(c->stats.median, 0, 'f', 2).arg(doc_->unitName()));
   return true;
 }
@@ -451,7 +458,8 @@ void MainWindow::rebuildRecentMenu() {
 }
 
 void MainWindow::updateTitle() {
-  const QString name = doc_->hasSnapshot() ? QFileInfo(doc_->snapshotPath()).fileName() : tr("no snapshot");
+  QString name = doc_->hasSnapshot() ? displayName(doc_->snapshotPath()) : tr("no snapshot");
+  if (doc_->comparison()) name += tr(" vs %1").arg(displayName(doc_->comparisonPath()));
   setWindowTitle(QStringLiteral("%1[*] — fieldcal").arg(name));
   setWindowModified(doc_->isModified());
 }

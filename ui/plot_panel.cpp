@@ -62,6 +62,7 @@ PlotPanel::PlotPanel(Document* document, QWidget* parent) : QWidget(parent), doc
   connect(doc_, &Document::curvesChanged, this, &PlotPanel::updateObjective);
   connect(doc_, &Document::optionsChanged, this, &PlotPanel::updateMarker);
   connect(doc_, &Document::comparisonChanged, this, &PlotPanel::updateRepeatability);
+  connect(doc_, &Document::comparisonChanged, this, &PlotPanel::updateDistortion);
   updateDistortion();
   updateObjective();
   updateRepeatability();
@@ -75,7 +76,27 @@ void PlotPanel::updateDistortion() {
   if (!snap) return;
   const std::vector<double> d = errorMagnitudes(*snap);
   distortion_->setBars(toBars(makeHistogram(d, 20), QColor(70, 120, 200)));
-  distortion_->setNotes(statsNotes(summarizeDistances(d), unit));
+  QStringList notes = statsNotes(summarizeDistances(d), unit);
+  // Compare mode (figure 6): B's distortion as a step outline over A's bars.
+  if (const Snapshot* other = doc_->comparisonSnapshot()) {
+    std::vector<double> b = errorMagnitudes(*other);
+    for (double& v : b) v *= unitFactor(other->unit, snap->unit);
+    const Histogram hb = makeHistogram(b, 20);
+    QVector<QPointF> step;
+    for (std::size_t i = 0; i < hb.counts.size(); ++i) {
+      const double c = static_cast<double>(hb.counts[i]);
+      step.push_back({hb.edges[i], c});
+      step.push_back({hb.edges[i + 1], c});
+    }
+    distortion_->setSeries({{tr("B (comparison)"), step, QColor(200, 30, 150), Qt::SolidLine}});
+    const DistanceStats sb = summarizeDistances(b);
+    notes[0] = tr("A: n = %1, B: n = %2").arg(d.size()).arg(b.size());
+    notes[1] = tr("mean A %1, B %2 %3").arg(QString::number(summarizeDistances(d).mean, 'f', 2), QString::number(sb.mean, 'f', 2), unit);
+    notes[2] = tr("median A %1, B %2 %3").arg(QString::number(summarizeDistances(d).median, 'f', 2), QString::number(sb.median, 'f', 2), unit);
+    notes[4] = tr("max A %1, B %2 %3").arg(QString::number(summarizeDistances(d).max, 'f', 2), QString::number(sb.max, 'f', 2), unit);
+    notes.removeAt(3);
+  }
+  distortion_->setNotes(notes);
 }
 
 void PlotPanel::updateObjective() {

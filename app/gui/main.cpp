@@ -35,7 +35,8 @@ int main(int argc, char** argv) {
   const QCommandLineOption shotOpt(QStringLiteral("screenshot"), QStringLiteral("Render the window to a PNG and exit."), QStringLiteral("OUT.png"));
   const QCommandLineOption sizeOpt(QStringLiteral("size"), QStringLiteral("Window size for --screenshot (default 1280x860)."), QStringLiteral("WxH"), QStringLiteral("1280x860"));
   const QCommandLineOption sampleOpt(QStringLiteral("sample"), QStringLiteral("Open bundled sample site NAME (ac, dc, ac-repeat)."), QStringLiteral("NAME"));
-  parser.addOptions({compareOpt, shotOpt, sizeOpt, sampleOpt});
+  const QCommandLineOption r2Opt(QStringLiteral("r2"), QStringLiteral("Start with this R² (a number in the file's units², or franke, loocv, tracks, auto)."), QStringLiteral("VALUE"));
+  parser.addOptions({compareOpt, shotOpt, sizeOpt, sampleOpt, r2Opt});
   parser.process(app);
 
   const QStringList args = parser.positionalArguments();
@@ -58,6 +59,21 @@ int main(int argc, char** argv) {
     ok = window.openSample(parser.isSet(sampleOpt) ? parser.value(sampleOpt) : QStringLiteral("ac"));
   }
   if (ok && parser.isSet(compareOpt)) ok = window.openComparisonFile(parser.value(compareOpt));
+  if (ok && parser.isSet(r2Opt)) {
+    const QString v = parser.value(r2Opt);
+    bool isNumber = false;
+    const double r2 = v.toDouble(&isNumber);
+    if (isNumber && r2 > 0.0) {
+      window.document()->setR2(r2, true);  // a fixed choice, as if typed in
+      window.document()->setModified(false);
+    } else if (auto m = fieldcal::parseR2Method(v.toStdString())) {
+      window.document()->selectR2(*m, false);
+    } else {
+      std::fprintf(stderr, "fieldcal: --r2 expects a positive number or franke, loocv, tracks, auto (got '%s')\n",
+                   v.toLocal8Bit().constData());
+      return 2;
+    }
+  }
 
   if (!headless) {
     window.show();

@@ -93,7 +93,7 @@ class TestWidgets : public QObject {
     QCOMPARE(QFileInfo(w.document()->snapshotPath()).fileName(), QStringLiteral("snapshot.csv"));
     QVERIFY(w.document()->tracks());
     QCOMPARE(w.document()->fitState(), state);
-    QVERIFY(w.windowTitle().startsWith(QStringLiteral("snapshot.csv")));
+    QVERIFY2(w.windowTitle().startsWith(QStringLiteral("data/snapshot.csv")), qPrintable(w.windowTitle()));
     QVERIFY(w.recentFiles().first().endsWith(QStringLiteral("snapshot.csv")));
     // Non-interactive: closing with unsaved choices does not block.
     w.document()->setR2(1000.0);
