@@ -56,10 +56,11 @@ std::array<int, 3> parseLattice(const std::string& text) {
 // The canonical command (every option spelt out, output as DIR) recorded in the README.
 std::string canonicalCommand(const sim::SiteOptions& o) {
   std::ostringstream c;
-  c << "fieldcal-cli simulate --profile " << sim::profileName(o.profile) << " --seed " << o.seed << " --lattice "
-    << o.lattice[0] << "x" << o.lattice[1] << "x" << o.lattice[2] << " --samples " << o.samples
-    << " --placement-sd " << formatDouble(o.placementSd) << " --noise " << formatDouble(o.noise) << " --tracks "
-    << o.tracksPerAxis << " --track-points " << o.trackPoints << (o.metal ? "" : " --no-metal") << " -o DIR";
+  c << "fieldcal-cli simulate --profile " << sim::profileName(o.profile) << " --seed " << o.seed
+    << " --lattice " << o.lattice[0] << "x" << o.lattice[1] << "x" << o.lattice[2] << " --samples "
+    << o.samples << " --placement-sd " << formatDouble(o.placementSd) << " --noise "
+    << formatDouble(o.noise) << " --tracks " << o.tracksPerAxis << " --track-points "
+    << o.trackPoints << (o.metal ? "" : " --no-metal") << " -o DIR";
   return c.str();
 }
 }  // namespace
@@ -78,7 +79,8 @@ int cmdSimulate(int argc, char** argv) {
                {"track-points", true, ""},
                {"no-metal", false, ""}});
     if (printHelpIfAsked(args, kUsage)) return 0;
-    if (!args.positionals().empty()) throw UsageError("unexpected argument '" + args.positionals()[0] + "'");
+    if (!args.positionals().empty())
+      throw UsageError("unexpected argument '" + args.positionals()[0] + "'");
     sim::SiteOptions o;
     const auto profile = args.value("profile");
     if (!profile) throw UsageError("--profile ac|dc is required");
@@ -93,14 +95,16 @@ int cmdSimulate(int argc, char** argv) {
     if (samples < 1 || samples > 100000) throw UsageError("--samples must be between 1 and 100000");
     o.samples = static_cast<int>(samples);
     o.placementSd = args.number("placement-sd").value_or(o.placementSd);
-    if (o.placementSd < 0.0 || o.placementSd > 50.0) throw UsageError("--placement-sd must be between 0 and 50 cm");
+    if (o.placementSd < 0.0 || o.placementSd > 50.0)
+      throw UsageError("--placement-sd must be between 0 and 50 cm");
     o.noise = args.number("noise").value_or(o.noise);
     if (o.noise < 0.0 || o.noise > 0.1) throw UsageError("--noise must be between 0 and 0.1");
     const long tracks = args.integer("tracks").value_or(o.tracksPerAxis);
     if (tracks < 0 || tracks > 100) throw UsageError("--tracks must be between 0 and 100");
     o.tracksPerAxis = static_cast<int>(tracks);
     const long points = args.integer("track-points").value_or(o.trackPoints);
-    if (points < 2 || points > 100000) throw UsageError("--track-points must be between 2 and 100000");
+    if (points < 2 || points > 100000)
+      throw UsageError("--track-points must be between 2 and 100000");
     o.trackPoints = static_cast<int>(points);
     o.metal = !args.flag("no-metal");
 
@@ -109,7 +113,8 @@ int cmdSimulate(int argc, char** argv) {
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
     if (ec || !std::filesystem::is_directory(dir))
-      throw Error("cannot create output directory '" + dir.string() + "'" + (ec ? ": " + ec.message() : ""));
+      throw Error("cannot create output directory '" + dir.string() + "'" +
+                  (ec ? ": " + ec.message() : ""));
     writeSnapshotFile(sim::toSnapshot(site), (dir / "snapshot.csv").string());
     writeTracksFile(sim::toTrackSet(site), (dir / "tracks.csv").string());
     writeFileAtomically((dir / "README.md").string(), sim::siteReadme(site, canonicalCommand(o)));
@@ -117,9 +122,11 @@ int cmdSimulate(int argc, char** argv) {
     const sim::ErrorStats st = sim::latticeErrorStats(site);
     std::size_t trackSamples = 0;
     for (const auto& t : site.tracks) trackSamples += t.samples.size();
-    std::printf("wrote %s/{snapshot.csv,tracks.csv,README.md}: %zu nodes, %zu tracks (%zu samples)\n",
-                dir.string().c_str(), site.nodes.size(), site.tracks.size(), trackSamples);
-    std::printf("lattice error (cm): max %.2f  mean %.2f  median %.2f\n", st.max, st.mean, st.median);
+    std::printf(
+        "wrote %s/{snapshot.csv,tracks.csv,README.md}: %zu nodes, %zu tracks (%zu samples)\n",
+        dir.string().c_str(), site.nodes.size(), site.tracks.size(), trackSamples);
+    std::printf("lattice error (cm): max %.2f  mean %.2f  median %.2f\n", st.max, st.mean,
+                st.median);
     return 0;
   });
 }

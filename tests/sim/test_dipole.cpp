@@ -39,9 +39,11 @@ TEST(Dipole, PermeableSphereConvention) {
   room.transmitter.moment = 1e6;
   const double a = 0.1;
   const double pi = 3.14159265358979323846;
-  room.dipoles.push_back({"sphere", Eigen::Vector3d::Zero(), 4.0 * pi * a * a * a * Eigen::Matrix3d::Identity()});
+  room.dipoles.push_back(
+      {"sphere", Eigen::Vector3d::Zero(), 4.0 * pi * a * a * a * Eigen::Matrix3d::Identity()});
   const Eigen::Vector3d p(-0.5, 0, 0);
-  const Eigen::Matrix3d induced = distortedCoilFields(room, p) - primaryCoilFields(room.transmitter, p);
+  const Eigen::Matrix3d induced =
+      distortedCoilFields(room, p) - primaryCoilFields(room.transmitter, p);
   const Eigen::Vector3d b0 = primaryCoilFields(room.transmitter, Eigen::Vector3d::Zero()).col(0);
   const double expected = 2.0 * a * a * a * b0.x() / 0.125;
   EXPECT_NEAR(induced(0, 0), expected, 1e-12 * std::abs(expected));

@@ -64,7 +64,8 @@ TEST(Site, LatticeShapeAndContractFields) {
       ASSERT_TRUE(s.trueQuat.has_value());
       EXPECT_NEAR(s.trueQuat->angularDistance(*t.samples.front().trueQuat), 0.0, 1e-9);
     }
-    EXPECT_GT(Eigen::AngleAxisd(*t.samples.front().trueQuat).angle(), 0.3);  // non-trivial orientation
+    EXPECT_GT(Eigen::AngleAxisd(*t.samples.front().trueQuat).angle(),
+              0.3);  // non-trivial orientation
   }
 }
 
@@ -89,7 +90,8 @@ TEST(Site, PlacementErrorHasTheRequestedSpread) {
   EXPECT_NEAR(std::sqrt(ss / static_cast<double>(n)), 0.5, 0.5 * 0.15);
 
   o.placementSd = 0.0;
-  for (const SiteNode& node : simulateSite(o).nodes) EXPECT_LT((node.measured - node.nominal).norm(), 1e-6);
+  for (const SiteNode& node : simulateSite(o).nodes)
+    EXPECT_LT((node.measured - node.nominal).norm(), 1e-6);
 }
 
 TEST(Site, NodeSpreadReflectsPerSampleNoise) {
@@ -102,7 +104,8 @@ TEST(Site, NodeSpreadReflectsPerSampleNoise) {
     EXPECT_GT(node.sd.minCoeff(), 0.0);
     // The mean of 50 readings sits within a few standard errors of the truth.
     const Eigen::Vector3d se = node.sd / std::sqrt(50.0);
-    for (int k = 0; k < 3; ++k) EXPECT_LT(std::abs(node.measured[k] - node.nominal[k]), 6.0 * se[k] + 1e-6);
+    for (int k = 0; k < 3; ++k)
+      EXPECT_LT(std::abs(node.measured[k] - node.nominal[k]), 6.0 * se[k] + 1e-6);
   }
 }
 
@@ -123,17 +126,20 @@ TEST(Site, RealismTargetsOfTheCave) {
   EXPECT_LE(a.mean, 25.0);
   EXPECT_LT(d.mean, a.mean / 1.5);
   EXPECT_LT(d.max, a.max);
-  EXPECT_GT(latticeErrorStatsNear(ac, projectorPositionCm(ac.room), kNearProjectorCm, true).mean,
-            1.15 * latticeErrorStatsNear(ac, projectorPositionCm(ac.room), kNearProjectorCm, false).mean);
+  EXPECT_GT(
+      latticeErrorStatsNear(ac, projectorPositionCm(ac.room), kNearProjectorCm, true).mean,
+      1.15 * latticeErrorStatsNear(ac, projectorPositionCm(ac.room), kNearProjectorCm, false).mean);
   // Growth with distance from the transmitter: the far half of the nodes is worse.
   for (const Site* site : {&ac, &dc}) {
     const Eigen::Vector3d tx = site->room.transmitter.position * 100.0;
     std::vector<std::pair<double, double>> byDistance;
-    for (const SiteNode& n : site->nodes) byDistance.push_back({(n.nominal - tx).norm(), (n.measured - n.nominal).norm()});
+    for (const SiteNode& n : site->nodes)
+      byDistance.push_back({(n.nominal - tx).norm(), (n.measured - n.nominal).norm()});
     std::sort(byDistance.begin(), byDistance.end());
     double nearSum = 0.0, farSum = 0.0;
     const std::size_t half = byDistance.size() / 2;
-    for (std::size_t k = 0; k < byDistance.size(); ++k) (k < half ? nearSum : farSum) += byDistance[k].second;
+    for (std::size_t k = 0; k < byDistance.size(); ++k)
+      (k < half ? nearSum : farSum) += byDistance[k].second;
     EXPECT_GT(farSum, 2.0 * nearSum) << profileName(site->options.profile);
   }
 }

@@ -30,7 +30,8 @@ Eigen::Matrix3d randomRotation(NormalRng& rng) {
 
 // A random point of the cave (metres) inside [0.1, 2.3]^3.
 Eigen::Vector3d randomCavePoint(NormalRng& rng) {
-  return Eigen::Vector3d(0.1 + 2.2 * rng.uniform(), 0.1 + 2.2 * rng.uniform(), 0.1 + 2.2 * rng.uniform());
+  return Eigen::Vector3d(0.1 + 2.2 * rng.uniform(), 0.1 + 2.2 * rng.uniform(),
+                         0.1 + 2.2 * rng.uniform());
 }
 
 }  // namespace
@@ -70,7 +71,8 @@ TEST(Tracker, ClosedFormIsExactWithoutDistortion) {
   for (int n = 0; n < 200; ++n) {
     const Eigen::Vector3d p = randomCavePoint(rng);
     const Eigen::Matrix3d r = randomRotation(rng);
-    const Pose pose = closedFormPose(model, sensorMeasurement(primaryCoilFields(room.transmitter, p), r));
+    const Pose pose =
+        closedFormPose(model, sensorMeasurement(primaryCoilFields(room.transmitter, p), r));
     EXPECT_LT((pose.position - p).norm(), 1e-9);
     EXPECT_LT(rotationAngle(pose.rotation, r), 1e-9);
   }
@@ -86,7 +88,8 @@ TEST(Tracker, HemisphereChoosesTheWorkVolumeSide) {
     const Eigen::Vector3d p = randomCavePoint(rng);
     const Eigen::Vector3d mirror = 2.0 * room.transmitter.position - p;
     const Eigen::Matrix3d r = randomRotation(rng);
-    const Eigen::Matrix3d sMirror = sensorMeasurement(primaryCoilFields(room.transmitter, mirror), r);
+    const Eigen::Matrix3d sMirror =
+        sensorMeasurement(primaryCoilFields(room.transmitter, mirror), r);
     const Eigen::Matrix3d sTrue = sensorMeasurement(primaryCoilFields(room.transmitter, p), r);
     EXPECT_LT((sMirror - sTrue).norm(), 1e-12 * sTrue.norm());
     EXPECT_LT((solvePose(model, sMirror).pose.position - p).norm(), 1e-8);
@@ -102,28 +105,38 @@ TEST(Tracker, SmallFarObjectGivesSmallErrorsFallingWithDistance) {
   const double pi = 3.14159265358979323846;
   const double a = 0.04;
   const Eigen::Vector3d sensor(0.6, 1.0, 0.8);
-  const Eigen::Matrix3d rot = Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
-  const Eigen::Vector3d away = Eigen::Vector3d(-1.0, 0.2, -0.6).normalized();  // away from sensor and transmitter
+  const Eigen::Matrix3d rot =
+      Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
+  const Eigen::Vector3d away =
+      Eigen::Vector3d(-1.0, 0.2, -0.6).normalized();  // away from sensor and transmitter
   std::vector<double> errors;
   for (double d : {1.0, 1.5, 2.0, 3.0, 4.0}) {
-    room.dipoles = {{"ball", sensor + d * away, 4.0 * pi * a * a * a * Eigen::Matrix3d::Identity()}};
-    const PoseSolution sol = solvePose(model, sensorMeasurement(distortedCoilFields(room, sensor), rot));
+    room.dipoles = {
+        {"ball", sensor + d * away, 4.0 * pi * a * a * a * Eigen::Matrix3d::Identity()}};
+    const PoseSolution sol =
+        solvePose(model, sensorMeasurement(distortedCoilFields(room, sensor), rot));
     errors.push_back((sol.pose.position - sensor).norm() * 100.0);  // cm
   }
-  EXPECT_LT(errors.front(), 0.5);  // cm: small
+  EXPECT_LT(errors.front(), 0.5);   // cm: small
   EXPECT_GT(errors.front(), 1e-4);  // but really there
-  for (std::size_t k = 1; k < errors.size(); ++k) EXPECT_LT(errors[k], errors[k - 1]) << "distance step " << k;
+  for (std::size_t k = 1; k < errors.size(); ++k)
+    EXPECT_LT(errors[k], errors[k - 1]) << "distance step " << k;
   // From 1 m to 4 m the drive at the ball drops too; the error falls by far more than 4^3 / 2.
   EXPECT_LT(errors.back(), errors.front() / 32.0);
 
   // Over the whole lattice volume the same ball 1 m outside the cave stays small.
-  room.dipoles = {{"ball", Eigen::Vector3d(-1.0, 1.2, 1.2), 4.0 * pi * a * a * a * Eigen::Matrix3d::Identity()}};
+  room.dipoles = {{"ball", Eigen::Vector3d(-1.0, 1.2, 1.2),
+                   4.0 * pi * a * a * a * Eigen::Matrix3d::Identity()}};
   double worst = 0.0;
   for (double x = 0.2; x <= 2.21; x += 0.4)
     for (double y = 0.2; y <= 2.21; y += 0.4)
       for (double z = 0.2; z <= 2.21; z += 0.4) {
         const Eigen::Vector3d p(x, y, z);
-        worst = std::max(worst, (solvePose(model, sensorMeasurement(distortedCoilFields(room, p), rot)).pose.position - p).norm());
+        worst = std::max(
+            worst,
+            (solvePose(model, sensorMeasurement(distortedCoilFields(room, p), rot)).pose.position -
+             p)
+                .norm());
       }
   EXPECT_LT(worst * 100.0, 1.0);
 }
@@ -135,7 +148,8 @@ TEST(Tracker, NoiseAveragesDownAsOneOverSqrtSamples) {
   const Room room = makeCaveRoom(Profile::Ac, false);
   const TrackerModel model = makeTrackerModel(room);
   const Eigen::Vector3d p(0.6, 0.8, 0.7);
-  const Eigen::Matrix3d rot = Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.2, 1, 0.3).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d rot =
+      Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.2, 1, 0.3).normalized()).toRotationMatrix();
   const Eigen::Matrix3d clean = sensorMeasurement(distortedCoilFields(room, p), rot);
   const double sigma = 5e-5 * kMu0Over4Pi * room.transmitter.moment;
   NormalRng rng(2024);

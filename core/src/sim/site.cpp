@@ -39,7 +39,9 @@ double latticeCoordinate(const SiteOptions& o, int axis, int index) {
   const int n = o.lattice[static_cast<std::size_t>(axis)];
   // Nominal nodes are recorded to 1e-4 cm (what one would write down).
   if (n == 1) return roundTo(0.5 * (o.latticeMin + o.latticeMax), 1e4);
-  return roundTo(lerp(o.latticeMin, o.latticeMax, static_cast<double>(index) / static_cast<double>(n - 1)), 1e4);
+  return roundTo(
+      lerp(o.latticeMin, o.latticeMax, static_cast<double>(index) / static_cast<double>(n - 1)),
+      1e4);
 }
 
 Eigen::Quaterniond canonical(Eigen::Quaterniond q) {
@@ -67,7 +69,8 @@ struct Reading {
   Eigen::Quaterniond quat;
 };
 
-Reading readOnce(const TrackerModel& model, const Eigen::Matrix3d& clean, double noiseSd, NormalRng& rng) {
+Reading readOnce(const TrackerModel& model, const Eigen::Matrix3d& clean, double noiseSd,
+                 NormalRng& rng) {
   const Eigen::Matrix3d s = clean + noiseSd * normal33(rng);
   const PoseSolution sol = solvePose(model, s);
   return Reading{sol.pose.position * kCmPerM, canonical(Eigen::Quaterniond(sol.pose.rotation))};
@@ -78,7 +81,8 @@ Eigen::Vector3d roundCm(const Eigen::Vector3d& v) {
 }
 
 Eigen::Quaterniond roundQuat(const Eigen::Quaterniond& q) {
-  return Eigen::Quaterniond(roundTo(q.w(), 1e9), roundTo(q.x(), 1e9), roundTo(q.y(), 1e9), roundTo(q.z(), 1e9));
+  return Eigen::Quaterniond(roundTo(q.w(), 1e9), roundTo(q.x(), 1e9), roundTo(q.y(), 1e9),
+                            roundTo(q.z(), 1e9));
 }
 
 // The fixed orientation of the sensor on the plummet during the lattice measurement.
@@ -90,7 +94,8 @@ Eigen::Quaterniond latticeMount() {
 // A fixed, non-trivial sensor orientation for track number `index`.
 Eigen::Quaterniond trackMount(int index) {
   const double t = static_cast<double>(index);
-  const Eigen::Vector3d axis = Eigen::Vector3d(1.0, 0.6 * std::cos(1.7 * t), 0.8 * std::sin(1.3 * t) + 0.3).normalized();
+  const Eigen::Vector3d axis =
+      Eigen::Vector3d(1.0, 0.6 * std::cos(1.7 * t), 0.8 * std::sin(1.3 * t) + 0.3).normalized();
   return canonical(Eigen::Quaterniond(Eigen::AngleAxisd(0.5 + 0.37 * t, axis)));
 }
 
@@ -100,12 +105,14 @@ void validate(const SiteOptions& o) {
   if (!(o.latticeMax > o.latticeMin)) throw std::invalid_argument("lattice span must be positive");
   if (o.latticeMin < 0.0 || o.latticeMax > kCaveSize * kCmPerM)
     throw std::invalid_argument("the lattice must lie inside the cave (0..240 cm)");
-  if (o.samples < 1 || o.samples > 100000) throw std::invalid_argument("samples must be between 1 and 100000");
+  if (o.samples < 1 || o.samples > 100000)
+    throw std::invalid_argument("samples must be between 1 and 100000");
   if (!(o.placementSd >= 0.0) || !std::isfinite(o.placementSd))
     throw std::invalid_argument("placement sd must be finite and >= 0");
   if (!(o.noise >= 0.0) || !std::isfinite(o.noise) || o.noise > 0.1)
     throw std::invalid_argument("noise must be between 0 and 0.1");
-  if (o.tracksPerAxis < 0 || o.tracksPerAxis > 100) throw std::invalid_argument("tracks per axis must be 0..100");
+  if (o.tracksPerAxis < 0 || o.tracksPerAxis > 100)
+    throw std::invalid_argument("tracks per axis must be 0..100");
   if (o.tracksPerAxis > 0 && (o.trackPoints < 2 || o.trackPoints > 100000))
     throw std::invalid_argument("track points must be between 2 and 100000");
 }
@@ -136,8 +143,9 @@ Site simulateSite(const SiteOptions& options) {
       for (int k = 0; k < options.lattice[2]; ++k) {
         SiteNode node;
         node.ijk = {{i, j, k}};
-        node.nominal = Eigen::Vector3d(latticeCoordinate(options, 0, i), latticeCoordinate(options, 1, j),
-                                       latticeCoordinate(options, 2, k));
+        node.nominal =
+            Eigen::Vector3d(latticeCoordinate(options, 0, i), latticeCoordinate(options, 1, j),
+                            latticeCoordinate(options, 2, k));
         // The recorded true position is the nominal node; the sensor really hung at
         // nominal + placement error.
         node.actual = node.nominal + options.placementSd * normal3(placementRng);
@@ -186,11 +194,13 @@ Site simulateSite(const SiteOptions& options) {
       const Eigen::Matrix3d rot = q.toRotationMatrix();
       for (int n = 0; n < options.trackPoints; ++n) {
         Eigen::Vector3d p;
-        p[axis] = lerp(lo, hi, static_cast<double>(n) / static_cast<double>(options.trackPoints - 1));
+        p[axis] =
+            lerp(lo, hi, static_cast<double>(n) / static_cast<double>(options.trackPoints - 1));
         p[b] = lerp(lo, hi, fb);
         p[c] = lerp(lo, hi, 0.15 + 0.7 * fc);
         p = roundCm(p);  // the rail's positions as recorded
-        const Eigen::Matrix3d clean = sensorMeasurement(distortedCoilFields(site.room, p / kCmPerM), rot);
+        const Eigen::Matrix3d clean =
+            sensorMeasurement(distortedCoilFields(site.room, p / kCmPerM), rot);
         const Reading r = readOnce(model, clean, noiseSd, trackRng);
         track.samples.push_back(SiteTrackSample{p, r.positionCm, q, r.quat});
       }
@@ -248,7 +258,8 @@ TrackSet toTrackSet(const Site& site) {
   return set;
 }
 
-ErrorStats latticeErrorStatsNear(const Site& site, const Eigen::Vector3d& centreCm, double radiusCm, bool inside) {
+ErrorStats latticeErrorStatsNear(const Site& site, const Eigen::Vector3d& centreCm, double radiusCm,
+                                 bool inside) {
   std::vector<double> errors;
   for (const SiteNode& n : site.nodes) {
     const bool near = (n.nominal - centreCm).norm() <= radiusCm;
@@ -288,23 +299,29 @@ std::string siteReadme(const Site& site, const std::string& command) {
   const SiteOptions& o = site.options;
   const Transmitter& tx = site.room.transmitter;
   std::ostringstream out;
-  out << "# Simulated tracking site: " << site.room.name << ", profile " << profileName(o.profile) << "\n\n";
-  out << "Generated by the fieldcal site simulator (docs/SIMULATOR.md) with\n\n    " << command << "\n\n";
-  out << "Files: `snapshot.csv` (lattice snapshot) and `tracks.csv` (straight-line tracks), lengths in cm, "
-         "in tracker coordinates = room coordinates (x right, y up, z towards the front; back wall z = 0; "
+  out << "# Simulated tracking site: " << site.room.name << ", profile " << profileName(o.profile)
+      << "\n\n";
+  out << "Generated by the fieldcal site simulator (docs/SIMULATOR.md) with\n\n    " << command
+      << "\n\n";
+  out << "Files: `snapshot.csv` (lattice snapshot) and `tracks.csv` (straight-line tracks), "
+         "lengths in cm, "
+         "in tracker coordinates = room coordinates (x right, y up, z towards the front; back wall "
+         "z = 0; "
          "cave 0..240 cm on every axis).\n\n";
   out << "## Transmitter\n\n";
-  out << "- " << (o.profile == Profile::Ac ? "AC (Polhemus-like) long-range transmitter"
-                                           : "DC pulsed (Ascension-like) extended-range transmitter")
+  out << "- "
+      << (o.profile == Profile::Ac ? "AC (Polhemus-like) long-range transmitter"
+                                   : "DC pulsed (Ascension-like) extended-range transmitter")
       << " at (" << fmt(tx.position.x() * kCmPerM) << ", " << fmt(tx.position.y() * kCmPerM) << ", "
       << fmt(tx.position.z() * kCmPerM) << ") cm\n";
   const Eigen::AngleAxisd aa(tx.orientation);
-  out << "- mounted rotated by " << fmt(aa.angle() * 180.0 / 3.14159265358979323846) << " deg about ("
-      << fmt(aa.axis().x()) << ", " << fmt(aa.axis().y()) << ", " << fmt(aa.axis().z())
+  out << "- mounted rotated by " << fmt(aa.angle() * 180.0 / 3.14159265358979323846)
+      << " deg about (" << fmt(aa.axis().x()) << ", " << fmt(aa.axis().y()) << ", "
+      << fmt(aa.axis().z())
       << "); the tracker's alignment makes its reported frame the room frame\n";
   const TrackerModel model = makeTrackerModel(site.room);
-  out << "- hemisphere setting: towards (" << fmt(model.hemisphere.x()) << ", " << fmt(model.hemisphere.y()) << ", "
-      << fmt(model.hemisphere.z()) << ")\n\n";
+  out << "- hemisphere setting: towards (" << fmt(model.hemisphere.x()) << ", "
+      << fmt(model.hemisphere.y()) << ", " << fmt(model.hemisphere.z()) << ")\n\n";
   out << "## Metal in the room\n\n";
   if (site.room.objects.empty()) out << "None (empty room).\n";
   for (const RoomObject& obj : site.room.objects) {
@@ -316,38 +333,45 @@ std::string siteReadme(const Site& site, const std::string& command) {
       centre += d.position;
     }
     if (count > 0) centre *= kCmPerM / count;
-    out << "- **" << obj.name << "** (" << count << " induced dipole" << (count == 1 ? "" : "s") << ", centred at ("
-        << fmt(centre.x()) << ", " << fmt(centre.y()) << ", " << fmt(centre.z()) << ") cm): " << obj.description
-        << "\n";
+    out << "- **" << obj.name << "** (" << count << " induced dipole" << (count == 1 ? "" : "s")
+        << ", centred at (" << fmt(centre.x()) << ", " << fmt(centre.y()) << ", " << fmt(centre.z())
+        << ") cm): " << obj.description << "\n";
   }
-  out << "\nEach object is a set of induced point dipoles m = alpha B0 / mu0 driven by the transmitter's "
+  out << "\nEach object is a set of induced point dipoles m = alpha B0 / mu0 driven by the "
+         "transmitter's "
          "field (first-order Born approximation, no object-object coupling). "
-      << (o.profile == Profile::Ac ? "AC profile: ferromagnetic (alpha > 0) plus eddy-current (alpha < 0) terms."
-                                   : "DC profile: ferromagnetic terms only (eddy currents have decayed).")
+      << (o.profile == Profile::Ac
+              ? "AC profile: ferromagnetic (alpha > 0) plus eddy-current (alpha < 0) terms."
+              : "DC profile: ferromagnetic terms only (eddy currents have decayed).")
       << "\n\n";
   out << "## Measurement\n\n";
   out << "- lattice " << o.lattice[0] << "x" << o.lattice[1] << "x" << o.lattice[2] << " over "
-      << formatDouble(o.latticeMin) << ".." << formatDouble(o.latticeMax) << " cm on each axis, " << o.samples
-      << " readings averaged per node\n";
-  out << "- placement: the recorded true position is the nominal node; the sensor actually hung at nominal + "
+      << formatDouble(o.latticeMin) << ".." << formatDouble(o.latticeMax) << " cm on each axis, "
+      << o.samples << " readings averaged per node\n";
+  out << "- placement: the recorded true position is the nominal node; the sensor actually hung at "
+         "nominal + "
          "N(0, "
       << formatDouble(o.placementSd) << " cm) per axis\n";
   out << "- sensor noise: Gaussian on each of the 9 coil couplings, sd " << formatDouble(o.noise)
       << " of a coil's equatorial field at 1 m\n";
-  out << "- tracks: " << o.tracksPerAxis << " straight lines along each of x, y, z, " << o.trackPoints
-      << " single readings each, sensor in a fixed orientation per line; the line is known exactly\n";
+  out << "- tracks: " << o.tracksPerAxis << " straight lines along each of x, y, z, "
+      << o.trackPoints
+      << " single readings each, sensor in a fixed orientation per line; the line is known "
+         "exactly\n";
   out << "- seed " << o.seed << "\n\n";
   const ErrorStats all = latticeErrorStats(site);
   out << "## Distortion over the lattice (|measured - true|)\n\n";
-  out << "- all " << all.count << " nodes: max " << fmt(all.max) << " cm, mean " << fmt(all.mean) << " cm, median "
-      << fmt(all.median) << " cm\n";
+  out << "- all " << all.count << " nodes: max " << fmt(all.max) << " cm, mean " << fmt(all.mean)
+      << " cm, median " << fmt(all.median) << " cm\n";
   if (o.metal) {
-    const ErrorStats nearP = latticeErrorStatsNear(site, projectorPositionCm(site.room), kNearProjectorCm, true);
-    const ErrorStats farP = latticeErrorStatsNear(site, projectorPositionCm(site.room), kNearProjectorCm, false);
-    out << "- within " << formatDouble(kNearProjectorCm) << " cm of the projector (" << nearP.count << " nodes): max " << fmt(nearP.max) << " cm, mean "
-        << fmt(nearP.mean) << " cm\n";
-    out << "- elsewhere (" << farP.count << " nodes): max " << fmt(farP.max) << " cm, mean " << fmt(farP.mean)
-        << " cm\n";
+    const ErrorStats nearP =
+        latticeErrorStatsNear(site, projectorPositionCm(site.room), kNearProjectorCm, true);
+    const ErrorStats farP =
+        latticeErrorStatsNear(site, projectorPositionCm(site.room), kNearProjectorCm, false);
+    out << "- within " << formatDouble(kNearProjectorCm) << " cm of the projector (" << nearP.count
+        << " nodes): max " << fmt(nearP.max) << " cm, mean " << fmt(nearP.mean) << " cm\n";
+    out << "- elsewhere (" << farP.count << " nodes): max " << fmt(farP.max) << " cm, mean "
+        << fmt(farP.mean) << " cm\n";
   }
   return out.str();
 }

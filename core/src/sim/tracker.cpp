@@ -43,8 +43,8 @@ Vector9d flatten(const Eigen::Matrix3d& m) { return Eigen::Map<const Vector9d>(m
 
 // Residual e = S - R^T F0(p) (scaled by 1/|S|) and its Jacobian with respect to
 // (dp, w), where the update is p + dp, R exp([w]x), i.e. R^T -> (I - [w]x) R^T.
-void residualAndJacobian(const TrackerModel& model, const Eigen::Matrix3d& s, double scale, const Pose& pose,
-                         Vector9d& e, Matrix96d* jac) {
+void residualAndJacobian(const TrackerModel& model, const Eigen::Matrix3d& s, double scale,
+                         const Pose& pose, Vector9d& e, Matrix96d* jac) {
   const Transmitter& tx = model.transmitter;
   const Eigen::Matrix3d f0 = primaryCoilFields(tx, pose.position);
   const Eigen::Matrix3d rt = pose.rotation.transpose();
@@ -67,14 +67,16 @@ void residualAndJacobian(const TrackerModel& model, const Eigen::Matrix3d& s, do
 
 }  // namespace
 
-Eigen::Matrix3d sensorMeasurement(const Eigen::Matrix3d& coilFields, const Eigen::Matrix3d& sensorRotation) {
+Eigen::Matrix3d sensorMeasurement(const Eigen::Matrix3d& coilFields,
+                                  const Eigen::Matrix3d& sensorRotation) {
   return sensorRotation.transpose() * coilFields;
 }
 
 Pose closedFormPose(const TrackerModel& model, const Eigen::Matrix3d& measurement) {
   const Transmitter& tx = model.transmitter;
   const double c = kMu0Over4Pi * tx.moment;
-  const Eigen::Matrix3d m = tx.orientation * (measurement.transpose() * measurement) * tx.orientation.transpose();
+  const Eigen::Matrix3d m =
+      tx.orientation * (measurement.transpose() * measurement) * tx.orientation.transpose();
   const double trace = m.trace();
   const double range = std::pow(6.0 * c * c / trace, 1.0 / 6.0);
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(m);
@@ -83,13 +85,15 @@ Pose closedFormPose(const TrackerModel& model, const Eigen::Matrix3d& measuremen
   Pose pose;
   pose.position = tx.position + range * u;
   // F0^-1 = R_tx^T T^-1 / c with T^-1 = |r|^3 (1.5 u u^T - I).
-  const Eigen::Matrix3d tInv = range * range * range * (1.5 * u * u.transpose() - Eigen::Matrix3d::Identity());
+  const Eigen::Matrix3d tInv =
+      range * range * range * (1.5 * u * u.transpose() - Eigen::Matrix3d::Identity());
   const Eigen::Matrix3d f0Inv = tx.orientation.transpose() * tInv / c;
   pose.rotation = nearestRotation(measurement * f0Inv).transpose();
   return pose;
 }
 
-PoseSolution solvePose(const TrackerModel& model, const Eigen::Matrix3d& measurement, int maxIterations) {
+PoseSolution solvePose(const TrackerModel& model, const Eigen::Matrix3d& measurement,
+                       int maxIterations) {
   PoseSolution sol;
   sol.pose = closedFormPose(model, measurement);
   const double scale = 1.0 / measurement.norm();

@@ -23,21 +23,21 @@ struct SiteOptions {
   std::array<int, 3> lattice{{6, 6, 4}};  // nodes along x, y, z
   double latticeMin = 20.0;               // cm: nodes span [min, max] on every axis
   double latticeMax = 220.0;
-  int samples = 50;           // readings averaged per node
-  double placementSd = 0.5;   // cm, per axis: where the sensor really was vs the nominal node
+  int samples = 50;          // readings averaged per node
+  double placementSd = 0.5;  // cm, per axis: where the sensor really was vs the nominal node
   double noise = 5e-5;       // per-sample field noise sd, as a fraction of the field at 1 m
-  int tracksPerAxis = 3;      // straight lines along each of x, y, z
-  int trackPoints = 30;       // single readings per line
-  bool metal = true;          // false: the same transmitter in an empty room
+  int tracksPerAxis = 3;     // straight lines along each of x, y, z
+  int trackPoints = 30;      // single readings per line
+  bool metal = true;         // false: the same transmitter in an empty room
 };
 
 // One lattice node, lengths in cm, rotations sensor -> room.
 struct SiteNode {
   std::array<int, 3> ijk{{0, 0, 0}};
-  Eigen::Vector3d nominal = Eigen::Vector3d::Zero();  // recorded true position
-  Eigen::Vector3d actual = Eigen::Vector3d::Zero();   // where the sensor really was
-  Eigen::Vector3d measured = Eigen::Vector3d::Zero(); // mean of the reported positions
-  Eigen::Vector3d sd = Eigen::Vector3d::Zero();       // sample sd of the reported positions
+  Eigen::Vector3d nominal = Eigen::Vector3d::Zero();   // recorded true position
+  Eigen::Vector3d actual = Eigen::Vector3d::Zero();    // where the sensor really was
+  Eigen::Vector3d measured = Eigen::Vector3d::Zero();  // mean of the reported positions
+  Eigen::Vector3d sd = Eigen::Vector3d::Zero();        // sample sd of the reported positions
   Eigen::Quaterniond trueQuat = Eigen::Quaterniond::Identity();
   Eigen::Quaterniond measQuat = Eigen::Quaterniond::Identity();
   int samples = 0;
@@ -84,7 +84,8 @@ struct ErrorStats {
 };
 ErrorStats latticeErrorStats(const Site& site);
 // The same restricted to nodes within `radiusCm` of `centreCm` (or outside it).
-ErrorStats latticeErrorStatsNear(const Site& site, const Eigen::Vector3d& centreCm, double radiusCm, bool inside);
+ErrorStats latticeErrorStatsNear(const Site& site, const Eigen::Vector3d& centreCm, double radiusCm,
+                                 bool inside);
 // Centre of the projector's dipoles (the strongest local scatterer) in room cm, and the
 // radius within which nodes count as "near the projector" in the statistics (about the
 // ten back-layer nodes facing it).

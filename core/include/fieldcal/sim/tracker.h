@@ -16,7 +16,8 @@ struct Pose {
 
 // The sensor's 3x3 measurement: S(j, i) = sensor coil j's reading of transmitter coil i,
 // i.e. S = R_sensor^T F with F's columns the coil fields in the room frame.
-Eigen::Matrix3d sensorMeasurement(const Eigen::Matrix3d& coilFields, const Eigen::Matrix3d& sensorRotation);
+Eigen::Matrix3d sensorMeasurement(const Eigen::Matrix3d& coilFields,
+                                  const Eigen::Matrix3d& sensorRotation);
 
 // What the tracker knows: its transmitter (set up so that its reported frame is the
 // room frame) and the hemisphere setting, a direction pointing from the transmitter
@@ -42,6 +43,7 @@ Pose closedFormPose(const TrackerModel& model, const Eigen::Matrix3d& measuremen
 
 // Closed form, then Levenberg-Marquardt on position and orientation minimising
 // |S - R^T F0(p)|_F (the undistorted model). Exact data converge to solver precision.
-PoseSolution solvePose(const TrackerModel& model, const Eigen::Matrix3d& measurement, int maxIterations = 50);
+PoseSolution solvePose(const TrackerModel& model, const Eigen::Matrix3d& measurement,
+                       int maxIterations = 50);
 
 }  // namespace fieldcal::sim
