@@ -32,3 +32,9 @@ if(TARGET fieldcal-cli)
         -P ${CMAKE_CURRENT_SOURCE_DIR}/bundled_correction.cmake)
   endforeach()
 endif()
+
+if(TARGET fieldcal-cli)
+  add_test(NAME sim.cli_simulate
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_simulate.sh $<TARGET_FILE:fieldcal-cli>
+      ${CMAKE_CURRENT_BINARY_DIR}/cli_simulate)
+endif()
