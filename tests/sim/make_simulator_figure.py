@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Draws docs/simulator_errors.svg from the bundled sample site (real simulator output).
+"""Draws docs/simulator_errors.svg from the bundled sample site (real simulator output)
+and prints the local-warp figures quoted in docs/SIMULATOR.md.
 
 Left: |reported - true| at the 144 lattice nodes against the distance from the
 transmitter, AC and DC. Right: top view of the room with the AC snapshot's warped
@@ -37,9 +38,35 @@ def dist(a, b):
     return math.sqrt(sum((x - y) ** 2 for x, y in zip(a, b)))
 
 
+def local_strain(rows):
+    """Per node: the largest relative change of a lattice-neighbour spacing, |dm - dt| / |dt|."""
+    by_ijk = {r["ijk"]: r for r in rows}
+    out = []
+    for (i, j, k), r in by_ijk.items():
+        worst = 0.0
+        for di, dj, dk in ((1, 0, 0), (0, 1, 0), (0, 0, 1), (-1, 0, 0), (0, -1, 0), (0, 0, -1)):
+            n = by_ijk.get((i + di, j + dj, k + dk))
+            if n is None:
+                continue
+            dt = [a - b for a, b in zip(n["true"], r["true"])]
+            dm = [a - b for a, b in zip(n["meas"], r["meas"])]
+            worst = max(worst, dist(dm, dt) / math.sqrt(sum(v * v for v in dt)))
+        out.append((r, worst))
+    return out
+
+
+def print_strain(name, rows):
+    near = [s for r, s in local_strain(rows) if dist(r["true"], PROJECTOR) <= NEAR_PROJECTOR]
+    far = [s for r, s in local_strain(rows) if dist(r["true"], PROJECTOR) > NEAR_PROJECTOR]
+    print(f"{name}: local strain near the projector mean {sum(near) / len(near):.3f} max {max(near):.3f}; "
+          f"elsewhere mean {sum(far) / len(far):.3f} max {max(far):.3f}")
+
+
 def main():
     ac_tx, ac = read_snapshot(f"{SAMPLES}/ac/snapshot.csv")
     dc_tx, dc = read_snapshot(f"{SAMPLES}/dc/snapshot.csv")
+    print_strain("ac", ac)
+    print_strain("dc", dc)
     W, H = 900, 430
     svg = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" viewBox="0 0 {W} {H}" '
            'font-family="sans-serif" font-size="12">',
