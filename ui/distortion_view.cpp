@@ -10,6 +10,8 @@
 #include <vtkCubeSource.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkGlyph3D.h>
+#include <vtkInteractorStyleTrackballCamera.h>
+#include <vtkRenderWindowInteractor.h>
 #include <vtkLookupTable.h>
 #include <vtkDataArray.h>
 #include <vtkPointData.h>
@@ -86,6 +88,9 @@ DistortionView::DistortionView(QWidget* parent) : QVTKOpenGLNativeWidget(parent)
   renderer_->SetBackground2(0.86, 0.89, 0.93);
   renderer_->GradientBackgroundOn();
   window_->AddRenderer(renderer_);
+  // Trackball camera: left-drag rotates, right-drag/wheel zooms, middle or Shift+left pans.
+  if (window_->GetInteractor())
+    window_->GetInteractor()->SetInteractorStyle(vtkSmartPointer<vtkInteractorStyleTrackballCamera>::New());
 
   measured_ = makeActor(0.10, 0.22, 0.55, 2.0);
   measured_->GetProperty()->SetPointSize(7.0f);

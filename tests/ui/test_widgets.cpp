@@ -6,6 +6,11 @@
 #include <QAction>
 #include <QDoubleSpinBox>
 #include <QLabel>
+#include <QMenu>
+#include <QMessageBox>
+#include <QMimeData>
+#include <QSettings>
+#include <QTimer>
 #include <QProcess>
 #include <QPushButton>
 #include <QSlider>
@@ -15,6 +20,8 @@
 #include <QVTKOpenGLNativeWidget.h>
 
 #include <vtkRenderer.h>
+
+#include <memory>
 
 #include "control_panel.h"
 #include "distortion_view.h"
@@ -27,6 +34,26 @@
 
 using namespace fieldcal;
 using namespace fieldcal::ui;
+
+// Answers the next modal message box with `button` (polling, so the test never hangs
+// when no box appears); returns the text the box showed through *text.
+void answerNextMessageBox(QMessageBox::StandardButton button, QString* text, bool* seen) {
+  auto* timer = new QTimer;
+  auto tries = std::make_shared<int>(0);
+  QObject::connect(timer, &QTimer::timeout, [=] {
+    if (auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget())) {
+      *seen = true;
+      *text = box->text();
+      box->button(button)->click();
+      timer->stop();
+      timer->deleteLater();
+    } else if (++*tries > 100) {
+      timer->stop();
+      timer->deleteLater();
+    }
+  });
+  timer->start(30);
+}
 
 class TestWidgets : public QObject {
   Q_OBJECT
@@ -182,6 +209,92 @@ class TestWidgets : public QObject {
     QVERIFY(!w.view()->layerVisible(DistortionView::ErrorVectors));
   }
 
+  void settingsPersistBetweenRuns() {
+    QSettings().clear();
+    {
+      MainWindow w;
+      w.setInteractive(false);
+      w.show();
+      openTestSite(w);
+      w.layerAction(DistortionView::TrueLattice)->setChecked(false);
+      FitOptions o = w.document()->options();
+      o.poly = PolyTail::Constant;
+      o.target = Target::Position;
+      w.document()->setOptions(o);
+      QVERIFY(w.document()->waitForIdle());
+      w.document()->setModified(false);
+      QVERIFY(w.close());
+    }
+    MainWindow w2;
+    w2.setInteractive(false);
+    w2.restoreSettings();
+    QVERIFY(!w2.layerAction(DistortionView::TrueLattice)->isChecked());
+    QVERIFY(!w2.view()->layerVisible(DistortionView::TrueLattice));
+    QVERIFY(w2.view()->layerVisible(DistortionView::ErrorVectors));
+    QCOMPARE(w2.document()->options().poly, PolyTail::Constant);
+    QCOMPARE(w2.document()->options().target, Target::Position);
+    QVERIFY(!w2.recentFiles().isEmpty());
+    QVERIFY(w2.recentFiles().first().endsWith(QStringLiteral("snapshot.csv")));
+    QSettings().clear();
+  }
+
+  void dragAndDropOpensFiles() {
+    MainWindow w;
+    w.setInteractive(false);
+    w.setPersistSettings(false);
+    w.show();
+    QMimeData mime;
+    mime.setUrls({QUrl::fromLocalFile(test::dataFile("snapshot.csv")), QUrl::fromLocalFile(test::dataFile("tracks.csv"))});
+    QDragEnterEvent enter(QPoint(20, 20), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+    QApplication::sendEvent(&w, &enter);
+    QVERIFY(enter.isAccepted());
+    QDropEvent drop(QPointF(20, 20), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+    QApplication::sendEvent(&w, &drop);
+    QVERIFY(w.document()->hasSnapshot());
+    QVERIFY(w.document()->tracks());
+    QVERIFY(w.document()->waitForIdle());
+    // Ctrl+drop of a second snapshot compares.
+    QMimeData second;
+    second.setUrls({QUrl::fromLocalFile(test::dataFile("repeat.csv"))});
+    QDragEnterEvent enter2(QPoint(20, 20), Qt::CopyAction, &second, Qt::LeftButton, Qt::ControlModifier);
+    QApplication::sendEvent(&w, &enter2);
+    QDropEvent ctrlDrop(QPointF(20, 20), Qt::CopyAction, &second, Qt::LeftButton, Qt::ControlModifier);
+    QApplication::sendEvent(&w, &ctrlDrop);
+    QVERIFY2(w.document()->comparison(), qPrintable(w.lastError()));
+    QVERIFY(w.document()->snapshotPath().endsWith(QStringLiteral("snapshot.csv")));
+  }
+
+  void interactiveErrorsAndUnsavedPrompt() {
+    MainWindow w;
+    w.setInteractive(true);
+    w.setPersistSettings(false);
+    w.show();
+    openTestSite(w);
+
+    // A bad file: a critical dialog naming file and line; the session stays.
+    QString text;
+    bool seen = false;
+    answerNextMessageBox(QMessageBox::Ok, &text, &seen);
+    QVERIFY(!w.openSnapshotFile(test::dataFile("bad.csv")));
+    QVERIFY(seen);
+    QVERIFY2(text.contains(QStringLiteral("bad.csv:4")), qPrintable(text));
+    QVERIFY(w.document()->snapshotPath().endsWith(QStringLiteral("snapshot.csv")));
+
+    // Unsaved choices: Cancel keeps the window open, Discard lets it close.
+    w.document()->setR2(1000.0);
+    QVERIFY(w.document()->waitForIdle());
+    QVERIFY(w.isWindowModified());
+    seen = false;
+    answerNextMessageBox(QMessageBox::Cancel, &text, &seen);
+    QVERIFY(!w.close());
+    QVERIFY(seen);
+    QVERIFY(w.isVisible());
+    seen = false;
+    answerNextMessageBox(QMessageBox::Discard, &text, &seen);
+    QVERIFY(w.close());
+    QVERIFY(seen);
+  }
+
   void screenshotCommandLine() {
     QTemporaryDir dir;
     const QString out = dir.filePath(QStringLiteral("shot.png"));
@@ -207,6 +320,8 @@ class TestWidgets : public QObject {
 int main(int argc, char** argv) {
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
   QApplication app(argc, argv);
+  QApplication::setOrganizationName(QStringLiteral("fieldcal-test"));
+  QApplication::setApplicationName(QStringLiteral("fieldcal-test"));
   TestWidgets t;
   return QTest::qExec(&t, argc, argv);
 }
