@@ -22,6 +22,8 @@ include(cmake/Warnings.cmake)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.9 REQUIRED)
 find_package(Threads REQUIRED)
+# The fit's LU goes through LAPACK: on Debian, OpenBLAS (run-time CPU dispatch, threads).
+find_package(LAPACK REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(app/cli)

@@ -10,7 +10,7 @@ FIELDCAL_BUILD_DIR=${FIELDCAL_BUILD_DIR:-$FIELDCAL_ROOT/build}
 
 PACKAGES=(
   build-essential cmake pkg-config python3
-  libeigen3-dev nlohmann-json3-dev
+  libeigen3-dev nlohmann-json3-dev libopenblas-dev
   qtbase5-dev libvtk9-qt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth

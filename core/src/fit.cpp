@@ -9,6 +9,7 @@
 
 #include "fieldcal/errors.h"
 #include "fieldcal/io_util.h"
+#include "dense_lu.h"
 #include "fit_system.h"
 
 namespace fieldcal {
@@ -187,10 +188,9 @@ FitResult FitProblem::fit(const FitOptions& o) const {
   const long n = long(size());
   const int m = polyTermCount(o.poly);
   detail::ScaledSystem sys = detail::assembleSystem(dist2_, measured_, o);
-  const Eigen::MatrixXd& M = sys.matrix;
   // The targets' polynomial rows are zero, so D y = y.
   Eigen::MatrixXd Y = detail::assembleTargets(measured_, truth_, o.target, m);
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu(M);
+  detail::DenseLU lu(std::move(sys.matrix));  // in place: one N x N matrix besides dist2
   Eigen::MatrixXd Z = lu.solve(Y);  // one factorisation, three right-hand sides
   Eigen::MatrixXd X = sys.scale.asDiagonal() * Z;
   FitResult r;
@@ -199,12 +199,18 @@ FitResult FitProblem::fit(const FitOptions& o) const {
     throw FitError("the interpolation system is singular or too ill-conditioned (rcond " +
                    formatDouble(r.diagnostics.rcond) + "); try a smaller R^2, smoothing, or " +
                    "a different kernel/polynomial");
-  Eigen::MatrixXd resid = M * Z - Y;  // node rows: the same as the unscaled residual
+  // Residual of the node equations, recomputed from the distances (O(N^2), no matrix).
   double maxRes = 0, sumSq = 0;
-  for (long i = 0; i < n + m; ++i) {
-    double e = resid.row(i).norm();
-    maxRes = std::max(maxRes, e);
-    if (i < n) sumSq += e * e;
+  for (long i = 0; i < n; ++i) {
+    Eigen::RowVector3d e = -Y.row(i);
+    for (long j = 0; j < n; ++j) e += o.kernel(dist2_(i, j), o.r2) * X.row(j);
+    e += o.smoothing * X.row(i);
+    if (m >= 1) e += X.row(n);
+    if (m == 4)
+      for (long k = 0; k < 3; ++k) e += measured_[size_t(i)][k] * X.row(n + 1 + k);
+    double len = e.norm();
+    maxRes = std::max(maxRes, len);
+    sumSq += len * len;
   }
   r.diagnostics.maxNodeResidual = maxRes;
   r.diagnostics.rmsNodeResidual = std::sqrt(sumSq / double(n));
@@ -233,15 +239,16 @@ LeaveOneOut FitProblem::leaveOneOut(const FitOptions& o) const {
   const int m = polyTermCount(o.poly);
   detail::ScaledSystem sys = detail::assembleSystem(dist2_, measured_, o);
   Eigen::MatrixXd Y = detail::assembleTargets(measured_, truth_, o.target, m);
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu(sys.matrix);
+  detail::DenseLU lu(std::move(sys.matrix));  // in place: no second N x N matrix
   if (!(lu.rcond() >= detail::kMinRcond))
     throw FitError("the interpolation system is singular or too ill-conditioned");
   Eigen::MatrixXd X = lu.solve(Y);  // kernel rows need no unscaling (D = 1 there)
-  Eigen::MatrixXd Minv = lu.inverse();
+  const double rcond = lu.rcond();
+  Eigen::MatrixXd Minv = lu.takeInverse();
   // Rippa (1999): the error of the interpolant built without node k, at node k, is
   // c_k / (M^-1)_kk for the full (augmented) system M c = y.
   LeaveOneOut out;
-  out.rcond = lu.rcond();
+  out.rcond = rcond;
   out.errors.resize(size_t(n));
   double sumSq = 0, sum = 0;
   for (long k = 0; k < n; ++k) {
