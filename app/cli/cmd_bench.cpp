@@ -33,6 +33,8 @@ const char* kUsage =
     "  --centers N   nodes of the synthetic snapshot (default 144)\n"
     "  --points M    readings to correct (default 200000)\n"
     "  --threads T   threads for the batch measurement (default 1; 0 = all cores)\n"
+    "  --simd auto|baseline|avx2|avx512\n"
+    "                pin the corrector's instruction set (default auto: the best the CPU has)\n"
     "  --json        print one JSON object\n";
 
 using Clock = std::chrono::steady_clock;
@@ -81,7 +83,7 @@ void syntheticSite(int n, std::vector<Eigen::Vector3d>& meas, std::vector<Eigen:
 int cmdBench(int argc, char** argv) {
   return guarded("fieldcal-cli bench", kUsage, [&]() -> int {
     Args args(argc, argv, kFirstOption,
-              {{"centers", true, ""}, {"points", true, ""}, {"threads", true, ""}, {"json", false, ""}});
+              {{"centers", true, ""}, {"points", true, ""}, {"threads", true, ""}, {"json", false, ""}, {"simd", true, ""}});
     if (printHelpIfAsked(args, kUsage)) return 0;
     if (!args.positionals().empty()) throw UsageError("bench takes no positional arguments");
     long n = args.integer("centers").value_or(144);
@@ -106,7 +108,14 @@ int cmdBench(int argc, char** argv) {
     double fitMs = 1e3 * timeBest([&] { (void)problem.fit(opt); }, repeats, minSeconds);
     double looMs = n <= 5000 ? 1e3 * timeBest([&] { (void)problem.leaveOneOut(opt); }, repeats, minSeconds) : -1;
 
-    Corrector corrector(fit.model);
+    std::string simdName = args.valueOr("simd", "auto");
+    SimdLevel level = SimdLevel::Auto;
+    if (simdName == "baseline") level = SimdLevel::Baseline;
+    else if (simdName == "avx2") level = SimdLevel::Avx2;
+    else if (simdName == "avx512") level = SimdLevel::Avx512;
+    else if (simdName != "auto") throw UsageError("--simd must be auto, baseline, avx2 or avx512");
+    if (!Corrector::supports(level)) throw UsageError("this CPU cannot run --simd " + simdName);
+    Corrector corrector(fit.model, level);
     std::vector<double> in(3 * std::size_t(m)), out(3 * std::size_t(m));
     std::mt19937_64 rng(7);
     std::uniform_real_distribution<double> u(0, 240);
@@ -149,6 +158,7 @@ int cmdBench(int argc, char** argv) {
       nlohmann::json j = {{"centers", n},
                           {"points", m},
                           {"threads", usedThreads},
+                          {"simd", simdLevelName(corrector.simdLevel())},
                           {"ns_per_point", nsSingle},
                           {"batch_ns_per_point", nsBatch},
                           {"baseline_ns_per_point", nsBase},
@@ -163,7 +173,8 @@ int cmdBench(int argc, char** argv) {
     std::printf("synthetic site: %ld nodes, %ld readings\n", n, m);
     std::printf("  fit (LU, 3 right-hand sides):   %10.3f ms  (+ %.3f ms distances)\n", fitMs, prepareMs);
     if (looMs >= 0) std::printf("  leave-one-out (Rippa), one R^2: %9.3f ms\n", looMs);
-    std::printf("  correct, one reading at a time: %10.2f ns/reading (1 thread)\n", nsSingle);
+    std::printf("  correct, one reading at a time: %10.2f ns/reading (1 thread, %s)\n", nsSingle,
+                simdLevelName(corrector.simdLevel()));
     std::printf("  correct, batch:                 %10.2f ns/reading (%u threads)\n", nsBatch, usedThreads);
     std::printf("  baseline direct sum (-O3 -march=native -ffast-math): %.2f ns/reading\n", nsBase);
     std::printf("  ratio corrector / baseline: %.2f  (max relative difference %.2g)\n", nsSingle / nsBase, maxDiff);

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <new>
+#include <stdexcept>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -74,37 +76,82 @@ __attribute__((always_inline)) inline Sums directSum(const double* __restrict cx
   return {sx, sy, sz};
 }
 
-// One entry point per kernel, compiled for several instruction sets; the loader picks the
-// best for the running CPU (GCC function multi-versioning), so one binary is fast on
-// AVX2 and AVX-512 machines alike.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(FIELDCAL_NO_FMV)
-#define FIELDCAL_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+// One entry point per kernel and instruction set. The explicit target attributes (rather
+// than target_clones) let the corrector choose, and tests force, each compiled path.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(FIELDCAL_NO_SIMD_DISPATCH)
+#define FIELDCAL_HAVE_DISPATCH 1
+#define FIELDCAL_TARGET_V3 __attribute__((target("avx2,fma")))
+#define FIELDCAL_TARGET_V4 __attribute__((target("avx512f,avx512dq,avx512vl,avx2,fma")))
 #else
-#define FIELDCAL_CLONES
+#define FIELDCAL_HAVE_DISPATCH 0
+#define FIELDCAL_TARGET_V3
+#define FIELDCAL_TARGET_V4
 #endif
-
-#define FIELDCAL_DEFINE_SUM(NAME, PHI)                                                        \
-  FIELDCAL_CLONES Sums NAME(const double* cx, const double* cy, const double* cz,            \
-                            const double* ax, const double* ay, const double* az,            \
-                            std::size_t n, double x, double y, double z, double r2,          \
-                            double mu) {                                                     \
-    return directSum<PHI>(cx, cy, cz, ax, ay, az, n, x, y, z, r2, mu);                       \
-  }
-FIELDCAL_DEFINE_SUM(sumHmq, PhiHmq)
-FIELDCAL_DEFINE_SUM(sumRmq, PhiRmq)
-FIELDCAL_DEFINE_SUM(sumMq, PhiMq)
-FIELDCAL_DEFINE_SUM(sumR1, PhiR1)
-FIELDCAL_DEFINE_SUM(sumR3, PhiR3)
-#undef FIELDCAL_DEFINE_SUM
 
 using SumFn = Sums (*)(const double*, const double*, const double*, const double*, const double*,
                        const double*, std::size_t, double, double, double, double, double);
 
-SumFn pickSum(const Kernel& k) {
-  if (k.family == KernelFamily::Polyharmonic) return k.exponent == 1.0 ? sumR1 : sumR3;
-  if (k.exponent == 0.5) return sumHmq;
-  if (k.exponent == -0.5) return sumRmq;
-  return sumMq;
+#define FIELDCAL_DEFINE_SUM(NAME, ATTR, PHI)                                                  \
+  ATTR Sums NAME(const double* cx, const double* cy, const double* cz, const double* ax,     \
+                 const double* ay, const double* az, std::size_t n, double x, double y,      \
+                 double z, double r2, double mu) {                                           \
+    return directSum<PHI>(cx, cy, cz, ax, ay, az, n, x, y, z, r2, mu);                       \
+  }
+#define FIELDCAL_DEFINE_LEVEL(SUFFIX, ATTR)                 \
+  FIELDCAL_DEFINE_SUM(sumHmq##SUFFIX, ATTR, PhiHmq)         \
+  FIELDCAL_DEFINE_SUM(sumRmq##SUFFIX, ATTR, PhiRmq)         \
+  FIELDCAL_DEFINE_SUM(sumMq##SUFFIX, ATTR, PhiMq)           \
+  FIELDCAL_DEFINE_SUM(sumR1##SUFFIX, ATTR, PhiR1)           \
+  FIELDCAL_DEFINE_SUM(sumR3##SUFFIX, ATTR, PhiR3)           \
+  SumFn pick##SUFFIX(const Kernel& k) {                     \
+    if (k.family == KernelFamily::Polyharmonic)             \
+      return k.exponent == 1.0 ? sumR1##SUFFIX : sumR3##SUFFIX; \
+    if (k.exponent == 0.5) return sumHmq##SUFFIX;           \
+    if (k.exponent == -0.5) return sumRmq##SUFFIX;          \
+    return sumMq##SUFFIX;                                   \
+  }
+FIELDCAL_DEFINE_LEVEL(Baseline, )
+#if FIELDCAL_HAVE_DISPATCH
+FIELDCAL_DEFINE_LEVEL(Avx2, FIELDCAL_TARGET_V3)
+FIELDCAL_DEFINE_LEVEL(Avx512, FIELDCAL_TARGET_V4)
+#endif
+#undef FIELDCAL_DEFINE_LEVEL
+#undef FIELDCAL_DEFINE_SUM
+
+bool cpuSupports(SimdLevel level) {
+  switch (level) {
+    case SimdLevel::Auto:
+    case SimdLevel::Baseline: return true;
+#if FIELDCAL_HAVE_DISPATCH
+    case SimdLevel::Avx2:
+      return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+    case SimdLevel::Avx512:
+      return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+             __builtin_cpu_supports("avx512vl") && cpuSupports(SimdLevel::Avx2);
+#else
+    default: return false;
+#endif
+  }
+  return false;
+}
+
+SimdLevel resolve(SimdLevel level) {
+  if (level != SimdLevel::Auto) {
+    if (!cpuSupports(level)) throw std::invalid_argument(std::string("this CPU or build cannot run SIMD level ") + simdLevelName(level));
+    return level;
+  }
+  if (cpuSupports(SimdLevel::Avx512)) return SimdLevel::Avx512;
+  if (cpuSupports(SimdLevel::Avx2)) return SimdLevel::Avx2;
+  return SimdLevel::Baseline;
+}
+
+SumFn pickSum(const Kernel& k, SimdLevel level) {
+#if FIELDCAL_HAVE_DISPATCH
+  if (level == SimdLevel::Avx512) return pickAvx512(k);
+  if (level == SimdLevel::Avx2) return pickAvx2(k);
+#endif
+  (void)level;
+  return pickBaseline(k);
 }
 
 }  // namespace
@@ -117,8 +164,9 @@ struct Corrector::Impl {
   double poly[4][3] = {};
   bool addInput = false;
   SumFn sum = nullptr;
+  SimdLevel level = SimdLevel::Baseline;
 
-  explicit Impl(const Model& m)
+  Impl(const Model& m, SimdLevel requested)
       : model(m),
         n(m.centers.size()),
         padded((n + kPad - 1) / kPad * kPad),
@@ -136,7 +184,8 @@ struct Corrector::Impl {
     for (int r = 0; r < 4; ++r)
       for (int c = 0; c < 3; ++c) poly[r][c] = m.polyCoefficients(r, c);
     addInput = m.target == Target::Displacement;
-    sum = pickSum(m.kernel);
+    level = resolve(requested);
+    sum = pickSum(m.kernel, level);
   }
 
   void correct(const double* in, double* out) const noexcept {
@@ -153,7 +202,20 @@ struct Corrector::Impl {
   }
 };
 
-Corrector::Corrector(const Model& model) : impl_(std::make_unique<Impl>(model)) {}
+const char* simdLevelName(SimdLevel level) {
+  switch (level) {
+    case SimdLevel::Auto: return "auto";
+    case SimdLevel::Baseline: return "baseline";
+    case SimdLevel::Avx2: return "avx2";
+    case SimdLevel::Avx512: return "avx512";
+  }
+  return "auto";
+}
+
+Corrector::Corrector(const Model& model, SimdLevel level)
+    : impl_(std::make_unique<Impl>(model, level)) {}
+bool Corrector::supports(SimdLevel level) { return cpuSupports(level); }
+SimdLevel Corrector::simdLevel() const noexcept { return impl_->level; }
 Corrector::~Corrector() = default;
 Corrector::Corrector(Corrector&&) noexcept = default;
 Corrector& Corrector::operator=(Corrector&&) noexcept = default;

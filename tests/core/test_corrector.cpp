@@ -32,6 +32,37 @@ TEST(Corrector, MatchesScalarReferenceForEveryKernelAndPadding) {
   }
 }
 
+TEST(Corrector, EveryCompiledSimdPathMatchesTheScalarReference) {
+  auto s = fieldcal::testing::latticeSnapshot(5, 5, 5);  // 125 nodes: not a multiple of 8
+  FitProblem problem(s.measuredPoints(), s.truePoints());
+  int tested = 0;
+  for (SimdLevel level : {SimdLevel::Baseline, SimdLevel::Avx2, SimdLevel::Avx512}) {
+    if (!Corrector::supports(level)) {
+      EXPECT_THROW(Corrector(problem.fit(FitOptions{}).model, level), std::invalid_argument);
+      continue;
+    }
+    ++tested;
+    for (Kernel k : {Kernel::hmq(), Kernel::rmq(), Kernel{KernelFamily::Multiquadric, 0.25},
+                     Kernel::polyharmonic(1), Kernel::polyharmonic(3)}) {
+      FitOptions o;
+      o.kernel = k;
+      o.r2 = 500;
+      FitResult r = problem.fit(o);
+      Corrector c(r.model, level);
+      EXPECT_EQ(c.simdLevel(), level);
+      for (const auto& q : fieldcal::testing::queryPoints(200, 17)) {
+        Eigen::Vector3d ref = r.model.evaluate(q);
+        // Tolerance: 1e-12 relative (lane-wise partial sums and FMA contraction differ
+        // from the sequential scalar sum by a few ulps of the largest terms).
+        EXPECT_LT((c.correct(q) - ref).norm(), 1e-12 * std::max(1.0, ref.norm()))
+            << simdLevelName(level) << " " << k.name();
+      }
+    }
+  }
+  EXPECT_GE(tested, 1);
+  EXPECT_NE(Corrector(problem.fit(FitOptions{}).model).simdLevel(), SimdLevel::Auto);
+}
+
 TEST(Corrector, BatchEqualsSingleAndAliasingWorks) {
   auto s = fieldcal::testing::latticeSnapshot();
   FitResult r = FitProblem(s.measuredPoints(), s.truePoints()).fit(FitOptions{});

@@ -13,9 +13,19 @@
 
 namespace fieldcal {
 
+// Instruction sets the direct sum is compiled for. Auto picks the best the running CPU
+// supports (checked once at construction), so one binary runs at full speed on AVX2 and
+// AVX-512 machines; the explicit levels exist so tests and benchmarks can pin a path.
+enum class SimdLevel { Auto, Baseline, Avx2, Avx512 };
+const char* simdLevelName(SimdLevel level);
+
 class Corrector {
  public:
-  explicit Corrector(const Model& model);
+  explicit Corrector(const Model& model, SimdLevel level = SimdLevel::Auto);
+  // Whether this build and CPU can run `level` (Baseline and Auto always can).
+  static bool supports(SimdLevel level);
+  // The level actually used (never Auto).
+  SimdLevel simdLevel() const noexcept;
   ~Corrector();
   Corrector(const Corrector&) = delete;
   Corrector& operator=(const Corrector&) = delete;
