@@ -35,6 +35,7 @@ ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent
   slider_ = new QSlider(Qt::Horizontal, fitBox);
   slider_->setObjectName(QStringLiteral("r2Slider"));
   slider_->setRange(0, kSliderSteps);
+  slider_->setPageStep(kSliderSteps / 20);
   slider_->setToolTip(tr("R² on a logarithmic scale; drag to refit and watch the tracks"));
   spin_ = new QDoubleSpinBox(fitBox);
   spin_->setObjectName(QStringLiteral("r2SpinBox"));
@@ -137,7 +138,10 @@ ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent
   connect(tracks_, &QPushButton::clicked, this, [this] { doc_->selectR2(R2Method::Tracks); });
   connect(auto_, &QPushButton::clicked, this, [this] { doc_->selectR2(R2Method::Auto); });
 
-  connect(doc_, &Document::snapshotChanged, this, &ControlPanel::syncFromDocument);
+  connect(doc_, &Document::snapshotChanged, this, [this] {
+    rangeFor_ = nullptr;  // new snapshot: new slider range
+    syncFromDocument();
+  });
   connect(doc_, &Document::tracksChanged, this, &ControlPanel::syncFromDocument);
   connect(doc_, &Document::optionsChanged, this, &ControlPanel::syncFromDocument);
   connect(doc_, &Document::fitFinished, this, &ControlPanel::showFit);
@@ -146,7 +150,7 @@ ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent
     selection_->setText(tr("Choosing R² (%1)…").arg(m));
   });
   connect(doc_, &Document::selectionFinished, this, [this](const QString& m, double r2) {
-    selection_->setText(tr("%1 chose R² = %2 %3²").arg(m, num(r2, 4), doc_->unitName()));
+    selection_->setText(tr("%1 chose R² = %2 %3").arg(m, num(r2, 4), doc_->unitName() + QStringLiteral("²")));
   });
   connect(doc_, &Document::selectionDropped, this, [this](const QString&) { selection_->clear(); });
   connect(doc_, &Document::selectionFailed, this, [this](const QString& m, const QString& msg) {
@@ -181,9 +185,18 @@ void ControlPanel::syncFromDocument() {
   setEnabled(has);
   const FitOptions o = doc_->options();
   if (has) {
-    auto range = doc_->r2Range();
-    lo_ = std::min(range.first, o.r2 > 0 ? o.r2 : range.first);
-    hi_ = std::max(range.second, o.r2);
+    // The slider spans the core's search range for this snapshot; it only grows (to
+    // include a typed-in R^2), so it does not jump under the user's hand.
+    const auto range = doc_->r2Range();
+    if (doc_->problem() != rangeFor_) {
+      rangeFor_ = doc_->problem();
+      lo_ = range.first;
+      hi_ = range.second;
+    }
+    if (o.r2 > 0.0) {
+      lo_ = std::min(lo_, o.r2);
+      hi_ = std::max(hi_, o.r2);
+    }
     if (!(lo_ > 0.0) || !(hi_ > lo_)) { lo_ = 1.0; hi_ = 1e4; }
   }
   const QSignalBlocker b1(slider_), b2(spin_), b3(kernel_), b4(target_), b5(poly_), b6(smoothing_);
@@ -191,7 +204,7 @@ void ControlPanel::syncFromDocument() {
   spin_->setSingleStep(std::max(o.r2 * 0.05, 1e-4));
   spin_->setValue(o.r2);
   const QString unit = doc_->unitName();
-  unitLabel_->setText(QStringLiteral("%1²").arg(unit));
+  unitLabel_->setText(unit + QStringLiteral("²"));
   const double h = doc_->nodeSpacing();
   ratio_->setText(h > 0 ? tr("R/h = %1").arg(fixed(std::sqrt(o.r2) / h)) : QString());
   ratio_->setToolTip(h > 0 ? tr("R relative to the mean nearest-neighbour node spacing h = %1 %2").arg(num(h), unit) : QString());
@@ -243,7 +256,9 @@ void ControlPanel::showFit() {
   table_->setToolTip(tr("Deviation from the true line in the two fixed coordinates, in %1").arg(unit));
   if (!tracks || !state || !state->evaluation) {
     table_->setRowCount(0);
-    overall_->setText(tracks ? tr("Waiting for a fit…") : tr("Open a tracks file to see how straight lines come out."));
+    if (!tracks) overall_->setText(tr("Open a tracks file to see how straight lines come out."));
+    else if (state && !state->ok()) overall_->setText(tr("No corrected tracks: the fit failed."));
+    else overall_->setText(tr("Waiting for a fit…"));
     return;
   }
   const TrackEvaluation& ev = *state->evaluation;

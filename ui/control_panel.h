@@ -66,6 +66,7 @@ class ControlPanel : public QWidget {
   QLabel* overall_;
   QLabel* node_;
   double lo_ = 1.0, hi_ = 1.0e4;
+  const void* rangeFor_ = nullptr;  // the FitProblem the slider range was computed for
 };
 
 }  // namespace fieldcal::ui

@@ -105,9 +105,9 @@ DistortionView::DistortionView(QWidget* parent) : QVTKOpenGLNativeWidget(parent)
   auto arrow = vtkSmartPointer<vtkArrowSource>::New();
   arrow->SetTipResolution(12);
   arrow->SetShaftResolution(8);
-  arrow->SetShaftRadius(0.025);
-  arrow->SetTipRadius(0.075);
-  arrow->SetTipLength(0.25);
+  arrow->SetShaftRadius(0.035);
+  arrow->SetTipRadius(0.1);
+  arrow->SetTipLength(0.28);
   glyphs_->SetSourceConnection(arrow->GetOutputPort());
   glyphs_->SetVectorModeToUseVector();
   glyphs_->SetScaleModeToScaleByVector();

@@ -96,6 +96,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   plotDock->setWidget(plots_);
   plots_->setMinimumHeight(230);
   addDockWidget(Qt::BottomDockWidgetArea, plotDock);
+  // The calibration dock runs the full height so the deviation table has room.
+  setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
 
   fitLabel_ = new QLabel(this);
   fitLabel_->setObjectName(QStringLiteral("fitSummary"));
@@ -484,8 +486,8 @@ void MainWindow::updateStatus() {
     return;
   }
   const QString u = doc_->unitName();
-  QString text = tr("%1 nodes · R² = %2 %3² · %4").arg(doc_->snapshot()->nodes.size())
-                     .arg(QString::number(doc_->options().r2, 'g', 4), u,
+  QString text = tr("%1 nodes · R² = %2 %3 · %4").arg(doc_->snapshot()->nodes.size())
+                     .arg(QString::number(doc_->options().r2, 'g', 4), u + QStringLiteral("²"),
                           QString::fromStdString(doc_->selectionInfo().method));
   if (state && state->ok() && state->evaluation)
     text += tr(" · tracks max %1 → %2 %3").arg(state->evaluation->before.max, 0, 'f', 2)

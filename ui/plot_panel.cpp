@@ -102,7 +102,7 @@ void PlotPanel::updateDistortion() {
 void PlotPanel::updateObjective() {
   const CurvesOutcome& c = doc_->curves();
   const QString unit = doc_->unitName();
-  objective_->setAxisLabels(tr("R² (%1²)").arg(unit), tr("error (%1)").arg(unit));
+  objective_->setAxisLabels(tr("R² (%1)").arg(unit + QStringLiteral("²")), tr("error (%1)").arg(unit));
   QVector<PlotWidget::Series> series;
   if (!c.loocv.r2.empty())
     series.push_back({tr("leave-one-out RMS"), toPoints(c.loocv), QColor(40, 90, 190), Qt::SolidLine});
@@ -127,7 +127,7 @@ void PlotPanel::updateRepeatability() {
   repeatability_->clear();
   if (!cmp) return;
   const QString unit = doc_->unitName();
-  repeatability_->setAxisLabels(tr("distance between corresponding nodes (%1)").arg(unit), tr("nodes"));
+  repeatability_->setAxisLabels(tr("|A − B| per node (%1)").arg(unit), tr("nodes"));
   repeatability_->setBars(toBars(cmp->histogram, QColor(170, 60, 150)));
   QStringList notes = statsNotes(cmp->stats, unit);
   notes.prepend(tr("matched by %1").arg(QString::fromStdString(cmp->matchedBy)));

@@ -44,7 +44,22 @@ QVector<double> logTicks(double lo, double hi) {
   return ticks;
 }
 
-QString tickLabel(double v) { return QString::number(v, 'g', 3); }
+// Powers of ten from 10^3 up (and below 10^-2) as 10 with a superscript exponent, which
+// stays short on a crowded log axis; everything else as plain numbers.
+QString tickLabel(double v) {
+  if (v > 0.0) {
+    const double e = std::log10(v);
+    const long n = std::lround(e);
+    if (std::abs(e - static_cast<double>(n)) < 1e-9 && (n >= 3 || n <= -3)) {
+      static const QString sup = QString::fromUtf8("⁰¹²³⁴⁵⁶⁷⁸⁹");
+      QString out = QStringLiteral("10");
+      if (n < 0) out += QChar(0x207B);
+      for (QChar c : QString::number(std::abs(n))) out += sup[c.digitValue()];
+      return out;
+    }
+  }
+  return QString::number(v, 'g', 3);
+}
 
 }  // namespace
 
