@@ -16,6 +16,7 @@
 #include "fieldcal/corrector.h"
 #include "fieldcal/fit.h"
 #include "fieldcal/r2_select.h"
+#include "fieldcal/snapshot.h"
 
 namespace fieldcal::cli {
 
@@ -35,6 +36,9 @@ const char* kUsage =
     "  --threads T   threads for the batch measurement (default 1; 0 = all cores)\n"
     "  --simd auto|baseline|avx2|avx512\n"
     "                pin the corrector's instruction set (default auto: the best the CPU has)\n"
+    "  --snapshot F  time on the nodes of this snapshot instead of a synthetic site\n"
+    "                (readings uniform in its measured bounding box; --centers is ignored)\n"
+    "  --r2 VALUE    R^2 of the timed fit (default h^2, h the mean node spacing)\n"
     "  --json        print one JSON object\n";
 
 using Clock = std::chrono::steady_clock;
@@ -83,7 +87,8 @@ void syntheticSite(int n, std::vector<Eigen::Vector3d>& meas, std::vector<Eigen:
 int cmdBench(int argc, char** argv) {
   return guarded("fieldcal-cli bench", kUsage, [&]() -> int {
     Args args(argc, argv, kFirstOption,
-              {{"centers", true, ""}, {"points", true, ""}, {"threads", true, ""}, {"json", false, ""}, {"simd", true, ""}});
+              {{"centers", true, ""}, {"points", true, ""}, {"threads", true, ""}, {"json", false, ""}, {"simd", true, ""},
+               {"snapshot", true, ""}, {"r2", true, ""}});
     if (printHelpIfAsked(args, kUsage)) return 0;
     if (!args.positionals().empty()) throw UsageError("bench takes no positional arguments");
     long n = args.integer("centers").value_or(144);
@@ -95,7 +100,19 @@ int cmdBench(int argc, char** argv) {
     unsigned usedThreads = threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : unsigned(threads);
 
     std::vector<Eigen::Vector3d> meas, truth;
-    syntheticSite(int(n), meas, truth);
+    if (auto snapPath = args.value("snapshot")) {
+      Snapshot snap = readSnapshotFile(*snapPath);
+      meas = snap.measuredPoints();
+      truth = snap.truePoints();
+      n = long(meas.size());
+    } else {
+      syntheticSite(int(n), meas, truth);
+    }
+    Eigen::Vector3d lo = meas.front(), hi = meas.front();
+    for (const auto& p : meas) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
     // Small fits are timed as the best of repeated runs; large ones once.
     const int repeats = n <= 1000 ? 5 : 1;
     const double minSeconds = n <= 1000 ? 0.05 : 0.0;
@@ -103,7 +120,8 @@ int cmdBench(int argc, char** argv) {
     FitProblem problem(meas, truth);
     FitOptions opt;
     double h = problem.meanNearestNeighbour();
-    opt.r2 = h * h;
+    opt.r2 = args.number("r2").value_or(h * h);
+    if (!(opt.r2 > 0)) throw UsageError("--r2 must be positive");
     FitResult fit = problem.fit(opt);
     double fitMs = 1e3 * timeBest([&] { (void)problem.fit(opt); }, repeats, minSeconds);
     double looMs = n <= 5000 ? 1e3 * timeBest([&] { (void)problem.leaveOneOut(opt); }, repeats, minSeconds) : -1;
@@ -118,8 +136,9 @@ int cmdBench(int argc, char** argv) {
     Corrector corrector(fit.model, level);
     std::vector<double> in(3 * std::size_t(m)), out(3 * std::size_t(m));
     std::mt19937_64 rng(7);
-    std::uniform_real_distribution<double> u(0, 240);
-    for (auto& v : in) v = u(rng);
+    std::uniform_real_distribution<double> u(0, 1);
+    for (std::size_t j = 0; j < std::size_t(m); ++j)
+      for (int k = 0; k < 3; ++k) in[3 * j + std::size_t(k)] = lo[k] + u(rng) * (hi[k] - lo[k]);
 
     // The hot path: one reading at a time, as a tracker loop calls it.
     double single = timeBest([&] {
@@ -164,6 +183,7 @@ int cmdBench(int argc, char** argv) {
                           {"baseline_ns_per_point", nsBase},
                           {"ratio_to_baseline", nsSingle / nsBase},
                           {"baseline_max_rel_diff", maxDiff},
+                          {"r2", opt.r2},
                           {"fit_ms", fitMs},
                           {"prepare_ms", prepareMs},
                           {"loocv_ms", looMs}};

@@ -25,33 +25,40 @@ int checkedSize(Eigen::Index n) {
     throw FitError("system too large for the dense solver");
   return int(n);
 }
+// LAPACK dgecon on LU factors: the 1-norm reciprocal condition estimate; 0 for a zero
+// pivot or a non-finite result.
+double estimateRcond(const Eigen::MatrixXd& lu, double anorm) {
+  const int n = int(lu.rows());
+  if (n == 0 || !(anorm > 0) || !std::isfinite(anorm)) return 0.0;
+  for (int i = 0; i < n; ++i)
+    if (lu(i, i) == 0.0 || !std::isfinite(lu(i, i))) return 0.0;
+  std::vector<double> work(4 * std::size_t(n));
+  std::vector<int> iwork(static_cast<std::size_t>(n));
+  int info = 0;
+  double rcond = 0.0;
+  dgecon_("1", &n, lu.data(), &n, &anorm, &rcond, work.data(), iwork.data(), &info, 1);
+  return (info == 0 && std::isfinite(rcond)) ? rcond : 0.0;
+}
 }  // namespace
 
-DenseLU::DenseLU(Eigen::MatrixXd matrix) {
-  if (matrix.cols() != matrix.rows()) throw FitError("DenseLU: matrix is not square");
-  if (matrix.rows() < kLapackMinSize) {
-    small_.emplace(matrix);
-    rcond_ = small_->rcond();
-    // Eigen does not report a zero pivot; an exactly singular U shows as rcond 0 or NaN.
-    if (!std::isfinite(rcond_)) rcond_ = 0.0;
+DenseLU::DenseLU(Eigen::MatrixXd matrix) : lu_(std::move(matrix)) {
+  if (lu_.cols() != lu_.rows()) throw FitError("DenseLU: matrix is not square");
+  if (lu_.rows() < kLapackMinSize) {
+    const int n = int(lu_.rows());
+    double anorm = n ? lu_.cwiseAbs().colwise().sum().maxCoeff() : 0.0;
+    small_.emplace(lu_);  // factorises lu_ in place
+    // Eigen's own rcond() costs four times the factorisation here; LAPACK's estimator
+    // works on the same L\U layout (the row permutation does not change the norms).
+    rcond_ = estimateRcond(small_->matrixLU(), anorm);
     info_ = rcond_ > 0 ? 0 : 1;
     return;
   }
-  lu_ = std::move(matrix);
   const int n = checkedSize(lu_.rows());
   double anorm = n ? lu_.cwiseAbs().colwise().sum().maxCoeff() : 0.0;  // 1-norm
   pivots_.resize(std::size_t(n));
   dgetrf_(&n, &n, lu_.data(), &n, pivots_.data(), &info_);
   if (info_ < 0) throw FitError("LAPACK dgetrf rejected its arguments");
-  if (info_ > 0 || !(anorm > 0) || !std::isfinite(anorm)) {
-    rcond_ = 0.0;
-    return;
-  }
-  std::vector<double> work(4 * std::size_t(n));
-  std::vector<int> iwork(static_cast<std::size_t>(n));
-  int info = 0;
-  dgecon_("1", &n, lu_.data(), &n, &anorm, &rcond_, work.data(), iwork.data(), &info, 1);
-  if (info != 0 || !std::isfinite(rcond_)) rcond_ = 0.0;
+  rcond_ = info_ > 0 ? 0.0 : estimateRcond(lu_, anorm);
 }
 
 Eigen::MatrixXd DenseLU::solve(const Eigen::MatrixXd& rhs) const {
@@ -70,7 +77,11 @@ Eigen::MatrixXd DenseLU::solve(const Eigen::MatrixXd& rhs) const {
 }
 
 Eigen::MatrixXd DenseLU::takeInverse() {
-  if (small_) return small_->inverse();
+  if (small_) {
+    Eigen::MatrixXd inv = small_->inverse();
+    small_.reset();
+    return inv;
+  }
   const int n = int(lu_.rows());
   if (info_ != 0) {
     lu_.setConstant(std::numeric_limits<double>::quiet_NaN());

@@ -24,16 +24,24 @@ class DenseLU {
  public:
   // Factorises `matrix` (taken over); computes the 1-norm reciprocal condition estimate.
   explicit DenseLU(Eigen::MatrixXd matrix);
+  // The Eigen path keeps a reference into lu_: not copyable or movable.
+  DenseLU(const DenseLU&) = delete;
+  DenseLU& operator=(const DenseLU&) = delete;
   // False when a pivot is exactly zero (the matrix is singular).
   bool nonsingular() const { return info_ == 0; }
   double rcond() const { return rcond_; }
   Eigen::MatrixXd solve(const Eigen::MatrixXd& rhs) const;
   // The inverse, computed in place from the factors (the factors are then gone).
   Eigen::MatrixXd takeInverse();
+  // Gives the storage back (for reuse); the factorisation is then gone.
+  Eigen::MatrixXd release() {
+    small_.reset();
+    return std::move(lu_);
+  }
 
  private:
-  std::optional<Eigen::PartialPivLU<Eigen::MatrixXd>> small_;  // the Eigen path
-  Eigen::MatrixXd lu_;
+  Eigen::MatrixXd lu_;  // the factors (both paths factorise in place)
+  std::optional<Eigen::PartialPivLU<Eigen::Ref<Eigen::MatrixXd>>> small_;  // the Eigen path
   std::vector<int> pivots_;
   int info_ = 0;
   double rcond_ = 0.0;

@@ -100,13 +100,12 @@ void validateFitOptions(const FitOptions& o, std::size_t nodes,
   }
 }
 
-ScaledSystem assembleSystem(const Eigen::MatrixXd& dist2,
-                            const std::vector<Eigen::Vector3d>& measured, const FitOptions& o) {
+void assembleSystem(const Eigen::MatrixXd& dist2, const std::vector<Eigen::Vector3d>& measured,
+                    const FitOptions& o, ScaledSystem& sys) {
   const long n = dist2.rows();
   const long m = polyTermCount(o.poly);
-  ScaledSystem sys;
   Eigen::MatrixXd& M = sys.matrix;
-  M = Eigen::MatrixXd::Zero(n + m, n + m);
+  M.setZero(n + m, n + m);
   double maxKernel = 0;
   for (long j = 0; j < n; ++j)
     for (long i = j; i < n; ++i) {
@@ -117,7 +116,7 @@ ScaledSystem assembleSystem(const Eigen::MatrixXd& dist2,
     }
   if (o.smoothing > 0) M.topLeftCorner(n, n).diagonal().array() += o.smoothing;
   sys.scale = Eigen::VectorXd::Ones(n + m);
-  if (m == 0) return sys;
+  if (m == 0) return;
   if (!(maxKernel > 0)) maxKernel = 1;
   sys.scale(n) = maxKernel;  // the constant column's entries are 1
   if (m == 4)
@@ -132,7 +131,6 @@ ScaledSystem assembleSystem(const Eigen::MatrixXd& dist2,
       for (long k = 0; k < 3; ++k)
         M(i, n + 1 + k) = M(n + 1 + k, i) = measured[size_t(i)][k] * sys.scale(n + 1 + k);
   }
-  return sys;
 }
 
 Eigen::MatrixXd assembleTargets(const std::vector<Eigen::Vector3d>& measured,
@@ -149,6 +147,16 @@ Eigen::MatrixXd assembleTargets(const std::vector<Eigen::Vector3d>& measured,
 }
 
 }  // namespace detail
+
+namespace {
+// Small systems reuse one matrix per thread: the interactive R^2 slider refits many times
+// a second, and a fresh ~200 KB buffer per fit costs more in page faults than the LU.
+constexpr long kWorkspaceReuseLimit = 400;
+Eigen::MatrixXd& threadWorkspace() {
+  thread_local Eigen::MatrixXd workspace;
+  return workspace;
+}
+}  // namespace
 
 FitProblem::FitProblem(std::vector<Eigen::Vector3d> measured, std::vector<Eigen::Vector3d> truth)
     : measured_(std::move(measured)), truth_(std::move(truth)) {
@@ -187,14 +195,19 @@ FitResult FitProblem::fit(const FitOptions& o) const {
   detail::validateFitOptions(o, size(), measured_);
   const long n = long(size());
   const int m = polyTermCount(o.poly);
-  detail::ScaledSystem sys = detail::assembleSystem(dist2_, measured_, o);
+  const bool reuse = n + m < kWorkspaceReuseLimit;
+  detail::ScaledSystem sys;
+  if (reuse) sys.matrix = std::move(threadWorkspace());
+  detail::assembleSystem(dist2_, measured_, o, sys);
   // The targets' polynomial rows are zero, so D y = y.
   Eigen::MatrixXd Y = detail::assembleTargets(measured_, truth_, o.target, m);
   detail::DenseLU lu(std::move(sys.matrix));  // in place: one N x N matrix besides dist2
   Eigen::MatrixXd Z = lu.solve(Y);  // one factorisation, three right-hand sides
   Eigen::MatrixXd X = sys.scale.asDiagonal() * Z;
+  const double rcond = lu.rcond();
+  if (reuse) threadWorkspace() = lu.release();
   FitResult r;
-  r.diagnostics.rcond = lu.rcond();
+  r.diagnostics.rcond = rcond;
   if (!X.allFinite() || !(r.diagnostics.rcond >= detail::kMinRcond))
     throw FitError("the interpolation system is singular or too ill-conditioned (rcond " +
                    formatDouble(r.diagnostics.rcond) + "); try a smaller R^2, smoothing, or " +
@@ -237,7 +250,8 @@ LeaveOneOut FitProblem::leaveOneOut(const FitOptions& o) const {
   detail::validateFitOptions(o, size(), measured_);
   const long n = long(size());
   const int m = polyTermCount(o.poly);
-  detail::ScaledSystem sys = detail::assembleSystem(dist2_, measured_, o);
+  detail::ScaledSystem sys;
+  detail::assembleSystem(dist2_, measured_, o, sys);
   Eigen::MatrixXd Y = detail::assembleTargets(measured_, truth_, o.target, m);
   detail::DenseLU lu(std::move(sys.matrix));  // in place: no second N x N matrix
   if (!(lu.rcond() >= detail::kMinRcond))

@@ -29,9 +29,9 @@ struct ScaledSystem {
   Eigen::VectorXd scale;   // diagonal of D
 };
 
-ScaledSystem assembleSystem(const Eigen::MatrixXd& dist2,
-                            const std::vector<Eigen::Vector3d>& measured,
-                            const FitOptions& options);
+// Fills `sys` (reusing its matrix's storage when the size matches).
+void assembleSystem(const Eigen::MatrixXd& dist2, const std::vector<Eigen::Vector3d>& measured,
+                    const FitOptions& options, ScaledSystem& sys);
 
 // Right-hand sides (N + m) x 3: the targets, then zeros for the side conditions.
 Eigen::MatrixXd assembleTargets(const std::vector<Eigen::Vector3d>& measured,
