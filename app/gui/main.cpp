@@ -16,7 +16,61 @@
 #include "fieldcal/version.h"
 #include "main_window.h"
 
+namespace {
+
+struct Options {
+  QCommandLineOption compare{QStringLiteral("compare"), QStringLiteral("Compare with a second snapshot of the same site."), QStringLiteral("B.csv")};
+  QCommandLineOption screenshot{QStringLiteral("screenshot"), QStringLiteral("Render the whole window to a PNG and exit (use xvfb-run without a display)."), QStringLiteral("OUT.png")};
+  QCommandLineOption size{QStringLiteral("size"), QStringLiteral("Window size for --screenshot (default 1280x860)."), QStringLiteral("WxH"), QStringLiteral("1280x860")};
+  QCommandLineOption sample{QStringLiteral("sample"), QStringLiteral("Open bundled sample site NAME (ac, dc, ac-repeat)."), QStringLiteral("NAME")};
+  QCommandLineOption r2{QStringLiteral("r2"), QStringLiteral("Start with this R² (a number in the file's units², or franke, loocv, tracks, auto)."), QStringLiteral("VALUE")};
+};
+
+void configure(QCommandLineParser& parser, const Options& o) {
+  parser.setApplicationDescription(QStringLiteral(
+      "Inspect an electromagnetic tracker's distortion, choose R² and export a calibration.\n"
+      "With no snapshot the bundled sample site opens. See docs/USER_GUIDE.md."));
+  parser.addHelpOption();
+  parser.addVersionOption();
+  parser.addPositionalArgument(QStringLiteral("snapshot"), QStringLiteral("Snapshot CSV (default: the bundled sample site)"), QStringLiteral("[SNAPSHOT.csv"));
+  parser.addPositionalArgument(QStringLiteral("tracks"), QStringLiteral("Straight-line tracks CSV (default: tracks.csv beside the snapshot)"), QStringLiteral("[TRACKS.csv]]"));
+  parser.addOptions({o.compare, o.screenshot, o.size, o.sample, o.r2});
+}
+
+bool wantsHelpOrVersion(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const QByteArray a(argv[i]);
+    if (a == "-h" || a == "--help" || a == "-?" || a == "--help-all" || a == "-v" || a == "--version") return true;
+  }
+  return false;
+}
+
+bool haveDisplay() {
+  return !qEnvironmentVariableIsEmpty("DISPLAY") || !qEnvironmentVariableIsEmpty("WAYLAND_DISPLAY") ||
+         !qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM");
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  const Options opt;
+  if (wantsHelpOrVersion(argc, argv)) {
+    // --help and --version need no display.
+    QCoreApplication app(argc, argv);
+    QCoreApplication::setApplicationName(QStringLiteral("fieldcal"));
+    QCoreApplication::setApplicationVersion(QString::fromLatin1(fieldcal::kVersion));
+    QCommandLineParser parser;
+    configure(parser, opt);
+    parser.process(app);
+    return 0;
+  }
+  if (!haveDisplay()) {
+    std::fprintf(stderr,
+                 "fieldcal: no display. To render headless, run it under Xvfb:\n"
+                 "  xvfb-run -a -s \"-screen 0 1280x1024x24\" fieldcal [FILES] --screenshot OUT.png\n");
+    return 2;
+  }
+
   // VTK needs its OpenGL format set before the QApplication exists.
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
   QApplication app(argc, argv);
@@ -25,19 +79,13 @@ int main(int argc, char** argv) {
   QApplication::setApplicationVersion(QString::fromLatin1(fieldcal::kVersion));
 
   QCommandLineParser parser;
-  parser.setApplicationDescription(QStringLiteral(
-      "Inspect an electromagnetic tracker's distortion, choose R² and export a calibration."));
-  parser.addHelpOption();
-  parser.addVersionOption();
-  parser.addPositionalArgument(QStringLiteral("snapshot"), QStringLiteral("Snapshot CSV (default: the bundled sample site)"), QStringLiteral("[SNAPSHOT.csv"));
-  parser.addPositionalArgument(QStringLiteral("tracks"), QStringLiteral("Straight-line tracks CSV"), QStringLiteral("[TRACKS.csv]]"));
-  const QCommandLineOption compareOpt(QStringLiteral("compare"), QStringLiteral("Compare with a second snapshot of the same site."), QStringLiteral("B.csv"));
-  const QCommandLineOption shotOpt(QStringLiteral("screenshot"), QStringLiteral("Render the window to a PNG and exit."), QStringLiteral("OUT.png"));
-  const QCommandLineOption sizeOpt(QStringLiteral("size"), QStringLiteral("Window size for --screenshot (default 1280x860)."), QStringLiteral("WxH"), QStringLiteral("1280x860"));
-  const QCommandLineOption sampleOpt(QStringLiteral("sample"), QStringLiteral("Open bundled sample site NAME (ac, dc, ac-repeat)."), QStringLiteral("NAME"));
-  const QCommandLineOption r2Opt(QStringLiteral("r2"), QStringLiteral("Start with this R² (a number in the file's units², or franke, loocv, tracks, auto)."), QStringLiteral("VALUE"));
-  parser.addOptions({compareOpt, shotOpt, sizeOpt, sampleOpt, r2Opt});
+  configure(parser, opt);
   parser.process(app);
+  const QCommandLineOption& compareOpt = opt.compare;
+  const QCommandLineOption& shotOpt = opt.screenshot;
+  const QCommandLineOption& sizeOpt = opt.size;
+  const QCommandLineOption& sampleOpt = opt.sample;
+  const QCommandLineOption& r2Opt = opt.r2;
 
   const QStringList args = parser.positionalArguments();
   if (args.size() > 2) {

@@ -28,6 +28,8 @@ function(fieldcal_ui_test name)
     endif()
     add_test(NAME ui.${name}
       COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:${name}>)
+    # Two `xvfb-run -a` starting at once can pick the same display number.
+    set_tests_properties(ui.${name} PROPERTIES RESOURCE_LOCK xvfb)
   else()
     add_test(NAME ui.${name} COMMAND ${name})
   endif()
