@@ -96,8 +96,8 @@ DistortionView::DistortionView(QWidget* parent) : QVTKOpenGLNativeWidget(parent)
   measured_->GetProperty()->SetPointSize(7.0f);
   measured_->GetProperty()->RenderPointsAsSpheresOn();
   measured_->PickableOn();
-  true_ = makeActor(0.45, 0.45, 0.45, 1.0);
-  true_->GetProperty()->SetOpacity(0.35);
+  true_ = makeActor(0.15, 0.55, 0.55, 1.5);  // faint teal: apart from the grey grid
+  true_->GetProperty()->SetOpacity(0.4);
   true_->GetProperty()->SetPointSize(3.0f);
 
   errorLut_ = makeLut();
@@ -151,10 +151,13 @@ DistortionView::DistortionView(QWidget* parent) : QVTKOpenGLNativeWidget(parent)
   diffMapper->SetScalarModeToUsePointData();
   diffMapper->ScalarVisibilityOn();
 
-  // Legend of the track line styles (top left).
-  const char* legend[3] = {"- - -  raw tracker readings", "-  .  -  corrected", "-----  true line"};
-  const double colors[3][3] = {{0.90, 0.45, 0.05}, {0.05, 0.60, 0.20}, {0.05, 0.05, 0.05}};
-  for (std::size_t i = 0; i < 3; ++i) {
+  // Legend (top left): what each colour and line style is.
+  const char* legend[6] = {"-----  measured lattice (tracker space)", "-----  true lattice",
+                           "-----  comparison snapshot B", "- - -  raw tracker readings",
+                           "-  .  -  corrected readings", "-----  true line"};
+  const double colors[6][3] = {{0.10, 0.22, 0.55}, {0.15, 0.55, 0.55}, {0.80, 0.10, 0.60},
+                               {0.90, 0.45, 0.05}, {0.05, 0.60, 0.20}, {0.05, 0.05, 0.05}};
+  for (std::size_t i = 0; i < legend_.size(); ++i) {
     auto text = vtkSmartPointer<vtkTextActor>::New();
     text->SetInput(legend[i]);
     text->GetTextProperty()->SetColor(colors[i][0], colors[i][1], colors[i][2]);
@@ -163,7 +166,7 @@ DistortionView::DistortionView(QWidget* parent) : QVTKOpenGLNativeWidget(parent)
     text->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
     text->SetPosition(0.015, 0.95 - 0.045 * static_cast<double>(i));
     text->PickableOff();
-    trackLegend_[i] = text;
+    legend_[i] = text;
   }
 
   transmitter_ = makeActor(0.85, 0.1, 0.1);
@@ -206,7 +209,7 @@ DistortionView::DistortionView(QWidget* parent) : QVTKOpenGLNativeWidget(parent)
                         static_cast<vtkProp*>(errorBar_), static_cast<vtkProp*>(diffBar_)}) {
     renderer_->AddViewProp(prop);
   }
-  for (auto& t : trackLegend_) renderer_->AddViewProp(t);
+  for (auto& t : legend_) renderer_->AddViewProp(t);
 
   picker_ = vtkSmartPointer<vtkPointPicker>::New();
   picker_->SetTolerance(0.015);
@@ -257,7 +260,13 @@ void DistortionView::applyVisibility() {
   const bool tracks = hasTracks && layerVisible(Tracks);
   rawTracks_->SetVisibility(tracks);
   trueTracks_->SetVisibility(tracks);
-  for (auto& t : trackLegend_) t->SetVisibility(tracks);
+  const bool shown[6] = {measured_->GetVisibility() != 0, true_->GetVisibility() != 0,
+                         hasCmp && layerVisible(Comparison), tracks, tracks, tracks};
+  int row = 0;
+  for (std::size_t i = 0; i < legend_.size(); ++i) {
+    legend_[i]->SetVisibility(shown[i]);
+    if (shown[i]) legend_[i]->SetPosition(0.015, 0.95 - 0.042 * row++);
+  }
   const auto state = document_ ? document_->fitState() : nullptr;
   correctedTracks_->SetVisibility(tracks && state && state->ok());
   otherLattice_->SetVisibility(hasCmp && layerVisible(Comparison));

@@ -74,7 +74,8 @@ class DistortionView : public QVTKOpenGLNativeWidget {
   vtkSmartPointer<vtkRenderer> renderer_;
   vtkSmartPointer<vtkActor> measured_, true_, arrows_, rawTracks_, correctedTracks_, trueTracks_;
   vtkSmartPointer<vtkActor> otherLattice_, links_, diffNodes_, transmitter_, highlight_;
-  std::array<vtkSmartPointer<vtkActor2D>, 3> trackLegend_;
+  // Legend entries (top left): measured, true, comparison lattice; raw, corrected, true line.
+  std::array<vtkSmartPointer<vtkActor2D>, 6> legend_;
   vtkSmartPointer<vtkBillboardTextActor3D> transmitterLabel_;
   vtkSmartPointer<vtkGlyph3D> glyphs_;
   vtkSmartPointer<vtkLookupTable> errorLut_, diffLut_;

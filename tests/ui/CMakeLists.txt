@@ -43,3 +43,13 @@ fieldcal_ui_test(test_scene_builders)
 fieldcal_ui_test(test_document)
 fieldcal_ui_test(test_widgets DISPLAY)
 fieldcal_ui_test(test_rendering DISPLAY)
+
+# Smoke test of the real executable on the bundled sample site (the README's main job
+# without a display): opens the sample, renders the whole window, writes the PNG, exits 0.
+if(XVFB_RUN AND EXISTS ${PROJECT_SOURCE_DIR}/resources/samples/ac/snapshot.csv)
+  add_test(NAME ui.app_sample_screenshot
+    COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:fieldcal>
+      --screenshot ${CMAKE_CURRENT_BINARY_DIR}/sample_screenshot.png)
+  set_tests_properties(ui.app_sample_screenshot PROPERTIES RESOURCE_LOCK xvfb TIMEOUT 120 LABELS gui
+    ENVIRONMENT "XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config;XDG_RUNTIME_DIR=${CMAKE_CURRENT_BINARY_DIR}/runtime")
+endif()

@@ -114,6 +114,31 @@ class TestDocument : public QObject {
     QVERIFY(!doc.curves().tracks.r2.empty());
   }
 
+  void tracksInOtherUnitsAreConverted() {
+    Document doc;
+    QVERIFY(load(doc, false));
+    // The test tracks rewritten in inches: the document converts them to the snapshot's cm.
+    const TrackSet cm = readTracksFile(test::dataFile("tracks.csv").toStdString());
+    TrackSet in = cm;
+    in.unit = Unit::Inch;
+    for (Track& t : in.tracks)
+      for (TrackSample& s : t.samples) {
+        s.meas /= 2.54;
+        s.truth /= 2.54;
+      }
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("tracks-in.csv"));
+    writeTracksFile(in, path.toStdString());
+    QString error;
+    QVERIFY2(doc.openTracks(path, &error), qPrintable(error));
+    QCOMPARE(doc.tracks()->unit, Unit::Centimetre);
+    const Eigen::Vector3d a = doc.tracks()->tracks[2].samples[4].meas;
+    const Eigen::Vector3d b = cm.tracks[2].samples[4].meas;
+    QVERIFY((a - b).norm() < 1e-9);
+    QVERIFY(doc.waitForIdle());
+    QVERIFY(doc.fitState()->evaluation->after.max < 1.0);
+  }
+
   void selectsR2OffThread() {
     Document doc;
     QVERIFY(load(doc));
