@@ -88,8 +88,10 @@ class TestDocument : public QObject {
     }
     QVERIFY(doc.busy());
     QVERIFY(doc.waitForIdle(20000));
-    // Requests that arrived while a fit ran were coalesced: far fewer fits than requests.
-    QVERIFY2(started.count() < 50, qPrintable(QString::number(started.count())));
+    // Requests that arrived while a fit ran were coalesced: the first fit's result was
+    // stale when it arrived and was dropped, and exactly one more fit ran, for the latest.
+    QCOMPARE(started.count(), 2);
+    QVERIFY(doc.droppedResults() >= 1);
     QVERIFY(finished.count() >= 1);
     auto state = doc.fitState();
     QVERIFY(state && state->ok());
