@@ -38,7 +38,7 @@ target_include_directories(fieldcal_core
     $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE src)
-target_link_libraries(fieldcal_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json Threads::Threads LAPACK::LAPACK)
+target_link_libraries(fieldcal_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json Threads::Threads ${CMAKE_DL_LIBS})
 # -fopenmp-simd lets `#pragma omp simd reduction` vectorise the corrector's direct sum
 # without -ffast-math (no OpenMP runtime is linked); -fno-math-errno lets sqrt vectorise
 # (the core never reads errno after a math call).

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <poll.h>
 #include <unistd.h>
+#include <thread>
 #include <vector>
 
 #include "fieldcal/errors.h"
@@ -80,51 +81,36 @@ class Engine {
       passThrough(raw);
       return;
     }
-    Pending p;
-    p.line = lineNo_;
-    p.text.assign(text);
-    p.cr = cr;
-    if (!splitRaw(p.text, spans_)) return bad(p, 0, "unterminated quoted field");
-    if (spans_.size() != columns_)
-      return bad(p, 0, "expected " + std::to_string(columns_) + " fields, got " + std::to_string(spans_.size()));
-    for (int k = 0; k < 3; ++k) {
-      const Span& s = spans_[xyz_[k]];
-      double v = 0;
-      if (!parseDouble(trimmed(std::string_view(p.text).substr(s.begin, s.end - s.begin)), v))
-        return bad(p, long(s.begin) + 1,
-                   std::string("expected a finite number in column '") + "xyz"[k] + "'");
-      p.in[k] = v * toCal_;
-    }
-    for (int k = 0; k < 3; ++k) p.spans[k] = spans_[xyz_[k]];
-    pending_.push_back(std::move(p));
-    if (pending_.size() >= 65536) flushPending();
+    // Rows are kept as spans of one chunk buffer: no allocation per line on the
+    // (single-threaded) reading side.
+    pending_.push_back({lineNo_, chunk_.size(), text.size(), cr});
+    chunk_.append(text);
+    if (pending_.size() >= kChunkRows) flushPending();
   }
 
-  // Corrects what has been collected and writes it, in input order.
+  // Parses, corrects and formats what has been collected, in input order. Large chunks
+  // are split between threads (parsing and formatting cost more than the correction).
   void flushPending() {
     if (pending_.empty()) return;
-    in_.resize(3 * pending_.size());
-    out_.resize(3 * pending_.size());
-    for (std::size_t i = 0; i < pending_.size(); ++i)
-      for (int k = 0; k < 3; ++k) in_[3 * i + std::size_t(k)] = pending_[i].in[k];
-    corrector_.correctBatch(in_.data(), out_.data(), pending_.size(), opt_.threads);
-    for (std::size_t i = 0; i < pending_.size(); ++i) {
-      const Pending& p = pending_[i];
-      std::size_t pos = 0;
-      // Replace the three spans in order of position.
-      int order[3] = {0, 1, 2};
-      std::sort(order, order + 3, [&](int a, int b) { return p.spans[a].begin < p.spans[b].begin; });
-      for (int k : order) {
-        buf_.append(p.text, pos, p.spans[k].begin - pos);
-        appendDouble(buf_, out_[3 * i + std::size_t(k)] / toCal_);
-        pos = p.spans[k].end;
-      }
-      buf_.append(p.text, pos, std::string::npos);
-      if (p.cr) buf_ += '\r';
-      buf_ += '\n';
+    const std::size_t n = pending_.size();
+    unsigned threads = opt_.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : opt_.threads;
+    threads = unsigned(std::min<std::size_t>(threads, std::max<std::size_t>(1, n / 4096)));
+    parts_.resize(threads);
+    std::size_t per = (n + threads - 1) / threads;
+    std::vector<std::thread> pool;
+    for (unsigned t = 0; t < threads; ++t) {
+      std::size_t b = std::min(n, t * per), e = std::min(n, b + per);
+      if (t + 1 < threads) pool.emplace_back([this, t, b, e] { processRange(b, e, parts_[t]); });
+      else processRange(b, e, parts_[t]);
     }
-    stats.rows += pending_.size();
+    for (auto& th : pool) th.join();
+    for (auto& part : parts_) {
+      buf_ += part.out;
+      stats.rows += part.rows;
+      for (const auto& bad : part.bad) reportBad(bad);  // throws in Stop mode
+    }
     pending_.clear();
+    chunk_.clear();
   }
 
   void flushOutput() {
@@ -144,15 +130,89 @@ class Engine {
   }
 
   long lineNo() const { return lineNo_; }
+  std::size_t buffered() const { return buf_.size(); }
 
  private:
   struct Pending {
     long line = 0;
-    std::string text;
+    std::size_t offset = 0, length = 0;  // within chunk_
     bool cr = false;
-    double in[3] = {0, 0, 0};
-    Span spans[3] = {};
   };
+  struct BadRow {
+    long line;
+    long column;
+    std::string what;
+  };
+  // What one thread made of a range of rows.
+  struct Part {
+    std::string out;
+    std::size_t rows = 0;
+    std::vector<BadRow> bad;
+    std::vector<Span> spans;
+  };
+  static constexpr std::size_t kChunkRows = 16384;
+
+  void processRange(std::size_t b, std::size_t e, Part& part) const {
+    part.out.clear();
+    part.rows = 0;
+    part.bad.clear();
+    for (std::size_t i = b; i < e; ++i) {
+      const Pending& p = pending_[i];
+      const std::string_view text(chunk_.data() + p.offset, p.length);
+      if (!splitRaw(text, part.spans)) {
+        part.bad.push_back({p.line, 0, "unterminated quoted field"});
+      } else if (part.spans.size() != columns_) {
+        part.bad.push_back({p.line, 0, "expected " + std::to_string(columns_) + " fields, got " +
+                                           std::to_string(part.spans.size())});
+      } else {
+        double in[3];
+        Span sp[3];
+        bool good = true;
+        for (int k = 0; k < 3 && good; ++k) {
+          sp[k] = part.spans[xyz_[k]];
+          double v = 0;
+          if (!parseDouble(trimmed(text.substr(sp[k].begin, sp[k].end - sp[k].begin)), v)) {
+            part.bad.push_back({p.line, long(sp[k].begin) + 1,
+                                std::string("expected a finite number in column '") + "xyz"[k] + "'"});
+            good = false;
+          }
+          in[k] = v * toCal_;
+        }
+        if (good) {
+          double out[3];
+          corrector_.correct(in, out);
+          // Replace the three spans in order of position; every other byte is kept.
+          int order[3] = {0, 1, 2};
+          std::sort(order, order + 3, [&](int x, int y) { return sp[x].begin < sp[y].begin; });
+          std::size_t pos = 0;
+          for (int k : order) {
+            part.out.append(text.substr(pos, sp[k].begin - pos));
+            appendDouble(part.out, out[k] / toCal_);
+            pos = sp[k].end;
+          }
+          part.out.append(text.substr(pos));
+          if (p.cr) part.out += '\r';
+          part.out += '\n';
+          ++part.rows;
+          continue;
+        }
+      }
+      if (opt_.onBadLine == OnBadLine::Stop) return;  // rows after a fatal one are not written
+    }
+  }
+
+  void reportBad(const BadRow& bad) {
+    if (opt_.onBadLine == OnBadLine::Stop) {
+      pending_.clear();
+      chunk_.clear();
+      if (!buf_.empty() && !closed_ && !sink_(buf_)) closed_ = true;  // rows before it are complete
+      buf_.clear();
+      throw InputError(opt_.inputName, bad.line, bad.column, bad.what);
+    }
+    ++stats.skipped;
+    std::string msg = InputError(opt_.inputName, bad.line, bad.column, bad.what + " (line skipped)").what();
+    std::fprintf(stderr, "fieldcal-cli correct: warning: %s\n", msg.c_str());
+  }
 
   void passThrough(std::string_view raw) {
     flushPending();  // keep the input order
@@ -195,16 +255,6 @@ class Engine {
     haveHeader_ = true;
   }
 
-  void bad(const Pending& p, long column, const std::string& what) {
-    if (opt_.onBadLine == OnBadLine::Stop) {
-      flushOutput();  // rows before the bad one are complete and correct
-      throw InputError(opt_.inputName, p.line, column, what);
-    }
-    ++stats.skipped;
-    std::string msg = InputError(opt_.inputName, p.line, column, what + " (line skipped)").what();
-    std::fprintf(stderr, "fieldcal-cli correct: warning: %s\n", msg.c_str());
-  }
-
   const Corrector& corrector_;
   const CorrectOptions& opt_;
   const OutputSink& sink_;
@@ -216,7 +266,8 @@ class Engine {
   double toCal_ = 1.0;
   std::vector<Span> spans_;
   std::vector<Pending> pending_;
-  std::vector<double> in_, out_;
+  std::vector<Part> parts_;
+  std::string chunk_;  // text of the pending rows
   std::string buf_;
 };
 
@@ -255,8 +306,9 @@ CorrectStats correctStream(int fd, const Corrector& corrector, const CorrectOpti
     if (carry.size() > options.maxLineBytes)
       throw InputError(options.inputName, engine.lineNo() + 1, 0,
                        "line longer than " + std::to_string(options.maxLineBytes) + " bytes");
-    // Nothing more to read right now: emit what we have, so streams see no delay.
-    if (!inputReady(fd)) engine.flushOutput();
+    // Nothing more to read right now: emit what we have, so streams see no delay; and
+    // never hold more than a few MiB, so memory stays constant on any input size.
+    if (!inputReady(fd) || engine.buffered() > (std::size_t(4) << 20)) engine.flushOutput();
     if (engine.closed()) break;
   }
   if (!engine.closed() && !carry.empty()) engine.line(carry);  // last line without '\n'

@@ -1,5 +1,6 @@
 // Internal: LU factorisation with partial pivoting of a dense square matrix through
-// LAPACK (dgetrf/dgetrs/dgecon/dgetri). On Debian this is OpenBLAS, which picks its
+// LAPACK (dgetrf/dgetrs/dgecon/dgetri), loaded with dlopen on first use (see
+// dense_lu.cpp for why it is not linked). On Debian this is OpenBLAS, which picks its
 // kernels for the running CPU at load time (AVX2, AVX-512) and uses all cores: the fit's
 // equivalent of the corrector's function multi-versioning. The factorisation is done in
 // place, so a fit needs one N x N matrix besides the cached distances.

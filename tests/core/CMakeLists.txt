@@ -13,3 +13,8 @@ target_include_directories(fieldcal_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/tes
 target_link_libraries(fieldcal_core_tests PRIVATE fieldcal::core GTest::gtest_main Threads::Threads)
 fieldcal_warnings(fieldcal_core_tests)
 gtest_discover_tests(fieldcal_core_tests DISCOVERY_TIMEOUT 60)
+
+# The fit's fallback when no LAPACK can be loaded (Eigen's LU for every size).
+add_test(NAME core.fit_without_lapack
+  COMMAND fieldcal_core_tests --gtest_filter=Fit*:R2Select*:Calibration*:CliReference*)
+set_tests_properties(core.fit_without_lapack PROPERTIES ENVIRONMENT "FIELDCAL_NO_LAPACK=1")
