@@ -326,7 +326,15 @@ QString MainWindow::askOpenPath(const QString& title) {
 QString MainWindow::askSavePath(const QString& title, const QString& suggestedName, const QString& filter) {
   if (!interactive_) return {};
   QString dir = startDirectory();
-  return QFileDialog::getSaveFileName(this, title, dir.isEmpty() ? suggestedName : dir + QLatin1Char('/') + suggestedName, filter);
+  // Name exports after the site ("ac-calibration.json"): snapshots are often all called
+  // snapshot.csv, one directory per site.
+  QString name = suggestedName;
+  if (doc_->hasSnapshot()) {
+    const QFileInfo fi(doc_->snapshotPath());
+    const QString site = fi.baseName() == QLatin1String("snapshot") ? fi.absoluteDir().dirName() : fi.baseName();
+    if (!site.isEmpty()) name = site + QLatin1Char('-') + suggestedName;
+  }
+  return QFileDialog::getSaveFileName(this, title, dir.isEmpty() ? name : dir + QLatin1Char('/') + name, filter);
 }
 
 bool MainWindow::openSnapshotFile(const QString& path, bool siblingTracks) {

@@ -15,6 +15,7 @@
 #include "document.h"
 #include "fieldcal/version.h"
 #include "main_window.h"
+#include "sample_data.h"
 
 namespace {
 
@@ -104,7 +105,11 @@ int main(int argc, char** argv) {
     ok = window.openSnapshotFile(args[0], args.size() < 2);
     if (ok && args.size() == 2) ok = window.openTracksFile(args[1]);
   } else {
-    ok = window.openSample(parser.isSet(sampleOpt) ? parser.value(sampleOpt) : QStringLiteral("ac"));
+    const QString site = parser.isSet(sampleOpt) ? parser.value(sampleOpt) : QStringLiteral("ac");
+    // Interactive without bundled data (a bare install): start empty rather than with an
+    // error dialog; the status bar says how to open a snapshot.
+    if (headless || parser.isSet(sampleOpt) || !fieldcal::ui::findSampleSite(site).isEmpty())
+      ok = window.openSample(site);
   }
   if (ok && parser.isSet(compareOpt)) ok = window.openComparisonFile(parser.value(compareOpt));
   if (ok && parser.isSet(r2Opt)) {
