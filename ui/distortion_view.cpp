@@ -177,6 +177,15 @@ DistortionView::DistortionView(QWidget* parent) : QVTKOpenGLNativeWidget(parent)
   transmitterLabel_->GetTextProperty()->SetJustificationToCentered();
   transmitterLabel_->PickableOff();
   highlight_ = makeActor(1.0, 0.85, 0.0);
+  highlight_->GetProperty()->SetOpacity(0.75);
+  pickLabel_ = vtkSmartPointer<vtkBillboardTextActor3D>::New();
+  pickLabel_->GetTextProperty()->SetColor(0.0, 0.0, 0.0);
+  pickLabel_->GetTextProperty()->SetBackgroundColor(1.0, 0.9, 0.3);
+  pickLabel_->GetTextProperty()->SetBackgroundOpacity(0.85);
+  pickLabel_->GetTextProperty()->SetFontSize(14);
+  pickLabel_->GetTextProperty()->BoldOn();
+  pickLabel_->GetTextProperty()->SetJustificationToCentered();
+  pickLabel_->PickableOff();
 
   axes_ = vtkSmartPointer<vtkCubeAxesActor>::New();
   axes_->SetCamera(renderer_->GetActiveCamera());
@@ -205,7 +214,7 @@ DistortionView::DistortionView(QWidget* parent) : QVTKOpenGLNativeWidget(parent)
                         static_cast<vtkProp*>(correctedTracks_), static_cast<vtkProp*>(otherLattice_),
                         static_cast<vtkProp*>(links_), static_cast<vtkProp*>(diffNodes_),
                         static_cast<vtkProp*>(transmitter_),
-                        static_cast<vtkProp*>(transmitterLabel_), static_cast<vtkProp*>(highlight_),
+                        static_cast<vtkProp*>(transmitterLabel_), static_cast<vtkProp*>(highlight_), static_cast<vtkProp*>(pickLabel_),
                         static_cast<vtkProp*>(errorBar_), static_cast<vtkProp*>(diffBar_)}) {
     renderer_->AddViewProp(prop);
   }
@@ -278,6 +287,7 @@ void DistortionView::applyVisibility() {
   transmitter_->SetVisibility(tx);
   transmitterLabel_->SetVisibility(tx);
   highlight_->SetVisibility(hasSnap && picked_ >= 0);
+  pickLabel_->SetVisibility(hasSnap && picked_ >= 0);
 }
 
 void DistortionView::rebuildScene() {
@@ -343,9 +353,13 @@ void DistortionView::rebuildScene() {
       auto sphere = vtkSmartPointer<vtkSphereSource>::New();
       const Eigen::Vector3d& p = snap->nodes[static_cast<std::size_t>(picked_)].measPos;
       sphere->SetCenter(p.x(), p.y(), p.z());
-      sphere->SetRadius(diag * 0.012);
+      sphere->SetRadius(diag * 0.02);
+      sphere->SetThetaResolution(24);
+      sphere->SetPhiResolution(16);
       sphere->Update();
       setInput(highlight_, sphere->GetOutput());
+      pickLabel_->SetInput(QStringLiteral("node %1").arg(picked_).toUtf8().constData());
+      pickLabel_->SetPosition(p.x(), p.y(), p.z() + diag * 0.035);
     }
   }
   updateTracks();

@@ -76,7 +76,7 @@ class DistortionView : public QVTKOpenGLNativeWidget {
   vtkSmartPointer<vtkActor> otherLattice_, links_, diffNodes_, transmitter_, highlight_;
   // Legend entries (top left): measured, true, comparison lattice; raw, corrected, true line.
   std::array<vtkSmartPointer<vtkActor2D>, 6> legend_;
-  vtkSmartPointer<vtkBillboardTextActor3D> transmitterLabel_;
+  vtkSmartPointer<vtkBillboardTextActor3D> transmitterLabel_, pickLabel_;
   vtkSmartPointer<vtkGlyph3D> glyphs_;
   vtkSmartPointer<vtkLookupTable> errorLut_, diffLut_;
   vtkSmartPointer<vtkScalarBarActor> errorBar_, diffBar_;

@@ -387,6 +387,24 @@ bool MainWindow::openSample(const QString& site) {
   return openSnapshotFile(dir + QStringLiteral("/snapshot.csv"), true);
 }
 
+bool MainWindow::pickNode(int index) {
+  const Snapshot* snap = doc_->snapshot();
+  if (!snap || index < 0 || static_cast<std::size_t>(index) >= snap->nodes.size()) return false;
+  view_->setPickedNode(index);
+  emit view_->nodePicked(index);
+  return true;
+}
+
+bool MainWindow::setLayerByName(const QString& name, bool visible) {
+  for (int i = 0; i < DistortionView::LayerCount; ++i) {
+    if (name == QLatin1String(kLayerKeys[i])) {
+      layerActions_[static_cast<std::size_t>(i)]->setChecked(visible);
+      return true;
+    }
+  }
+  return false;
+}
+
 bool MainWindow::exportCalibration(const QString& path) {
   QString error;
   if (!doc_->exportCalibration(path, &error)) {

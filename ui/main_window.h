@@ -53,6 +53,12 @@ class MainWindow : public QMainWindow {
   bool exportCorrectedTracks(const QString& path);
   bool exportPolyData(const QString& path);
 
+  // Picks node `index` as a click would (highlight, panel, status bar); false if out of range.
+  bool pickNode(int index);
+  // Sets layer visibility by the names used in settings and on the command line
+  // (measured, true, vectors, tracks, comparison, axes, transmitter); false if unknown.
+  bool setLayerByName(const QString& name, bool visible);
+
   QStringList recentFiles() const { return recent_; }
   QAction* layerAction(int layer) const { return layerActions_[static_cast<std::size_t>(layer)]; }
 

@@ -24,6 +24,8 @@ struct Options {
   QCommandLineOption screenshot{QStringLiteral("screenshot"), QStringLiteral("Render the whole window to a PNG and exit (use xvfb-run without a display)."), QStringLiteral("OUT.png")};
   QCommandLineOption size{QStringLiteral("size"), QStringLiteral("Window size for --screenshot (default 1280x860)."), QStringLiteral("WxH"), QStringLiteral("1280x860")};
   QCommandLineOption sample{QStringLiteral("sample"), QStringLiteral("Open bundled sample site NAME (ac, dc, ac-repeat)."), QStringLiteral("NAME")};
+  QCommandLineOption pick{QStringLiteral("pick"), QStringLiteral("Pick node INDEX (0-based, file order) as a click would."), QStringLiteral("INDEX")};
+  QCommandLineOption hide{QStringLiteral("hide"), QStringLiteral("Hide layers: comma-separated measured, true, vectors, tracks, comparison, axes, transmitter."), QStringLiteral("LAYERS")};
   QCommandLineOption r2{QStringLiteral("r2"), QStringLiteral("Start with this R² (a number in the file's units², or franke, loocv, tracks, auto)."), QStringLiteral("VALUE")};
 };
 
@@ -35,7 +37,7 @@ void configure(QCommandLineParser& parser, const Options& o) {
   parser.addVersionOption();
   parser.addPositionalArgument(QStringLiteral("snapshot"), QStringLiteral("Snapshot CSV (default: the bundled sample site)"), QStringLiteral("[SNAPSHOT.csv"));
   parser.addPositionalArgument(QStringLiteral("tracks"), QStringLiteral("Straight-line tracks CSV (default: tracks.csv beside the snapshot)"), QStringLiteral("[TRACKS.csv]]"));
-  parser.addOptions({o.compare, o.screenshot, o.size, o.sample, o.r2});
+  parser.addOptions({o.compare, o.screenshot, o.size, o.sample, o.r2, o.pick, o.hide});
 }
 
 bool wantsHelpOrVersion(int argc, char** argv) {
@@ -124,6 +126,23 @@ int main(int argc, char** argv) {
     } else {
       std::fprintf(stderr, "fieldcal: --r2 expects a positive number or franke, loocv, tracks, auto (got '%s')\n",
                    v.toLocal8Bit().constData());
+      return 2;
+    }
+  }
+
+  if (ok && parser.isSet(opt.hide)) {
+    for (const QString& layer : parser.value(opt.hide).split(QLatin1Char(','), Qt::SkipEmptyParts)) {
+      if (!window.setLayerByName(layer.trimmed(), false)) {
+        std::fprintf(stderr, "fieldcal: --hide: unknown layer '%s'\n", layer.toLocal8Bit().constData());
+        return 2;
+      }
+    }
+  }
+  if (ok && parser.isSet(opt.pick)) {
+    bool isInt = false;
+    const int node = parser.value(opt.pick).toInt(&isInt);
+    if (!isInt || !window.pickNode(node)) {
+      std::fprintf(stderr, "fieldcal: --pick: no node '%s'\n", parser.value(opt.pick).toLocal8Bit().constData());
       return 2;
     }
   }
