@@ -20,6 +20,7 @@ add_library(fieldcal_core SHARED
   src/corrector.cpp
   src/calibration.cpp
   src/r2_select.cpp
+  src/model_select.cpp
   src/evaluate.cpp
   src/compare.cpp
   src/c_api.cpp

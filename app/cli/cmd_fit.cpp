@@ -1,5 +1,6 @@
 // fieldcal-cli fit: snapshot -> calibration file.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 
@@ -10,6 +11,7 @@
 #include "fieldcal/calibration.h"
 #include "fieldcal/fit.h"
 #include "fieldcal/io_util.h"
+#include "fieldcal/model_select.h"
 #include "fieldcal/r2_select.h"
 #include "fieldcal/snapshot.h"
 #include "fieldcal/tracks.h"
@@ -22,8 +24,11 @@ const char* kUsage =
     "usage: fieldcal-cli fit SNAPSHOT.csv -o CAL.json [options]\n"
     "\n"
     "Fits the distortion correction to a snapshot and writes a calibration file.\n"
-    "With no options it uses the recommended defaults: --kernel hmq --target displacement\n"
-    "--poly linear --r2 auto (leave-one-out cross-validation over R^2).\n"
+    "With no options it uses the recommended automatic fit (--r2 auto): it tries the\n"
+    "kernels hmq, r3, r, rmq on the displacement with a linear tail, and the paper's hmq on\n"
+    "the true points, tunes R^2 by leave-one-out cross-validation, and keeps the model with\n"
+    "the smallest leave-one-out error. Naming --kernel, --mu, --target or --poly fixes that\n"
+    "part of the model (defaults hmq, displacement, linear) and auto then only tunes R^2.\n"
     "\n"
     "options:\n"
     "  -o, --output CAL.json     calibration file to write (replaced atomically)\n"
@@ -107,15 +112,26 @@ int cmdFit(int argc, char** argv) {
     }
     if (method == R2Method::Tracks && !tracks) throw UsageError("--r2 tracks needs --tracks TRACKS.csv");
 
+    const bool modelGiven = args.has("kernel") || args.has("mu") || args.has("target") || args.has("poly");
     auto t0 = std::chrono::steady_clock::now();
     FitProblem problem(snap.measuredPoints(), snap.truePoints());
-    R2Selection sel = selectR2(problem, opt, method, tracks ? &*tracks : nullptr);
+    SelectionInfo info;
+    R2Selection sel;
+    if (method == R2Method::Auto && !modelGiven) {
+      ModelSelection ms = selectModel(problem, defaultModelCandidates(opt.smoothing));
+      opt = ms.best;
+      sel.r2 = opt.r2;
+      sel.objectiveName = "loocv_rms";
+      sel.objective = ms.loocvRms;
+      for (const auto& c : ms.candidates) info.candidates.push_back({c.name, c.options.r2, c.loocvRms});
+    } else {
+      sel = selectR2(problem, opt, method, tracks ? &*tracks : nullptr);
+    }
     opt.r2 = sel.r2;
     FitResult fit = problem.fit(opt);
     double loocv = loocvObjective(problem, opt);
     double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-    SelectionInfo info;
     info.method = r2MethodName(method);
     info.objective = sel.objectiveName;
     info.objectiveValue = sel.objective;
@@ -142,6 +158,11 @@ int cmdFit(int argc, char** argv) {
                           {"max_node_residual", fit.diagnostics.maxNodeResidual},
                           {"rcond", fit.diagnostics.rcond},
                           {"seconds", seconds}};
+      nlohmann::json cands = nlohmann::json::array();
+      for (const auto& c : info.candidates)
+        cands.push_back({{"model", c.model}, {"r2", c.r2},
+                         {"loocv_rms", std::isfinite(c.loocvRms) ? nlohmann::json(c.loocvRms) : nlohmann::json(nullptr)}});
+      j["candidates"] = cands;
       std::printf("%s\n", j.dump(2).c_str());
     } else {
       std::printf("fit %s: %zu nodes, units %s, mean node spacing h = %.4g %s\n", path.c_str(),
@@ -152,6 +173,12 @@ int cmdFit(int argc, char** argv) {
       if (opt.kernel.usesR2())
         std::printf("  R^2 = %.6g %s^2 (R/h = %.3g), chosen by %s\n", opt.r2, u,
                     std::sqrt(opt.r2) / h, info.method.c_str());
+      if (!info.candidates.empty()) {
+        std::printf("  model selection by leave-one-out RMS error (%s):\n", u);
+        for (const auto& c : info.candidates)
+          std::printf("    %-28s R^2 %-10.4g loocv %.4g%s\n", c.model.c_str(), c.r2, c.loocvRms,
+                      c.model == modelName(opt) ? "  <- chosen" : "");
+      }
       std::printf("  leave-one-out RMS error %.4g %s; node residual %.3g; rcond %.3g\n", loocv, u,
                   fit.diagnostics.maxNodeResidual, fit.diagnostics.rcond);
       std::printf("  wrote %s (%.3f s)\n", output->c_str(), seconds);

@@ -26,24 +26,55 @@ json vecList(const std::vector<Eigen::Vector3d>& vs) {
 // A non-finite number cannot be represented in JSON: store null (the loader refuses it).
 json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
-// Deepest nesting of arrays/objects, found without recursion and before parsing, so a
-// hostile file cannot exhaust the stack or memory.
-int jsonDepth(std::string_view text) {
-  int depth = 0, maxDepth = 0;
+// Shape of a JSON text, found without recursion and before parsing, so a hostile file
+// cannot exhaust the stack or memory: the deepest nesting of arrays/objects, the number of
+// values (an upper bound: separators and openings), and the longest string or number.
+struct JsonShape {
+  int depth = 0;
+  std::size_t values = 0;
+  std::size_t longestToken = 0;
+};
+JsonShape jsonShape(std::string_view text) {
+  JsonShape shape;
+  int depth = 0;
+  std::size_t token = 0;
   bool inString = false, escape = false;
   for (char c : text) {
     if (inString) {
+      ++token;
       if (escape) escape = false;
       else if (c == '\\') escape = true;
       else if (c == '"') inString = false;
+      if (!inString) shape.longestToken = std::max(shape.longestToken, token);
       continue;
     }
-    if (c == '"') inString = true;
-    else if (c == '[' || c == '{') maxDepth = std::max(maxDepth, ++depth);
-    else if (c == ']' || c == '}') --depth;
+    if (c == '"') {
+      inString = true;
+      token = 0;
+      continue;
+    }
+    if (c == '[' || c == '{') {
+      shape.depth = std::max(shape.depth, ++depth);
+      ++shape.values;
+    } else if (c == ']' || c == '}') {
+      --depth;
+    } else if (c == ',') {
+      ++shape.values;
+    }
+    // Anything else outside a string is part of a number or literal (or whitespace, or
+    // junk the parser will refuse): count its run length.
+    bool bare = !(c == '[' || c == '{' || c == ']' || c == '}' || c == ',' || c == ':' ||
+                  c == ' ' || c == '\n' || c == '\r' || c == '\t');
+    token = bare ? token + 1 : 0;
+    if (bare) shape.longestToken = std::max(shape.longestToken, token);
   }
-  return maxDepth;
+  if (inString) shape.longestToken = std::max(shape.longestToken, token);
+  return shape;
 }
+// A calibration holds three lists of node_count 3-vectors (4 values each) plus a few
+// dozen scalars; these bounds leave ample room and keep the parsed tree small.
+constexpr std::size_t kMaxJsonValues = 16 * kMaxCalibrationNodes + 65536;
+constexpr std::size_t kMaxJsonToken = 64 * 1024;
 
 class Reader {
  public:
@@ -91,6 +122,13 @@ class Reader {
  private:
   const std::string& source_;
 };
+
+json candidatesJson(const SelectionInfo& s) {
+  json a = json::array();
+  for (const auto& c : s.candidates)
+    a.push_back({{"model", c.model}, {"r2", num(c.r2)}, {"loocv_rms", num(c.loocvRms)}});
+  return a;
+}
 
 std::string fileNameOnly(const std::string& path) {
   auto slash = path.find_last_of('/');
@@ -153,7 +191,8 @@ std::string calibrationToJson(const Calibration& c) {
        {{"method", c.selection.method},
         {"objective", c.selection.objective},
         {"objective_value", num(c.selection.objectiveValue)},
-        {"loocv_rms", num(c.selection.loocvRms)}}},
+        {"loocv_rms", num(c.selection.loocvRms)},
+        {"candidates", candidatesJson(c.selection)}}},
       {"diagnostics",
        {{"max_node_residual", num(c.diagnostics.maxNodeResidual)},
         {"rms_node_residual", num(c.diagnostics.rmsNodeResidual)},
@@ -192,8 +231,15 @@ Calibration parseCalibration(std::string_view text, const std::string& source) {
   Reader rd(source);
   if (text.size() > kMaxCalibrationBytes) rd.fail("file is larger than the calibration size limit");
   if (text.find('\0') != std::string_view::npos) rd.fail("binary data: not a calibration file");
-  if (jsonDepth(text) > kMaxJsonDepth)
+  JsonShape shape = jsonShape(text);
+  if (shape.depth > kMaxJsonDepth)
     rd.fail("JSON nesting deeper than " + std::to_string(kMaxJsonDepth) + ": not a calibration file");
+  if (shape.values > kMaxJsonValues)
+    rd.fail("more than " + std::to_string(kMaxJsonValues) + " JSON values (the limit for " +
+            std::to_string(kMaxCalibrationNodes) + " nodes): not a calibration file");
+  if (shape.longestToken > kMaxJsonToken)
+    rd.fail("a JSON string or number longer than " + std::to_string(kMaxJsonToken) +
+            " bytes: not a calibration file");
   json j;
   try {
     j = json::parse(text.begin(), text.end());
@@ -213,6 +259,13 @@ Calibration parseCalibration(std::string_view text, const std::string& source) {
     auto colon = msg.rfind(": ");
     throw InputError(source, line, col,
                      "invalid JSON" + (colon == std::string::npos ? std::string() : msg.substr(colon)));
+  } catch (const json::exception& e) {
+    // A number beyond double range (1e999) is reported as out_of_range, not parse_error.
+    std::string msg = e.what();
+    auto close = msg.find("] ");
+    throw InputError(source, 0, 0,
+                     "invalid JSON: " + (close == std::string::npos ? msg : msg.substr(close + 2)) +
+                         " (numbers must be finite doubles)");
   }
   if (!j.is_object()) rd.fail("not a fieldcal calibration (expected a JSON object)");
   auto fmt = j.find("format");
@@ -285,6 +338,17 @@ Calibration parseCalibration(std::string_view text, const std::string& source) {
     c.selection.objective = optString(*s, "objective");
     c.selection.objectiveValue = optNumber(*s, "objective_value");
     c.selection.loocvRms = optNumber(*s, "loocv_rms");
+    if (auto cand = s->find("candidates"); cand != s->end() && cand->is_array()) {
+      if (cand->size() > 64) rd.fail("'selection.candidates' has too many entries");
+      for (const auto& e : *cand) {
+        if (!e.is_object()) rd.fail("'selection.candidates' entries must be objects");
+        SelectionInfo::Candidate k;
+        k.model = optString(e, "model");
+        k.r2 = optNumber(e, "r2");
+        k.loocvRms = optNumber(e, "loocv_rms");
+        c.selection.candidates.push_back(k);
+      }
+    }
   }
   if (auto d = j.find("diagnostics"); d != j.end() && d->is_object()) {
     c.diagnostics.maxNodeResidual = optNumber(*d, "max_node_residual");

@@ -32,6 +32,14 @@ struct SelectionInfo {
   std::string objective;         // name of the minimised objective, "" if none
   double objectiveValue = 0.0;   // NaN if none
   double loocvRms = 0.0;         // leave-one-out RMS error of the final fit (NaN if unknown)
+  // Model selection (auto): each candidate "kernel/target/poly" with its tuned R^2 and
+  // leave-one-out RMS (inf when it could not be fitted).
+  struct Candidate {
+    std::string model;
+    double r2 = 0.0;
+    double loocvRms = 0.0;
+  };
+  std::vector<Candidate> candidates;
 };
 
 struct Calibration {

@@ -1,0 +1,66 @@
+#include "fieldcal/model_select.h"
+
+#include <limits>
+
+#include "fieldcal/errors.h"
+#include "fieldcal/r2_select.h"
+
+namespace fieldcal {
+
+std::string modelName(const FitOptions& o) {
+  return o.kernel.name() + "/" + targetName(o.target) + "/" + polyName(o.poly);
+}
+
+std::vector<FitOptions> defaultModelCandidates(double smoothing) {
+  std::vector<FitOptions> out;
+  auto add = [&](Kernel k, Target t, PolyTail p) {
+    FitOptions o;
+    o.kernel = k;
+    o.target = t;
+    o.poly = p;
+    o.smoothing = smoothing;
+    out.push_back(o);
+  };
+  add(Kernel::hmq(), Target::Displacement, PolyTail::Linear);
+  add(Kernel::polyharmonic(3), Target::Displacement, PolyTail::Linear);
+  add(Kernel::polyharmonic(1), Target::Displacement, PolyTail::Linear);
+  add(Kernel::rmq(), Target::Displacement, PolyTail::Linear);
+  add(Kernel::hmq(), Target::Position, PolyTail::None);  // the paper's model
+  return out;
+}
+
+ModelSelection selectModel(const FitProblem& problem, const std::vector<FitOptions>& candidates) {
+  ModelSelection sel;
+  sel.loocvRms = std::numeric_limits<double>::infinity();
+  for (const FitOptions& base : candidates) {
+    ModelCandidate c;
+    c.name = modelName(base);
+    c.options = base;
+    try {
+      R2Selection r2 = selectR2(problem, base, R2Method::Loocv);
+      c.options.r2 = base.kernel.usesR2() ? r2.r2 : 0.0;
+      c.loocvRms = base.kernel.usesR2() ? r2.objective : loocvObjective(problem, c.options);
+    } catch (const FitError& e) {
+      c.loocvRms = std::numeric_limits<double>::infinity();
+      c.error = e.what();
+    }
+    if (!(c.loocvRms < std::numeric_limits<double>::infinity()) && c.error.empty()) {
+      try {  // the objective swallowed the reason: ask the fit for it
+        (void)problem.leaveOneOut(c.options);
+        c.error = "no usable R^2 (the system is too ill-conditioned)";
+      } catch (const FitError& e) {
+        c.error = e.what();
+      }
+    }
+    if (c.loocvRms < sel.loocvRms) {
+      sel.loocvRms = c.loocvRms;
+      sel.best = c.options;
+    }
+    sel.candidates.push_back(std::move(c));
+  }
+  if (!(sel.loocvRms < std::numeric_limits<double>::infinity()))
+    throw FitError("no candidate model could be fitted to this snapshot");
+  return sel;
+}
+
+}  // namespace fieldcal

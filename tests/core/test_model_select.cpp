@@ -1,0 +1,85 @@
+// Model selection: the chosen candidate is the one with the smallest leave-one-out error,
+// checked against brute-force leave-one-out refits (independent of Rippa's formula), and
+// on constructed data whose best model is known.
+#include <gtest/gtest.h>
+
+#include "fieldcal/errors.h"
+#include "fieldcal/model_select.h"
+#include "synthetic.h"
+
+using namespace fieldcal;
+
+namespace {
+// RMS over nodes of |f_{-k}(P_k) - Q_k|, by N refits.
+double bruteForceLoocv(const std::vector<Eigen::Vector3d>& P, const std::vector<Eigen::Vector3d>& Q,
+                       const FitOptions& o) {
+  double sum = 0;
+  for (std::size_t k = 0; k < P.size(); ++k) {
+    std::vector<Eigen::Vector3d> P2, Q2;
+    for (std::size_t i = 0; i < P.size(); ++i)
+      if (i != k) {
+        P2.push_back(P[i]);
+        Q2.push_back(Q[i]);
+      }
+    Eigen::Vector3d e = FitProblem(P2, Q2).fit(o).model.evaluate(P[k]) - Q[k];
+    sum += e.squaredNorm();
+  }
+  return std::sqrt(sum / double(P.size()));
+}
+}  // namespace
+
+TEST(ModelSelect, ChoosesTheSmallestBruteForceLeaveOneOutError) {
+  auto s = fieldcal::testing::latticeSnapshot(4, 4, 3, 0.6, 13);
+  auto P = s.measuredPoints(), Q = s.truePoints();
+  ModelSelection sel = selectModel(FitProblem(P, Q));
+  ASSERT_EQ(sel.candidates.size(), defaultModelCandidates().size());
+  std::string bestName;
+  double best = 1e300;
+  for (const auto& c : sel.candidates) {
+    double brute = bruteForceLoocv(P, Q, c.options);
+    EXPECT_NEAR(c.loocvRms, brute, 1e-7 * brute) << c.name;
+    if (brute < best) {
+      best = brute;
+      bestName = c.name;
+    }
+  }
+  EXPECT_EQ(modelName(sel.best), bestName);
+  EXPECT_DOUBLE_EQ(sel.loocvRms, std::min_element(sel.candidates.begin(), sel.candidates.end(),
+                                                  [](const auto& a, const auto& b) {
+                                                    return a.loocvRms < b.loocvRms;
+                                                  })->loocvRms);
+}
+
+TEST(ModelSelect, AnAffineDistortionIsFittedExactlyNotByThePapersModel) {
+  // Q = M P + t: every candidate with a linear tail reproduces it exactly (leave-one-out
+  // error at rounding level); the paper's HMQ on true points without a tail cannot.
+  auto s = fieldcal::testing::latticeSnapshot(5, 5, 4);
+  Eigen::Matrix3d M;
+  M << 1.02, 0.05, 0, -0.03, 0.98, 0.02, 0.01, 0, 1.04;
+  std::vector<Eigen::Vector3d> P = s.measuredPoints(), Q;
+  for (const auto& p : P) Q.push_back(M * p + Eigen::Vector3d(4, -3, 7));
+  ModelSelection sel = selectModel(FitProblem(P, Q));
+  EXPECT_EQ(sel.best.poly, PolyTail::Linear);
+  EXPECT_LT(sel.loocvRms, 1e-6);
+  for (const auto& c : sel.candidates) {
+    if (c.name == "hmq/position/none") {
+      EXPECT_GT(c.loocvRms, 1e-3);
+    }
+  }
+}
+
+TEST(ModelSelect, FailuresAreRecordedNotChosen) {
+  auto s = fieldcal::testing::latticeSnapshot(5, 5, 4, 0.4, 9);
+  FitProblem p(s.measuredPoints(), s.truePoints());
+  std::vector<FitOptions> cands = defaultModelCandidates();
+  FitOptions bad;
+  bad.kernel = Kernel::polyharmonic(3);
+  bad.poly = PolyTail::None;  // ill-posed: must be recorded, not chosen
+  cands.push_back(bad);
+  ModelSelection sel = selectModel(p, cands);
+  for (const auto& c : sel.candidates) EXPECT_GE(c.loocvRms, sel.loocvRms);
+  EXPECT_TRUE(std::isinf(sel.candidates.back().loocvRms));
+  EXPECT_NE(sel.candidates.back().error.find("linear polynomial tail"), std::string::npos)
+      << sel.candidates.back().error;
+  EXPECT_THROW(selectModel(p, {bad}), FitError);
+}
