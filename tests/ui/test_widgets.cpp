@@ -314,6 +314,17 @@ class TestWidgets : public QObject {
     QCOMPARE(bad.exitCode(), 2);
     QVERIFY(QString::fromLocal8Bit(bad.readAllStandardError()).contains(QStringLiteral("bad.csv:4")));
     QCOMPARE(QImage(out).size(), QSize(1280, 860));
+
+    // Bad options are refused with exit 2 too.
+    for (const QStringList& args : {QStringList{QStringLiteral("--hide"), QStringLiteral("nonsense")},
+                                    QStringList{QStringLiteral("--pick"), QStringLiteral("4800")},
+                                    QStringList{QStringLiteral("--r2"), QStringLiteral("-5")}}) {
+      QProcess p;
+      p.start(QStringLiteral(FIELDCAL_GUI_EXE), QStringList{test::dataFile("snapshot.csv")} + args +
+                                                    QStringList{QStringLiteral("--screenshot"), out});
+      QVERIFY(p.waitForFinished(60000));
+      QVERIFY2(p.exitCode() == 2, qPrintable(args.join(QLatin1Char(' '))));
+    }
   }
 };
 
