@@ -106,6 +106,10 @@ bool Document::openSnapshot(const QString& path, QString* error) {
     // Swap in only now that everything validated.
     snapshot_ = std::move(snap);
     problem_ = std::move(problem);
+  } catch (const FitError& e) {
+    // The file parsed but its nodes cannot be fitted (duplicates, too few): name the file.
+    if (error) *error = QStringLiteral("%1: %2").arg(path, QString::fromUtf8(e.what()));
+    return false;
   } catch (const std::exception& e) {
     if (error) *error = QString::fromUtf8(e.what());
     return false;

@@ -68,6 +68,16 @@ class TestDocument : public QObject {
     QVERIFY(!doc.openSnapshot(test::dataFile("does-not-exist.csv"), &error));
     QVERIFY(error.contains(QStringLiteral("does-not-exist.csv")));
     QVERIFY(!doc.openTracks(test::dataFile("bad.csv"), &error));
+    // Parses, but two nodes share a measured position: refused, naming the file.
+    QTemporaryDir dir;
+    const QString dup = dir.filePath(QStringLiteral("duplicate.csv"));
+    {
+      QFile f(dup);
+      QVERIFY(f.open(QIODevice::WriteOnly));
+      f.write("true_x,true_y,true_z,meas_x,meas_y,meas_z\n0,0,0,1,1,1\n10,0,0,1,1,1\n0,10,0,0,11,0\n");
+    }
+    QVERIFY(!doc.openSnapshot(dup, &error));
+    QVERIFY2(error.contains(QStringLiteral("duplicate.csv")), qPrintable(error));
     QCOMPARE(changed.count(), 0);
     QCOMPARE(doc.snapshotPath(), path);
     QVERIFY(doc.tracks() != nullptr);
