@@ -93,6 +93,14 @@ class TestWidgets : public QObject {
     QVERIFY(panel.overallLabel()->text() != before);
     QVERIFY(panel.overallLabel()->text().contains(QString::number(ev.after.max, 'f', 2)));
 
+    // The keyboard drives it too (PageUp: one twentieth of the range).
+    const int before2 = panel.r2Slider()->value();
+    panel.r2Slider()->setFocus();
+    QTest::keyClick(panel.r2Slider(), Qt::Key_PageUp);
+    QCOMPARE(panel.r2Slider()->value(), before2 + ControlPanel::kSliderSteps / 20);
+    QVERIFY(doc.waitForIdle());
+    QCOMPARE(doc.fitState()->options.r2, panel.sliderToR2(before2 + ControlPanel::kSliderSteps / 20));
+
     // Slider and spin box agree both ways, on the log scale.
     QCOMPARE(panel.r2ToSlider(panel.sliderToR2(777)), 777);
     panel.r2SpinBox()->setValue(900.0);
