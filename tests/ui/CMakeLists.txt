@@ -1,5 +1,8 @@
 # GUI tests (QtTest). The document and scene-builder tests need no display; the widget
 # and rendering tests run under Xvfb (Mesa llvmpipe), as the README's headless runs do.
+if(NOT TARGET fieldcal_ui)
+  return()  # FIELDCAL_BUILD_GUI=OFF (the core-only preset): nothing to test here
+endif()
 find_package(Qt5 5.12 REQUIRED COMPONENTS Test Widgets)
 find_package(VTK 9.1 REQUIRED COMPONENTS ${FIELDCAL_VTK_COMPONENTS})
 find_program(XVFB_RUN xvfb-run)
