@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -18,9 +19,15 @@ std::string readFileBytes(const std::string& path, std::size_t maxBytes) {
   if (::stat(path.c_str(), &st) != 0)
     throw InputError(path, 0, 0, std::string("cannot open: ") + std::strerror(errno));
   if (S_ISDIR(st.st_mode)) throw InputError(path, 0, 0, "is a directory, not a file");
+  // Refuse an oversized regular file before reading any of it (pipes and devices are
+  // still bounded by the loop below).
+  if (S_ISREG(st.st_mode) && std::uintmax_t(st.st_size) > maxBytes)
+    throw InputError(path, 0, 0,
+                     "file is larger than the limit of " + std::to_string(maxBytes) + " bytes");
   int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) throw InputError(path, 0, 0, std::string("cannot open: ") + std::strerror(errno));
   std::string out;
+  if (S_ISREG(st.st_mode)) out.reserve(std::size_t(st.st_size));  // no doubling on growth
   char buf[1 << 16];
   for (;;) {
     ssize_t got = ::read(fd, buf, sizeof buf);
