@@ -85,7 +85,8 @@ class Engine {
     // (single-threaded) reading side.
     pending_.push_back({lineNo_, chunk_.size(), text.size(), cr});
     chunk_.append(text);
-    if (pending_.size() >= kChunkRows) flushPending();
+    // Bounded by bytes as well as rows: 16384 long lines would otherwise be held at once.
+    if (pending_.size() >= kChunkRows || chunk_.size() >= kChunkBytes) flushPending();
   }
 
   // Parses, corrects and formats what has been collected, in input order. Large chunks
@@ -151,6 +152,7 @@ class Engine {
     std::vector<Span> spans;
   };
   static constexpr std::size_t kChunkRows = 16384;
+  static constexpr std::size_t kChunkBytes = std::size_t(4) << 20;
 
   void processRange(std::size_t b, std::size_t e, Part& part) const {
     part.out.clear();
