@@ -174,6 +174,33 @@ class TestDocument : public QObject {
     QCOMPARE(doc.options().r2, 123.0);
   }
 
+  void guiThreadStaysResponsiveDuringSelection() {
+    // The bundled 144-node site: selection and scans take long enough to notice a block.
+    const QString sample = QStringLiteral(FIELDCAL_UI_TEST_DATA "/../../../resources/samples/ac/snapshot.csv");
+    if (!QFileInfo::exists(sample)) QSKIP("bundled sample site not present");
+    Document doc;
+    QString error;
+    QVERIFY2(doc.openSnapshot(sample, &error), qPrintable(error));  // starts auto + scans
+    doc.selectR2(R2Method::Loocv);
+    QElapsedTimer clock;
+    clock.start();
+    qint64 last = 0, worst = 0;
+    int ticks = 0;
+    QTimer timer;
+    connect(&timer, &QTimer::timeout, [&] {
+      const qint64 now = clock.elapsed();
+      worst = std::max(worst, now - last);
+      last = now;
+      ++ticks;
+    });
+    timer.start(5);
+    while (doc.busy() && clock.elapsed() < 30000) QCoreApplication::processEvents(QEventLoop::WaitForMoreEvents, 50);
+    const qint64 total = clock.elapsed();
+    qInfo("busy for %lld ms, %d timer ticks, longest gap %lld ms", total, ticks, worst);
+    QVERIFY(!doc.busy());
+    QVERIFY2(worst < 200, qPrintable(QString::number(worst)));
+  }
+
   void comparesSnapshots() {
     Document doc;
     QVERIFY(load(doc));
