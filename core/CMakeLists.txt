@@ -15,6 +15,7 @@ add_library(fieldcal_core SHARED
   src/snapshot.cpp
   src/tracks.cpp
   src/kernel.cpp
+  src/rotation.cpp
   src/fit.cpp
   src/dense_lu.cpp
   src/corrector.cpp

@@ -41,17 +41,24 @@ int cmdEvaluate(int argc, char** argv) {
     const char* u = unitName(cal.unit);
     if (args.flag("json")) {
       nlohmann::json lines = nlohmann::json::array();
-      for (const auto& l : ev.lines)
-        lines.push_back({{"track", l.name},
-                         {"axis", std::string(1, "xyz"[l.axis])},
-                         {"samples", l.samples},
-                         {"before", statsJson(l.before)},
-                         {"after", statsJson(l.after)}});
+      for (const auto& l : ev.lines) {
+        nlohmann::json line = {{"track", l.name},
+                               {"axis", std::string(1, "xyz"[l.axis])},
+                               {"samples", l.samples},
+                               {"before", statsJson(l.before)},
+                               {"after", statsJson(l.after)}};
+        if (l.angleBefore)
+          line["angle_deg"] = {{"before", statsJson(*l.angleBefore)}, {"after", statsJson(*l.angleAfter)}};
+        lines.push_back(line);
+      }
       nlohmann::json j = {{"units", u},
                           {"samples", ev.samples},
                           {"lines", lines},
                           {"overall", {{"before", statsJson(ev.before)}, {"after", statsJson(ev.after)}}},
-                          {"improvement", ev.after.max > 0 ? ev.before.max / ev.after.max : 0.0}};
+                          {"improvement", ev.after.max > 0 ? ev.before.max / ev.after.max : 0.0},
+                          {"orientation_calibrated", corrector.hasOrientation()}};
+      if (ev.angleBefore)
+        j["overall"]["angle_deg"] = {{"before", statsJson(*ev.angleBefore)}, {"after", statsJson(*ev.angleAfter)}};
       std::printf("%s\n", j.dump(2).c_str());
       return 0;
     }
@@ -64,6 +71,16 @@ int cmdEvaluate(int argc, char** argv) {
                 ev.before.max, ev.before.rms, ev.after.max, ev.after.rms);
     std::printf("(%s) largest deviation %.4g -> %.4g %s: %.1fx better\n", u, ev.before.max,
                 ev.after.max, u, ev.after.max > 0 ? ev.before.max / ev.after.max : 0.0);
+    if (ev.angleBefore) {
+      std::printf("orientation error (degrees)%s:\n",
+                  corrector.hasOrientation() ? "" : " -- this calibration has no orientation model");
+      for (const auto& l : ev.lines)
+        if (l.angleBefore)
+          std::printf("  %-16s max %7.3f -> %7.3f   rms %7.3f -> %7.3f\n", l.name.c_str(),
+                      l.angleBefore->max, l.angleAfter->max, l.angleBefore->rms, l.angleAfter->rms);
+      std::printf("  %-16s max %7.3f -> %7.3f   rms %7.3f -> %7.3f\n", "overall", ev.angleBefore->max,
+                  ev.angleAfter->max, ev.angleBefore->rms, ev.angleAfter->rms);
+    }
     return 0;
   });
 }

@@ -115,6 +115,14 @@ int cmdFit(int argc, char** argv) {
     const bool modelGiven = args.has("kernel") || args.has("mu") || args.has("target") || args.has("poly");
     auto t0 = std::chrono::steady_clock::now();
     FitProblem problem(snap.measuredPoints(), snap.truePoints());
+    if (snap.hasOrientation()) {  // also interpolate the orientation error (DESIGN §2)
+      std::vector<Eigen::Quaterniond> mq, tq;
+      for (const auto& node : snap.nodes) {
+        mq.push_back(*node.measQuat);
+        tq.push_back(*node.trueQuat);
+      }
+      problem.setOrientations(mq, tq);
+    }
     SelectionInfo info;
     R2Selection sel;
     if (method == R2Method::Auto && !modelGiven) {
@@ -181,6 +189,7 @@ int cmdFit(int argc, char** argv) {
       }
       std::printf("  leave-one-out RMS error %.4g %s; node residual %.3g; rcond %.3g\n", loocv, u,
                   fit.diagnostics.maxNodeResidual, fit.diagnostics.rcond);
+      if (fit.model.orientation) std::printf("  orientation error field fitted too (same basis)\n");
       std::printf("  wrote %s (%.3f s)\n", output->c_str(), seconds);
     }
     return 0;

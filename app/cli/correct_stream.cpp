@@ -167,29 +167,39 @@ class Engine {
         part.bad.push_back({p.line, 0, "expected " + std::to_string(columns_) + " fields, got " +
                                            std::to_string(part.spans.size())});
       } else {
-        double in[3];
-        Span sp[3];
+        // Columns to replace: x,y,z and, when calibrated, qw,qx,qy,qz.
+        const int cols = rotate_ ? 7 : 3;
+        double in[7];
+        Span sp[7];
         bool good = true;
-        for (int k = 0; k < 3 && good; ++k) {
-          sp[k] = part.spans[xyz_[k]];
+        for (int k = 0; k < cols && good; ++k) {
+          sp[k] = part.spans[k < 3 ? xyz_[k] : quat_[k - 3]];
           double v = 0;
           if (!parseDouble(trimmed(text.substr(sp[k].begin, sp[k].end - sp[k].begin)), v)) {
             part.bad.push_back({p.line, long(sp[k].begin) + 1,
-                                std::string("expected a finite number in column '") + "xyz"[k] + "'"});
+                                std::string("expected a finite number in column '") + kColumnNames[k] + "'"});
             good = false;
           }
-          in[k] = v * toCal_;
+          in[k] = k < 3 ? v * toCal_ : v;
+        }
+        if (good && rotate_ && !(in[3] * in[3] + in[4] * in[4] + in[5] * in[5] + in[6] * in[6] > 1e-12)) {
+          part.bad.push_back({p.line, long(sp[3].begin) + 1, "orientation quaternion is zero"});
+          good = false;
         }
         if (good) {
-          double out[3];
-          corrector_.correct(in, out);
-          // Replace the three spans in order of position; every other byte is kept.
-          int order[3] = {0, 1, 2};
-          std::sort(order, order + 3, [&](int x, int y) { return sp[x].begin < sp[y].begin; });
+          double out[7];
+          if (rotate_) corrector_.correctPose(in, in + 3, out, out + 3);
+          else corrector_.correct(in, out);
+          // Replace the spans in order of position; every other byte is kept.
+          int order[7] = {0, 1, 2, 3, 4, 5, 6};
+          for (int u = 1; u < cols; ++u)  // insertion sort of at most 7 spans by position
+            for (int w = u; w > 0 && sp[order[w]].begin < sp[order[w - 1]].begin; --w)
+              std::swap(order[w], order[w - 1]);
           std::size_t pos = 0;
-          for (int k : order) {
+          for (int idx = 0; idx < cols; ++idx) {
+            int k = order[idx];
             part.out.append(text.substr(pos, sp[k].begin - pos));
-            appendDouble(part.out, out[k] / toCal_);
+            appendDouble(part.out, k < 3 ? out[k] / toCal_ : out[k]);
             pos = sp[k].end;
           }
           part.out.append(text.substr(pos));
@@ -254,6 +264,27 @@ class Engine {
         throw InputError(opt_.inputName, lineNo_, 0,
                          std::string("missing column '") + "xyz"[k] + "' (the input needs x,y,z columns)");
     for (int k = 0; k < 3; ++k) xyz_[k] = std::size_t(found[k]);
+    // Orientation columns qw,qx,qy,qz: corrected when the calibration has an orientation
+    // model, otherwise passed through (with one warning).
+    int q[4] = {-1, -1, -1, -1};
+    for (std::size_t i = 0; i < spans_.size(); ++i) {
+      std::string name(trimmed(text.substr(spans_[i].begin, spans_[i].end - spans_[i].begin)));
+      for (char& ch : name) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+      for (int k = 0; k < 4; ++k)
+        if (name == kColumnNames[3 + k]) q[k] = int(i);
+    }
+    int qFound = int(std::count_if(q, q + 4, [](int c) { return c >= 0; }));
+    if (qFound != 0 && qFound != 4)
+      throw InputError(opt_.inputName, lineNo_, 0, "orientation needs all of the columns qw,qx,qy,qz");
+    if (qFound == 4) {
+      if (corrector_.hasOrientation()) {
+        rotate_ = true;
+        for (int k = 0; k < 4; ++k) quat_[k] = std::size_t(q[k]);
+      } else {
+        std::fprintf(stderr, "fieldcal-cli correct: warning: the calibration has no orientation model; "
+                             "qw,qx,qy,qz are passed through unchanged\n");
+      }
+    }
     haveHeader_ = true;
   }
 
@@ -265,6 +296,9 @@ class Engine {
   bool closed_ = false;
   std::size_t columns_ = 0;
   std::size_t xyz_[3] = {0, 1, 2};
+  std::size_t quat_[4] = {0, 0, 0, 0};
+  bool rotate_ = false;
+  static constexpr const char* kColumnNames[7] = {"x", "y", "z", "qw", "qx", "qy", "qz"};
   double toCal_ = 1.0;
   std::vector<Span> spans_;
   std::vector<Pending> pending_;

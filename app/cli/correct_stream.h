@@ -1,5 +1,6 @@
 // The streaming engine behind `fieldcal-cli correct`: reads CSV lines from a file
-// descriptor, corrects the x,y,z columns and writes every other byte through unchanged.
+// descriptor, corrects the x,y,z columns (and qw,qx,qy,qz when the calibration has an
+// orientation model) and writes every other byte through unchanged.
 // Output is flushed whenever the input has no more data ready, so a reading written to a
 // pipe comes out at once, while large files are corrected in batches on all cores.
 #pragma once

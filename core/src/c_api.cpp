@@ -55,6 +55,25 @@ int fieldcal_correct(const fieldcal_corrector* c, const double in[3], double out
   return 0;
 }
 
+int fieldcal_correct_pose(const fieldcal_corrector* c, const double in_pos[3], const double in_quat[4],
+                          double out_pos[3], double out_quat[4]) {
+  if (!c || !in_pos || !in_quat || !out_pos || !out_quat) return 1;
+  for (int k = 0; k < 3; ++k)
+    if (!std::isfinite(in_pos[k])) return 2;
+  double n2 = 0;
+  for (int k = 0; k < 4; ++k) {
+    if (!std::isfinite(in_quat[k])) return 2;
+    n2 += in_quat[k] * in_quat[k];
+  }
+  if (!(n2 > 1e-12)) return 2;
+  c->corrector.correctPose(in_pos, in_quat, out_pos, out_quat);
+  return 0;
+}
+
+int fieldcal_has_orientation(const fieldcal_corrector* c) {
+  return c && c->corrector.hasOrientation() ? 1 : 0;
+}
+
 int fieldcal_correct_batch(const fieldcal_corrector* c, const double* in, double* out, size_t n) {
   if (!c || (n > 0 && (!in || !out))) return 1;
   for (size_t i = 0; i < 3 * n; ++i)

@@ -8,6 +8,7 @@
 #include "fieldcal/corrector.h"
 #include "fieldcal/errors.h"
 #include "fieldcal/io_util.h"
+#include "fieldcal/rotation.h"
 
 namespace fieldcal {
 
@@ -162,6 +163,8 @@ Calibration makeCalibration(const FitResult& fit, Unit unit, SelectionInfo selec
     sumNN += best;
   }
   c.meanNodeSpacing = sumNN / double(c.model.centers.size());
+  if (c.model.orientation)
+    for (const auto& p : c.model.centers) c.nodeRotations.push_back(c.model.evaluateRotation(p));
   return c;
 }
 
@@ -203,6 +206,21 @@ std::string calibrationToJson(const Calibration& c) {
         {"created", c.provenance.created},
         {"tool_version", c.provenance.toolVersion}}},
   };
+  if (m.orientation) {
+    json rpoly = json::array(), qs = json::array();
+    for (int r = 0; r < 4; ++r)
+      rpoly.push_back(json::array({m.orientation->polyCoefficients(r, 0), m.orientation->polyCoefficients(r, 1),
+                                   m.orientation->polyCoefficients(r, 2)}));
+    for (const auto& q : c.nodeRotations) qs.push_back(json::array({q.w(), q.x(), q.y(), q.z()}));
+    const auto& ref = m.orientation->reference;
+    j["orientation"] = {{"chart", "rotation-vector-about-reference"},
+                        {"reference", json::array({ref.w(), ref.x(), ref.y(), ref.z()})},
+                        {"coefficients", vecList(m.orientation->coefficients)},
+                        {"polynomial_coefficients", rpoly},
+                        {"node_values", qs}};
+  } else {
+    j["orientation"] = nullptr;
+  }
   return j.dump(1) + "\n";
 }
 
@@ -362,6 +380,29 @@ Calibration parseCalibration(std::string_view text, const std::string& source) {
     c.provenance.toolVersion = optString(*p, "tool_version");
   }
 
+  if (auto o = j.find("orientation"); o != j.end() && !o->is_null()) {
+    if (!o->is_object()) rd.fail("'orientation' must be an object or null");
+    auto quat = [&](const json& v, const std::string& what) {
+      if (!v.is_array() || v.size() != 4) rd.fail("'" + what + "' must be an array of 4 numbers");
+      double q[4];
+      for (size_t k = 0; k < 4; ++k) q[k] = rd.number(v[k], what);
+      Eigen::Quaterniond out(q[0], q[1], q[2], q[3]);
+      if (std::abs(out.norm() - 1.0) > 1e-6) rd.fail("'" + what + "' is not a unit quaternion");
+      return out;
+    };
+    OrientationModel om;
+    om.reference = quat(rd.member(*o, "reference", "orientation."), "orientation.reference");
+    om.coefficients = rd.vectorList(rd.member(*o, "coefficients", "orientation."), "orientation.coefficients", n);
+    const json& rp = rd.member(*o, "polynomial_coefficients", "orientation.");
+    if (!rp.is_array() || rp.size() != 4) rd.fail("'orientation.polynomial_coefficients' must be 4 arrays of 3 numbers");
+    for (size_t r = 0; r < 4; ++r)
+      om.polyCoefficients.row(long(r)) = rd.vector3(rp[r], "orientation.polynomial_coefficients").transpose();
+    const json& nv = rd.member(*o, "node_values", "orientation.");
+    if (!nv.is_array() || nv.size() != n) rd.fail("'orientation.node_values' must have node_count entries");
+    for (size_t i = 0; i < n; ++i) c.nodeRotations.push_back(quat(nv[i], "orientation.node_values"));
+    m.orientation = std::move(om);
+  }
+
   // The mapping must reproduce the values recorded at fit time: this catches altered
   // coefficients, centres, R^2, kernel or tail, and a loader that would evaluate
   // differently from the fitter (the Gadgeteer failure mode in DESIGN.md).
@@ -374,6 +415,16 @@ Calibration parseCalibration(std::string_view text, const std::string& source) {
       rd.fail("the mapping does not reproduce its node values (node " + std::to_string(i + 1) +
               " is off by " + formatDouble(err) + " " + unitName(c.unit) +
               "): coefficients, centres or R^2 were altered, or the file is corrupt");
+  }
+  if (m.orientation) {
+    // Rotation vectors are O(1) rad; rounding of the direct sum stays far below 1e-8 rad.
+    const double angleTol = 1e-8;
+    for (std::size_t i = 0; i < n; ++i) {
+      double err = angleBetween(m.evaluateRotation(m.centers[i]), c.nodeRotations[i]);
+      if (!(err <= angleTol))
+        rd.fail("the orientation mapping does not reproduce its node values (node " + std::to_string(i + 1) +
+                " is off by " + formatDouble(err) + " rad): the file was altered or is corrupt");
+    }
   }
   return c;
 }

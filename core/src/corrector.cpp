@@ -1,5 +1,9 @@
 #include "fieldcal/corrector.h"
 
+#include <Eigen/Geometry>
+
+#include "fieldcal/rotation.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -160,6 +164,10 @@ struct Corrector::Impl {
   Model model;
   std::size_t n = 0, padded = 0;
   AlignedArray cx, cy, cz, ax, ay, az;
+  AlignedArray gx, gy, gz;  // orientation coefficients (empty without orientation)
+  double gpoly[4][3] = {};
+  Eigen::Quaterniond reference = Eigen::Quaterniond::Identity();
+  bool hasRotation = false;
   double r2 = 0, mu = 0;
   double poly[4][3] = {};
   bool addInput = false;
@@ -170,7 +178,19 @@ struct Corrector::Impl {
       : model(m),
         n(m.centers.size()),
         padded((n + kPad - 1) / kPad * kPad),
-        cx(padded), cy(padded), cz(padded), ax(padded), ay(padded), az(padded) {
+        cx(padded), cy(padded), cz(padded), ax(padded), ay(padded), az(padded),
+        gx(m.orientation ? padded : 0), gy(m.orientation ? padded : 0), gz(m.orientation ? padded : 0) {
+    if (m.orientation) {
+      hasRotation = true;
+      reference = m.orientation->reference;
+      for (std::size_t i = 0; i < n; ++i) {
+        gx.data[i] = m.orientation->coefficients[i].x();
+        gy.data[i] = m.orientation->coefficients[i].y();
+        gz.data[i] = m.orientation->coefficients[i].z();
+      }
+      for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 3; ++c) gpoly[r][c] = m.orientation->polyCoefficients(r, c);
+    }
     for (std::size_t i = 0; i < n; ++i) {
       cx.data[i] = m.centers[i].x();
       cy.data[i] = m.centers[i].y();
@@ -199,6 +219,15 @@ struct Corrector::Impl {
     out[0] = o[0];
     out[1] = o[1];
     out[2] = o[2];
+  }
+
+  // G(p) as a quaternion: reference * exp(sum_i g_i phi_i + tail).
+  Eigen::Quaterniond rotation(const double* in) const noexcept {
+    const double x = in[0], y = in[1], z = in[2];
+    Sums s = sum(cx.data, cy.data, cz.data, gx.data, gy.data, gz.data, padded, x, y, z, r2, mu);
+    Eigen::Vector3d g(s.x, s.y, s.z);
+    for (int c = 0; c < 3; ++c) g[c] += gpoly[0][c] + gpoly[1][c] * x + gpoly[2][c] * y + gpoly[3][c] * z;
+    return reference * rotationExp(g);
   }
 };
 
@@ -249,6 +278,22 @@ void Corrector::correctBatch(const double* in, double* out, std::size_t n, unsig
   run(0, std::min(n, chunk));
   for (auto& th : pool) th.join();
 }
+
+void Corrector::correctPose(const double inPos[3], const double inQuat[4], double outPos[3],
+                            double outQuat[4]) const noexcept {
+  Eigen::Quaterniond q(inQuat[0], inQuat[1], inQuat[2], inQuat[3]);
+  Eigen::Quaterniond g = impl_->hasRotation ? impl_->rotation(inPos) : Eigen::Quaterniond::Identity();
+  impl_->correct(inPos, outPos);
+  Eigen::Quaterniond r = (g * q).normalized();
+  // Keep the input's hemisphere (q and -q are one rotation): output continuous with input.
+  if (r.coeffs().dot(q.coeffs()) < 0) r.coeffs() = -r.coeffs();
+  outQuat[0] = r.w();
+  outQuat[1] = r.x();
+  outQuat[2] = r.y();
+  outQuat[3] = r.z();
+}
+
+bool Corrector::hasOrientation() const noexcept { return impl_->hasRotation; }
 
 std::size_t Corrector::centerCount() const noexcept { return impl_->n; }
 const Model& Corrector::model() const noexcept { return impl_->model; }

@@ -9,6 +9,7 @@
 
 #include "fieldcal/errors.h"
 #include "fieldcal/io_util.h"
+#include "fieldcal/rotation.h"
 #include "dense_lu.h"
 #include "fit_system.h"
 
@@ -48,6 +49,16 @@ Eigen::Vector3d Model::evaluate(const Eigen::Vector3d& p) const {
   sum += polyCoefficients.bottomRows<3>().transpose() * p;
   if (target == Target::Displacement) sum += p;
   return sum;
+}
+
+Eigen::Quaterniond Model::evaluateRotation(const Eigen::Vector3d& p) const {
+  if (!orientation) return Eigen::Quaterniond::Identity();
+  Eigen::Vector3d g = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < centers.size(); ++i)
+    g += orientation->coefficients[i] * kernel((p - centers[i]).squaredNorm(), r2);
+  g += orientation->polyCoefficients.row(0).transpose();
+  g += orientation->polyCoefficients.bottomRows<3>().transpose() * p;
+  return orientation->reference * rotationExp(g);
 }
 
 std::optional<std::pair<std::size_t, std::size_t>> findCoincidentPoints(
@@ -187,6 +198,22 @@ FitProblem::FitProblem(std::vector<Eigen::Vector3d> measured, std::vector<Eigen:
   meanNN_ = sumNN / double(n);
 }
 
+void FitProblem::setOrientations(const std::vector<Eigen::Quaterniond>& measured,
+                                 const std::vector<Eigen::Quaterniond>& truth) {
+  if (measured.size() != size() || truth.size() != size())
+    throw FitError("orientations must be given for every node");
+  std::vector<Eigen::Quaterniond> errors;
+  errors.reserve(size());
+  for (std::size_t i = 0; i < size(); ++i) {
+    if (!measured[i].coeffs().allFinite() || !truth[i].coeffs().allFinite())
+      throw FitError("node " + std::to_string(i + 1) + " has a non-finite orientation");
+    errors.push_back(truth[i].normalized() * measured[i].normalized().conjugate());  // G_i
+  }
+  rotationReference_ = meanRotation(errors);
+  rotationTargets_.clear();
+  for (const auto& g : errors) rotationTargets_.push_back(rotationLog(rotationReference_.conjugate() * g));
+}
+
 FitProblem::~FitProblem() = default;
 FitProblem::FitProblem(FitProblem&&) noexcept = default;
 FitProblem& FitProblem::operator=(FitProblem&&) noexcept = default;
@@ -201,8 +228,14 @@ FitResult FitProblem::fit(const FitOptions& o) const {
   detail::assembleSystem(dist2_, measured_, o, sys);
   // The targets' polynomial rows are zero, so D y = y.
   Eigen::MatrixXd Y = detail::assembleTargets(measured_, truth_, o.target, m);
+  const bool rot = hasOrientations();
+  if (rot) {  // three more right-hand sides: the orientation error's rotation vectors
+    Y.conservativeResize(Eigen::NoChange, 6);
+    Y.rightCols<3>().setZero();
+    for (long i = 0; i < n; ++i) Y.block<1, 3>(i, 3) = rotationTargets_[size_t(i)].transpose();
+  }
   detail::DenseLU lu(std::move(sys.matrix));  // in place: one N x N matrix besides dist2
-  Eigen::MatrixXd Z = lu.solve(Y);  // one factorisation, three right-hand sides
+  Eigen::MatrixXd Z = lu.solve(Y);  // one factorisation, all right-hand sides
   Eigen::MatrixXd X = sys.scale.asDiagonal() * Z;
   const double rcond = lu.rcond();
   if (reuse) threadWorkspace() = lu.release();
@@ -215,19 +248,19 @@ FitResult FitProblem::fit(const FitOptions& o) const {
   // Residual of the node equations, recomputed from the distances (O(N^2), no matrix).
   double maxRes = 0, sumSq = 0;
   for (long i = 0; i < n; ++i) {
-    Eigen::RowVector3d e = -Y.row(i);
-    for (long j = 0; j < n; ++j) e += o.kernel(dist2_(i, j), o.r2) * X.row(j);
-    e += o.smoothing * X.row(i);
-    if (m >= 1) e += X.row(n);
+    Eigen::RowVector3d e = -Y.block<1, 3>(i, 0);
+    for (long j = 0; j < n; ++j) e += o.kernel(dist2_(i, j), o.r2) * X.block<1, 3>(j, 0);
+    e += o.smoothing * X.block<1, 3>(i, 0);
+    if (m >= 1) e += X.block<1, 3>(n, 0);
     if (m == 4)
-      for (long k = 0; k < 3; ++k) e += measured_[size_t(i)][k] * X.row(n + 1 + k);
+      for (long k = 0; k < 3; ++k) e += measured_[size_t(i)][k] * X.block<1, 3>(n + 1 + k, 0);
     double len = e.norm();
     maxRes = std::max(maxRes, len);
     sumSq += len * len;
   }
   r.diagnostics.maxNodeResidual = maxRes;
   r.diagnostics.rmsNodeResidual = std::sqrt(sumSq / double(n));
-  double scale = std::max(1.0, Y.cwiseAbs().maxCoeff());
+  double scale = std::max(1.0, Y.leftCols<3>().cwiseAbs().maxCoeff());
   if (!(maxRes <= 1e-6 * scale))
     throw FitError("the interpolation system could not be solved accurately (node residual " +
                    formatDouble(maxRes) + "); try a smaller R^2 or smoothing");
@@ -240,9 +273,18 @@ FitResult FitProblem::fit(const FitOptions& o) const {
   model.smoothing = o.smoothing;
   model.centers = measured_;
   model.coefficients.resize(size_t(n));
-  for (long i = 0; i < n; ++i) model.coefficients[size_t(i)] = X.row(i).transpose();
-  if (m >= 1) model.polyCoefficients.row(0) = X.row(n);
-  if (m == 4) model.polyCoefficients.bottomRows<3>() = X.middleRows(n + 1, 3);
+  for (long i = 0; i < n; ++i) model.coefficients[size_t(i)] = X.block<1, 3>(i, 0).transpose();
+  if (m >= 1) model.polyCoefficients.row(0) = X.block<1, 3>(n, 0);
+  if (m == 4) model.polyCoefficients.bottomRows<3>() = X.block<3, 3>(n + 1, 0);
+  if (rot) {
+    OrientationModel om;
+    om.reference = rotationReference_;
+    om.coefficients.resize(size_t(n));
+    for (long i = 0; i < n; ++i) om.coefficients[size_t(i)] = X.block<1, 3>(i, 3).transpose();
+    if (m >= 1) om.polyCoefficients.row(0) = X.block<1, 3>(n, 3);
+    if (m == 4) om.polyCoefficients.bottomRows<3>() = X.block<3, 3>(n + 1, 3);
+    model.orientation = std::move(om);
+  }
   return r;
 }
 

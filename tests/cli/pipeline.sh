@@ -84,4 +84,36 @@ d = json.load(sys.stdin)
 assert d["pairs"] == 144 and d["matched_by"] == "ijk"
 assert 0.2 < d["median"] < 1.2 and d["p95"] >= d["median"] and d["max"] >= d["p95"], d
 assert sum(d["histogram"]["counts"]) == 144' || fail "compare --json statistics"
+
+# Orientations end to end on the bundled AC site: fit, evaluate (angles), correct qw..qz.
+SAMPLE="$SRC/../../resources/samples/ac"
+expect_ok "fit sample with orientations" "$CLI" fit "$SAMPLE/snapshot.csv" -o pose.json
+checks=$((checks + 1))
+grep -q '"chart": "rotation-vector-about-reference"' pose.json || fail "calibration has the orientation model"
+checks=$((checks + 1))
+"$CLI" evaluate pose.json "$SAMPLE/tracks.csv" --json | python3 -c '
+import json, sys
+d = json.load(sys.stdin)["overall"]["angle_deg"]
+print("orientation error along the tracks: max %.2f -> %.2f deg, rms %.2f -> %.2f" % (
+    d["before"]["max"], d["after"]["max"], d["before"]["rms"], d["after"]["rms"]))
+assert d["after"]["rms"] < d["before"]["rms"] / 5' || fail "orientation error drops 5x (rms)"
+checks=$((checks + 1))
+python3 - "$SAMPLE/snapshot.csv" > nodes_pose.csv <<'PY'
+import csv, sys
+rows = [r for r in csv.DictReader(l for l in open(sys.argv[1]) if not l.startswith("#"))]
+print("x,y,z,qw,qx,qy,qz,true_qw,true_qx,true_qy,true_qz")
+for r in rows[:20]:
+    print(",".join(r[k] for k in ("meas_x","meas_y","meas_z","meas_qw","meas_qx","meas_qy","meas_qz",
+                                  "true_qw","true_qx","true_qy","true_qz")))
+PY
+"$CLI" correct pose.json nodes_pose.csv | python3 -c '
+import csv, math, sys
+worst = 0
+for r in csv.DictReader(sys.stdin):
+    q = [float(r[k]) for k in ("qw","qx","qy","qz")]
+    t = [float(r[k]) for k in ("true_qw","true_qx","true_qy","true_qz")]
+    d = min(1.0, abs(sum(a*b for a, b in zip(q, t))))
+    worst = max(worst, 2 * math.degrees(math.acos(d)))
+print("corrected orientation at nodes: worst %.2e deg from the true orientation" % worst)
+assert worst < 1e-3' || fail "correct qw..qz reproduces the true orientation at the nodes"
 finish

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <string>
 #include <string_view>
@@ -48,6 +49,7 @@ struct Calibration {
   FitDiagnostics diagnostics;
   SelectionInfo selection;
   std::vector<Eigen::Vector3d> nodeValues;  // f(P_i) at fit time (= Q_i when lambda = 0)
+  std::vector<Eigen::Quaterniond> nodeRotations;  // G(P_i) at fit time, with an orientation model
   Eigen::Vector3d boundsMin = Eigen::Vector3d::Zero();  // of the measured points
   Eigen::Vector3d boundsMax = Eigen::Vector3d::Zero();
   double meanNodeSpacing = 0.0;  // h

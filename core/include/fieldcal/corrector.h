@@ -35,6 +35,13 @@ class Corrector {
   // Corrects one reading: out = f(in). `in` and `out` may alias.
   void correct(const double in[3], double out[3]) const noexcept;
   Eigen::Vector3d correct(const Eigen::Vector3d& in) const noexcept;
+  // Corrects a pose: position as correct(), orientation (unit quaternion w,x,y,z,
+  // Hamilton, sensor -> tracker) as G(p) * q. Without an orientation model the
+  // orientation is copied through. The arrays may alias.
+  void correctPose(const double inPos[3], const double inQuat[4], double outPos[3],
+                   double outQuat[4]) const noexcept;
+  bool hasOrientation() const noexcept;
+
   // Corrects n readings stored as x,y,z triples; `threads` = 0 uses all cores.
   void correctBatch(const double* in, double* out, std::size_t n, unsigned threads = 1) const;
 

@@ -3,6 +3,7 @@
 // from the true line in those two coordinates. Accuracy is the largest deviation.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,8 @@ struct LineEvaluation {
   std::size_t samples = 0;
   DeviationStats before;  // raw tracker readings
   DeviationStats after;   // corrected readings
+  // Angular error (degrees) against the true orientation, when the track has both.
+  std::optional<DeviationStats> angleBefore, angleAfter;
 };
 
 struct TrackEvaluation {
@@ -31,6 +34,7 @@ struct TrackEvaluation {
   std::size_t samples = 0;
   DeviationStats before;
   DeviationStats after;
+  std::optional<DeviationStats> angleBefore, angleAfter;  // degrees
 };
 
 // Deviation of a point from its sample's true line (distance in the two fixed coordinates).

@@ -27,6 +27,18 @@ FIELDCAL_API fieldcal_corrector* fieldcal_open(const char* path, char* err, size
 FIELDCAL_API int fieldcal_correct(const fieldcal_corrector* c, const double in[3],
                                   double out[3]);
 
+/* Corrects a pose: the position as fieldcal_correct, the orientation (unit quaternion
+ * w,x,y,z, Hamilton, rotating sensor-frame vectors into the tracker frame) by the
+ * interpolated orientation error: q_out = G(p) q_in. Without an orientation model in the
+ * calibration (see fieldcal_has_orientation) the quaternion is copied through. Returns 0
+ * on success, non-zero for NULL arguments, non-finite input or a zero quaternion. */
+FIELDCAL_API int fieldcal_correct_pose(const fieldcal_corrector* c, const double in_pos[3],
+                                       const double in_quat[4], double out_pos[3],
+                                       double out_quat[4]);
+
+/* 1 when the calibration corrects orientations, else 0. */
+FIELDCAL_API int fieldcal_has_orientation(const fieldcal_corrector* c);
+
 /* Corrects n readings stored as x,y,z triples. Returns 0 on success. */
 FIELDCAL_API int fieldcal_correct_batch(const fieldcal_corrector* c, const double* in,
                                         double* out, size_t n);

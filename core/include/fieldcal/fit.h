@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <memory>
 #include <optional>
@@ -33,6 +34,16 @@ struct FitOptions {
   double smoothing = 0.0;  // lambda >= 0: solves (A + lambda I) instead of A
 };
 
+// The orientation error field G(p) = R_true R_measured^T (DESIGN §2), interpolated with
+// the position fit's basis (same kernel, centres, R^2, tail, smoothing) in the chart
+// G = reference * exp(g): g are rotation vectors relative to the nodes' mean error, so the
+// chart's 180-degree cut is far from the data. Corrected orientation: G(p) * R_measured.
+struct OrientationModel {
+  Eigen::Quaterniond reference = Eigen::Quaterniond::Identity();
+  std::vector<Eigen::Vector3d> coefficients;  // per centre
+  Eigen::Matrix<double, 4, 3> polyCoefficients = Eigen::Matrix<double, 4, 3>::Zero();
+};
+
 // Everything needed to evaluate the fitted mapping.
 struct Model {
   Kernel kernel;
@@ -45,8 +56,13 @@ struct Model {
   // Polynomial tail: row 0 constant, rows 1..3 the x, y, z terms; unused rows are zero.
   Eigen::Matrix<double, 4, 3> polyCoefficients = Eigen::Matrix<double, 4, 3>::Zero();
 
+  // Present when the snapshot had measured and true orientations.
+  std::optional<OrientationModel> orientation;
+
   // Straightforward scalar evaluation: the reference the fast Corrector is tested against.
   Eigen::Vector3d evaluate(const Eigen::Vector3d& p) const;
+  // The orientation correction G(p) (identity without an orientation model).
+  Eigen::Quaterniond evaluateRotation(const Eigen::Vector3d& p) const;
 };
 
 struct FitDiagnostics {
@@ -84,6 +100,12 @@ class FitProblem {
   const std::vector<Eigen::Vector3d>& measured() const { return measured_; }
   const std::vector<Eigen::Vector3d>& truth() const { return truth_; }
   double meanNearestNeighbour() const { return meanNN_; }  // h
+
+  // Adds orientations (one per node): fit() then also interpolates the orientation error.
+  // Throws FitError on a size mismatch or non-finite values.
+  void setOrientations(const std::vector<Eigen::Quaterniond>& measured,
+                       const std::vector<Eigen::Quaterniond>& truth);
+  bool hasOrientations() const { return !rotationTargets_.empty(); }
   double boundingDiameter() const { return diameter_; }   // D of the bounding sphere
 
   // Throws FitError when the options are invalid or the system is singular.
@@ -93,6 +115,8 @@ class FitProblem {
  private:
   std::vector<Eigen::Vector3d> measured_, truth_;
   Eigen::MatrixXd dist2_;
+  Eigen::Quaterniond rotationReference_ = Eigen::Quaterniond::Identity();
+  std::vector<Eigen::Vector3d> rotationTargets_;  // log(reference^-1 G_i)
   double meanNN_ = 0.0;
   double diameter_ = 0.0;
 };
