@@ -22,6 +22,7 @@ add_library(fieldcal_core SHARED
   src/calibration.cpp
   src/r2_select.cpp
   src/model_select.cpp
+  src/quality.cpp
   src/evaluate.cpp
   src/compare.cpp
   src/c_api.cpp

@@ -1,5 +1,6 @@
 // fieldcal-cli correct: applies a calibration to a CSV of readings (file or stream).
 #include <cerrno>
+#include <optional>
 #include <csignal>
 #include <cstdio>
 #include <fcntl.h>
@@ -28,7 +29,10 @@ const char* kUsage =
     "  -o, --output OUT.csv   write here (atomically: on failure an existing file is kept)\n"
     "  --on-error stop|skip   on a bad data line: stop with an error (default), or report it\n"
     "                         on stderr and leave it out\n"
-    "  --threads T            threads for large inputs (default 0 = all cores)\n";
+    "  --threads T            threads for large inputs (default 0 = all cores)\n"
+    "  --quality              append columns outside (distance beyond the snapshot's convex\n"
+    "                         hull, input units), jacobian_det (of the correction) and fold\n"
+    "                         (1 where the map is not one-to-one: det <= 0.2 or >= 5)\n";
 
 bool writeAll(int fd, std::string_view data) {
   while (!data.empty()) {
@@ -46,7 +50,8 @@ bool writeAll(int fd, std::string_view data) {
 int cmdCorrect(int argc, char** argv) {
   return guarded("fieldcal-cli correct", kUsage, [&]() -> int {
     Args args(argc, argv, kFirstOption,
-              {{"output", true, "o"}, {"on-error", true, ""}, {"threads", true, ""}});
+              {{"output", true, "o"}, {"on-error", true, ""}, {"threads", true, ""},
+               {"quality", false, ""}});
     if (printHelpIfAsked(args, kUsage)) return 0;
     const auto& pos = args.positionals();
     if (pos.empty() || pos.size() > 2) throw UsageError("expected CAL.json [IN.csv|-]");
@@ -63,6 +68,11 @@ int cmdCorrect(int argc, char** argv) {
     Calibration cal = readCalibrationFile(pos[0]);
     Corrector corrector(cal.model);
     opt.calibrationUnit = cal.unit;
+    std::optional<TrustEstimator> trust;
+    if (args.flag("quality")) {
+      trust.emplace(corrector);
+      opt.quality = &*trust;
+    }
 
     int fd = 0;
     std::string inPath = pos.size() == 2 ? pos[1] : "-";

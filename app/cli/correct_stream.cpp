@@ -78,7 +78,14 @@ class Engine {
     }
     if (!haveHeader_) {
       header(text);
-      passThrough(raw);
+      if (opt_.quality) {
+        std::string h(text);
+        h += ",outside,jacobian_det,fold";
+        if (cr) h += '\r';
+        passThrough(h);
+      } else {
+        passThrough(raw);
+      }
       return;
     }
     // Rows are kept as spans of one chunk buffer: no allocation per line on the
@@ -203,6 +210,14 @@ class Engine {
             pos = sp[k].end;
           }
           part.out.append(text.substr(pos));
+          if (opt_.quality) {
+            ReadingQuality rq = opt_.quality->assess(in);
+            part.out += ',';
+            appendDouble(part.out, rq.outsideDistance / toCal_);
+            part.out += ',';
+            appendDouble(part.out, rq.jacobianDet);
+            part.out += rq.fold ? ",1" : ",0";
+          }
           if (p.cr) part.out += '\r';
           part.out += '\n';
           ++part.rows;

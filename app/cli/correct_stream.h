@@ -11,6 +11,7 @@
 #include <string_view>
 
 #include "fieldcal/corrector.h"
+#include "fieldcal/quality.h"
 #include "fieldcal/units.h"
 
 namespace fieldcal::cli {
@@ -23,6 +24,8 @@ struct CorrectOptions {
   OnBadLine onBadLine = OnBadLine::Stop;
   unsigned threads = 0;                          // 0: all cores
   std::size_t maxLineBytes = std::size_t(1) << 20;  // longer lines are refused
+  // When set, each row gets the columns outside,jacobian_det,fold (docs/FORMATS.md).
+  const TrustEstimator* quality = nullptr;
 };
 
 struct CorrectStats {

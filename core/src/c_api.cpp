@@ -4,16 +4,21 @@
 #include <cmath>
 #include <cstring>
 #include <exception>
+#include <memory>
+#include <mutex>
 #include <new>
 #include <string>
 
 #include "fieldcal/calibration.h"
 #include "fieldcal/corrector.h"
+#include "fieldcal/quality.h"
 #include "fieldcal/version.h"
 
 struct fieldcal_corrector {
   fieldcal::Corrector corrector;
   fieldcal::Unit unit;
+  std::unique_ptr<fieldcal::TrustEstimator> trust;  // built on first fieldcal_quality
+  std::once_flag trustOnce;
 };
 
 namespace {
@@ -35,7 +40,7 @@ fieldcal_corrector* fieldcal_open(const char* path, char* err, size_t errlen) {
   }
   try {
     fieldcal::Calibration cal = fieldcal::readCalibrationFile(path);
-    auto* c = new fieldcal_corrector{fieldcal::Corrector(cal.model), cal.unit};
+    auto* c = new fieldcal_corrector{fieldcal::Corrector(cal.model), cal.unit, nullptr, {}};
     setError(err, errlen, "");
     return c;
   } catch (const std::bad_alloc&) {
@@ -67,6 +72,23 @@ int fieldcal_correct_pose(const fieldcal_corrector* c, const double in_pos[3], c
   }
   if (!(n2 > 1e-12)) return 2;
   c->corrector.correctPose(in_pos, in_quat, out_pos, out_quat);
+  return 0;
+}
+
+int fieldcal_quality(const fieldcal_corrector* c, const double in[3], double* outside,
+                     double* jacobian_det, int* fold) {
+  if (!c || !in) return 1;
+  if (!(std::isfinite(in[0]) && std::isfinite(in[1]) && std::isfinite(in[2]))) return 2;
+  auto* m = const_cast<fieldcal_corrector*>(c);  // the lazily built hull is logically const
+  try {
+    std::call_once(m->trustOnce, [m] { m->trust = std::make_unique<fieldcal::TrustEstimator>(m->corrector); });
+  } catch (...) {
+    return 3;
+  }
+  fieldcal::ReadingQuality q = m->trust->assess(in);
+  if (outside) *outside = q.outsideDistance;
+  if (jacobian_det) *jacobian_det = q.jacobianDet;
+  if (fold) *fold = q.fold ? 1 : 0;
   return 0;
 }
 

@@ -116,4 +116,16 @@ for r in csv.DictReader(sys.stdin):
     worst = max(worst, 2 * math.degrees(math.acos(d)))
 print("corrected orientation at nodes: worst %.2e deg from the true orientation" % worst)
 assert worst < 1e-3' || fail "correct qw..qz reproduces the true orientation at the nodes"
+
+# --quality: trust columns appended; a reading far outside the lattice is reported.
+checks=$((checks + 1))
+printf 'x,y,z\n120,120,120\n900,120,120\n' | "$CLI" correct pose.json --quality > quality.csv
+python3 - <<'PY' || fail "correct --quality columns"
+import csv
+rows = list(csv.DictReader(open("quality.csv")))
+assert list(rows[0].keys()) == ["x", "y", "z", "outside", "jacobian_det", "fold"], rows[0].keys()
+assert float(rows[0]["outside"]) == 0 and rows[0]["fold"] == "0", rows[0]
+assert float(rows[1]["outside"]) > 500, rows[1]
+print("quality: inside %s, far point outside by %s" % (rows[0]["outside"], rows[1]["outside"]))
+PY
 finish

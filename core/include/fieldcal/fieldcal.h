@@ -36,6 +36,13 @@ FIELDCAL_API int fieldcal_correct_pose(const fieldcal_corrector* c, const double
                                        const double in_quat[4], double out_pos[3],
                                        double out_quat[4]);
 
+/* Trust of a correction at a reading: *outside = distance beyond the convex hull of the
+ * snapshot's measured nodes (0 inside; calibration units), *jacobian_det = determinant
+ * of the correction's Jacobian, *fold = 1 where the map is not one-to-one (det <= 0.2
+ * or >= 5). Any output pointer may be NULL. Returns 0 on success. */
+FIELDCAL_API int fieldcal_quality(const fieldcal_corrector* c, const double in[3],
+                                  double* outside, double* jacobian_det, int* fold);
+
 /* 1 when the calibration corrects orientations, else 0. */
 FIELDCAL_API int fieldcal_has_orientation(const fieldcal_corrector* c);
 

@@ -1,0 +1,133 @@
+#include "fieldcal/quality.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <map>
+
+namespace fieldcal {
+
+namespace {
+struct Face {
+  std::array<int, 3> v;  // counter-clockwise seen from outside
+  Eigen::Vector3d n;
+  double d;
+  bool alive = true;
+};
+
+Face makeFace(const std::vector<Eigen::Vector3d>& p, int a, int b, int c) {
+  Face f;
+  f.v = {a, b, c};
+  Eigen::Vector3d n = (p[size_t(b)] - p[size_t(a)]).cross(p[size_t(c)] - p[size_t(a)]);
+  double len = n.norm();
+  f.n = len > 0 ? Eigen::Vector3d(n / len) : Eigen::Vector3d::Zero();
+  f.d = f.n.dot(p[size_t(a)]);
+  return f;
+}
+}  // namespace
+
+// Incremental convex hull: start from a non-degenerate tetrahedron, add each point that
+// lies outside, replacing the faces it sees by a fan to their horizon.
+void convexHullPlanes(const std::vector<Eigen::Vector3d>& p, std::vector<Eigen::Vector3d>& normals,
+                      std::vector<double>& offsets) {
+  normals.clear();
+  offsets.clear();
+  const int n = int(p.size());
+  if (n < 4) return;
+  Eigen::Vector3d lo = p[0], hi = p[0];
+  for (const auto& q : p) {
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+  }
+  const double eps = 1e-9 * std::max(1.0, (hi - lo).norm());
+  // Initial tetrahedron: extreme in x, farthest from it, farthest from the line, from the plane.
+  int i0 = 0, i1 = -1, i2 = -1, i3 = -1;
+  for (int i = 0; i < n; ++i)
+    if (p[size_t(i)].x() < p[size_t(i0)].x()) i0 = i;
+  double best = 0;
+  for (int i = 0; i < n; ++i)
+    if (double d = (p[size_t(i)] - p[size_t(i0)]).norm(); d > best) best = d, i1 = i;
+  if (i1 < 0) return;
+  best = 0;
+  Eigen::Vector3d dir = (p[size_t(i1)] - p[size_t(i0)]).normalized();
+  for (int i = 0; i < n; ++i)
+    if (double d = (p[size_t(i)] - p[size_t(i0)]).cross(dir).norm(); d > best) best = d, i2 = i;
+  if (best <= eps) return;
+  best = 0;
+  Eigen::Vector3d pn = (p[size_t(i1)] - p[size_t(i0)]).cross(p[size_t(i2)] - p[size_t(i0)]).normalized();
+  for (int i = 0; i < n; ++i)
+    if (double d = std::abs(pn.dot(p[size_t(i)] - p[size_t(i0)])); d > best) best = d, i3 = i;
+  if (best <= eps) return;  // coplanar
+  std::vector<Face> faces;
+  Eigen::Vector3d centroid = (p[size_t(i0)] + p[size_t(i1)] + p[size_t(i2)] + p[size_t(i3)]) / 4;
+  auto addOriented = [&](int a, int b, int c) {
+    Face f = makeFace(p, a, b, c);
+    if (f.n.dot(centroid) - f.d > 0) f = makeFace(p, a, c, b);  // point outward
+    faces.push_back(f);
+  };
+  addOriented(i0, i1, i2);
+  addOriented(i0, i1, i3);
+  addOriented(i0, i2, i3);
+  addOriented(i1, i2, i3);
+  for (int i = 0; i < n; ++i) {
+    if (i == i0 || i == i1 || i == i2 || i == i3) continue;
+    const Eigen::Vector3d& q = p[size_t(i)];
+    std::vector<std::size_t> visible;
+    for (std::size_t f = 0; f < faces.size(); ++f)
+      if (faces[f].alive && faces[f].n.dot(q) - faces[f].d > eps) visible.push_back(f);
+    if (visible.empty()) continue;
+    // Horizon: directed edges of visible faces whose reverse is not on a visible face.
+    std::map<std::pair<int, int>, int> edges;
+    for (std::size_t f : visible) {
+      const auto& v = faces[f].v;
+      for (int k = 0; k < 3; ++k) ++edges[{v[size_t(k)], v[size_t((k + 1) % 3)]}];
+      faces[f].alive = false;
+    }
+    for (const auto& [e, count] : edges) {
+      (void)count;
+      if (edges.count({e.second, e.first})) continue;
+      Face f = makeFace(p, e.first, e.second, i);
+      faces.push_back(f);
+    }
+  }
+  for (const auto& f : faces)
+    if (f.alive && f.n.squaredNorm() > 0.5) {
+      normals.push_back(f.n);
+      offsets.push_back(f.d);
+    }
+}
+
+TrustEstimator::TrustEstimator(const Corrector& corrector) : corrector_(corrector) {
+  const auto& c = corrector.model().centers;
+  convexHullPlanes(c, normals_, offsets_);
+  Eigen::Vector3d lo = c.front(), hi = c.front();
+  for (const auto& q : c) {
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+  }
+  step_ = std::max(1e-9, 1e-4 * (hi - lo).norm());
+}
+
+ReadingQuality TrustEstimator::assess(const double in[3]) const noexcept {
+  ReadingQuality q;
+  Eigen::Vector3d p(in[0], in[1], in[2]);
+  double outside = -std::numeric_limits<double>::infinity();
+  for (std::size_t f = 0; f < normals_.size(); ++f) outside = std::max(outside, normals_[f].dot(p) - offsets_[f]);
+  q.outsideDistance = normals_.empty() ? 0.0 : std::max(0.0, outside);
+  // Jacobian by central differences of the real corrector (any kernel, any tail).
+  Eigen::Matrix3d J;
+  for (int k = 0; k < 3; ++k) {
+    Eigen::Vector3d a = p, b = p;
+    a[k] += step_;
+    b[k] -= step_;
+    J.col(k) = (corrector_.correct(a) - corrector_.correct(b)) / (2 * step_);
+  }
+  q.jacobianDet = J.determinant();
+  q.fold = !(q.jacobianDet > kFoldMinDet && q.jacobianDet < kFoldMaxDet);
+  return q;
+}
+
+}  // namespace fieldcal
