@@ -57,6 +57,8 @@ ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent
   kernel_ = new QComboBox(fitBox);
   kernel_->addItem(tr("Hardy multiquadric (hmq)"), QStringLiteral("hmq"));
   kernel_->addItem(tr("reciprocal multiquadric (rmq)"), QStringLiteral("rmq"));
+  kernel_->addItem(tr("polyharmonic r (no R²)"), QStringLiteral("r"));
+  kernel_->addItem(tr("polyharmonic r³ (no R²)"), QStringLiteral("r3"));
   target_ = new QComboBox(fitBox);
   target_->addItem(tr("displacement Q − P"), QStringLiteral("displacement"));
   target_->addItem(tr("position Q (paper)"), QStringLiteral("position"));
@@ -89,6 +91,12 @@ ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent
     b->setObjectName(QStringLiteral("method_") + b->text().toLower());
     buttons->addWidget(b, 0, col++);
   }
+  model_ = new QPushButton(tr("Best model (kernel, target, polynomial and R²)"), fitBox);
+  model_->setObjectName(QStringLiteral("method_model"));
+  model_->setToolTip(tr("Try HMQ, RMQ, r and r³ on the displacement with a linear tail and the paper's "
+                        "HMQ on the true points, each with R² by leave-one-out, and keep the best — "
+                        "what fieldcal-cli fit does by default"));
+  buttons->addWidget(model_, 1, 0, 1, 4);
   grid->addLayout(buttons, 3, 0, 1, 3);
   selection_ = new QLabel(fitBox);
   selection_->setWordWrap(true);
@@ -137,6 +145,7 @@ ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent
   connect(loocv_, &QPushButton::clicked, this, [this] { doc_->selectR2(R2Method::Loocv); });
   connect(tracks_, &QPushButton::clicked, this, [this] { doc_->selectR2(R2Method::Tracks); });
   connect(auto_, &QPushButton::clicked, this, [this] { doc_->selectR2(R2Method::Auto); });
+  connect(model_, &QPushButton::clicked, this, [this] { doc_->selectModel(); });
 
   connect(doc_, &Document::snapshotChanged, this, [this] {
     rangeFor_ = nullptr;  // new snapshot: new slider range
@@ -150,6 +159,14 @@ ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent
     selection_->setText(tr("Choosing R² (%1)…").arg(m));
   });
   connect(doc_, &Document::selectionFinished, this, [this](const QString& m, double r2) {
+    if (m.startsWith(QLatin1String("model "))) {
+      QString text = tr("Best model: %1").arg(m.mid(6));
+      if (doc_->options().kernel.usesR2()) text += tr(", R² = %1 %2").arg(num(r2, 4), doc_->unitName() + QStringLiteral("²"));
+      const double rms = doc_->selectionInfo().objectiveValue;
+      if (std::isfinite(rms)) text += tr(" (leave-one-out RMS %1 %2)").arg(num(rms, 3), doc_->unitName());
+      selection_->setText(text);
+      return;
+    }
     selection_->setText(tr("%1 chose R² = %2 %3").arg(m, num(r2, 4), doc_->unitName() + QStringLiteral("²")));
   });
   connect(doc_, &Document::selectionDropped, this, [this](const QString&) { selection_->clear(); });
@@ -166,6 +183,7 @@ QPushButton* ControlPanel::methodButton(const QString& method) const {
   if (m == QLatin1String("loocv")) return loocv_;
   if (m == QLatin1String("tracks")) return tracks_;
   if (m == QLatin1String("auto")) return auto_;
+  if (m == QLatin1String("model")) return model_;
   return nullptr;
 }
 
@@ -206,13 +224,19 @@ void ControlPanel::syncFromDocument() {
   const QString unit = doc_->unitName();
   unitLabel_->setText(unit + QStringLiteral("²"));
   const double h = doc_->nodeSpacing();
-  ratio_->setText(h > 0 ? tr("R/h = %1").arg(fixed(std::sqrt(o.r2) / h)) : QString());
+  ratio_->setText(h > 0 && o.kernel.usesR2() ? tr("R/h = %1").arg(fixed(std::sqrt(o.r2) / h)) : QString());
   ratio_->setToolTip(h > 0 ? tr("R relative to the mean nearest-neighbour node spacing h = %1 %2").arg(num(h), unit) : QString());
-  kernel_->setCurrentIndex(o.kernel.exponent < 0 ? 1 : 0);
+  const bool poly = o.kernel.family == KernelFamily::Polyharmonic;
+  kernel_->setCurrentIndex(poly ? (o.kernel.exponent > 2.0 ? 3 : 2) : (o.kernel.exponent < 0 ? 1 : 0));
+  // Polyharmonic kernels have no shape parameter: R² and its automatic choices do not apply.
+  for (QWidget* w : {static_cast<QWidget*>(slider_), static_cast<QWidget*>(spin_),
+                     static_cast<QWidget*>(franke_), static_cast<QWidget*>(loocv_),
+                     static_cast<QWidget*>(auto_)})
+    w->setEnabled(!poly);
   target_->setCurrentIndex(o.target == Target::Position ? 1 : 0);
   poly_->setCurrentIndex(static_cast<int>(o.poly) + 1);
   smoothing_->setValue(o.smoothing);
-  tracks_->setEnabled(doc_->tracks() != nullptr);
+  tracks_->setEnabled(doc_->tracks() != nullptr && !poly);
 }
 
 void ControlPanel::onSlider(int position) {
@@ -230,7 +254,14 @@ void ControlPanel::onSpin(double value) {
 
 void ControlPanel::onChoices() {
   FitOptions o = doc_->options();
-  o.kernel = kernel_->currentIndex() == 1 ? Kernel::rmq() : Kernel::hmq();
+  switch (kernel_->currentIndex()) {
+    case 1: o.kernel = Kernel::rmq(); break;
+    case 2: o.kernel = Kernel::polyharmonic(1); break;
+    case 3: o.kernel = Kernel::polyharmonic(3); break;
+    default: o.kernel = Kernel::hmq(); break;
+  }
+  // r^3 needs at least the linear tail for a well-posed system.
+  if (o.kernel.minimumPolyDegree() > static_cast<int>(o.poly)) o.poly = static_cast<PolyTail>(o.kernel.minimumPolyDegree());
   o.target = target_->currentIndex() == 1 ? Target::Position : Target::Displacement;
   o.poly = static_cast<PolyTail>(poly_->currentIndex() - 1);
   o.smoothing = smoothing_->value();
@@ -284,8 +315,12 @@ void ControlPanel::showFit() {
   QFont bold = table_->font();
   bold.setBold(true);
   for (int c = 0; c < 5; ++c) table_->item(static_cast<int>(ev.lines.size()), c)->setFont(bold);
-  overall_->setText(tr("Max deviation %1 → %2 %3 (RMS %4 → %5)")
-                        .arg(fixed(ev.before.max), fixed(ev.after.max), unit, fixed(ev.before.rms), fixed(ev.after.rms)));
+  QString overall = tr("Max deviation %1 → %2 %3 (RMS %4 → %5)")
+                        .arg(fixed(ev.before.max), fixed(ev.after.max), unit, fixed(ev.before.rms), fixed(ev.after.rms));
+  if (ev.angleBefore && ev.angleAfter)
+    overall += tr("\nOrientation error RMS %1° → %2° (max %3° → %4°)")
+                   .arg(fixed(ev.angleBefore->rms), fixed(ev.angleAfter->rms), fixed(ev.angleBefore->max), fixed(ev.angleAfter->max));
+  overall_->setText(overall);
 }
 
 void ControlPanel::showNode(int index) {

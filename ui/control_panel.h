@@ -60,6 +60,7 @@ class ControlPanel : public QWidget {
   QPushButton* loocv_;
   QPushButton* tracks_;
   QPushButton* auto_;
+  QPushButton* model_;
   QLabel* status_;
   QLabel* selection_;
   QTableWidget* table_;

@@ -103,6 +103,14 @@ bool Document::openSnapshot(const QString& path, QString* error) {
   try {
     auto snap = std::make_shared<Snapshot>(readSnapshotFile(toLocal(path)));
     auto problem = std::make_shared<FitProblem>(snap->measuredPoints(), snap->truePoints());
+    if (snap->hasOrientation()) {  // also interpolate the orientation error, as the CLI does
+      std::vector<Eigen::Quaterniond> measured, truth;
+      for (const SnapshotNode& n : snap->nodes) {
+        measured.push_back(*n.measQuat);
+        truth.push_back(*n.trueQuat);
+      }
+      problem->setOrientations(measured, truth);
+    }
     // Swap in only now that everything validated.
     snapshot_ = std::move(snap);
     problem_ = std::move(problem);
@@ -261,7 +269,7 @@ void Document::onFitDone() {
 }
 
 void Document::selectR2(R2Method method, bool userChoice) {
-  if (!problem_) return;
+  if (!problem_ || !options_.kernel.usesR2()) return;  // polyharmonic: no R^2 to choose
   if (method == R2Method::Tracks && !tracks_) {
     emit selectionFailed(QString::fromLatin1(r2MethodName(method)), tr("Open a tracks file first."));
     return;
@@ -287,12 +295,46 @@ void Document::selectR2(R2Method method, bool userChoice) {
   updateBusy();
 }
 
+void Document::selectModel(bool userChoice) {
+  if (!problem_) return;
+  selectionMethod_ = QStringLiteral("model");
+  selectionUserChoice_ = userChoice;
+  selectionRunning_ = true;
+  const quint64 revision = optionsRevision_;
+  auto problem = problem_;
+  const double smoothing = options_.smoothing;
+  selectionWatcher_.setFuture(QtConcurrent::run([=]() {
+    SelectionOutcome out;
+    out.revision = revision;
+    try {
+      out.model = fieldcal::selectModel(*problem, defaultModelCandidates(smoothing));
+    } catch (const std::exception& e) {
+      out.error = QString::fromUtf8(e.what());
+    }
+    return out;
+  }));
+  emit selectionStarted(selectionMethod_);
+  updateBusy();
+}
+
 void Document::onSelectionDone() {
   selectionRunning_ = false;
   const SelectionOutcome out = selectionWatcher_.result();
   if (out.revision != optionsRevision_) {
     ++dropped_;  // the user changed something meanwhile: their choice wins
     emit selectionDropped(selectionMethod_);
+  } else if (out.model) {
+    const ModelSelection& ms = *out.model;
+    setOptions(ms.best, false);
+    selection_ = SelectionInfo{};
+    selection_.method = "auto";
+    selection_.objective = "loocv_rms";
+    selection_.objectiveValue = ms.loocvRms;
+    selection_.loocvRms = kNaN;
+    for (const ModelCandidate& c : ms.candidates)
+      selection_.candidates.push_back({c.name, c.options.r2, c.loocvRms});
+    if (selectionUserChoice_) setModified(true);
+    emit selectionFinished(QStringLiteral("model %1").arg(QString::fromStdString(modelName(ms.best))), ms.best.r2);
   } else if (!out.selection) {
     emit selectionFailed(selectionMethod_, out.error);
   } else {

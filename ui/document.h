@@ -15,6 +15,7 @@
 #include "fieldcal/calibration.h"
 #include "fieldcal/compare.h"
 #include "fieldcal/fit.h"
+#include "fieldcal/model_select.h"
 #include "fieldcal/r2_select.h"
 #include "fieldcal/snapshot.h"
 #include "fieldcal/tracks.h"
@@ -26,6 +27,7 @@ namespace fieldcal::ui {
 struct SelectionOutcome {
   quint64 revision = 0;  // options revision the selection started from
   std::optional<R2Selection> selection;
+  std::optional<ModelSelection> model;  // when the whole model was chosen (selectModel)
   QString error;
 };
 
@@ -76,6 +78,9 @@ class Document : public QObject {
   // Runs core selectR2 off-thread, then applies the chosen R^2 and refits. A result
   // that arrives after the user changed the options again is dropped.
   void selectR2(R2Method method, bool userChoice = true);
+  // Runs core selectModel off-thread (kernel, target, polynomial and R^2 together, the
+  // choice `fieldcal-cli fit` makes by default), then applies the best candidate.
+  void selectModel(bool userChoice = true);
   std::shared_ptr<const FitState> fitState() const { return fitState_; }
   const SelectionInfo& selectionInfo() const { return selection_; }
 

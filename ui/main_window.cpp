@@ -278,7 +278,7 @@ void MainWindow::restoreSettings() {
     layerActions_[static_cast<std::size_t>(i)]->setChecked(
         s.value(QStringLiteral("view/") + QLatin1String(kLayerKeys[i]), true).toBool());
   FitOptions o = doc_->options();
-  if (s.value(QStringLiteral("fit/kernel")).toString() == QLatin1String("rmq")) o.kernel = Kernel::rmq();
+  if (auto k = Kernel::parse(s.value(QStringLiteral("fit/kernel")).toString().toStdString())) o.kernel = *k;
   if (auto t = parseTarget(s.value(QStringLiteral("fit/target")).toString().toStdString())) o.target = *t;
   if (auto p = parsePoly(s.value(QStringLiteral("fit/poly")).toString().toStdString())) o.poly = *p;
   doc_->setOptions(o, false);
@@ -512,9 +512,12 @@ void MainWindow::updateStatus() {
     return;
   }
   const QString u = doc_->unitName();
-  QString text = tr("%1 nodes · R² = %2 %3 · %4").arg(doc_->snapshot()->nodes.size())
-                     .arg(QString::number(doc_->options().r2, 'g', 4), u + QStringLiteral("²"),
-                          QString::fromStdString(doc_->selectionInfo().method));
+  const FitOptions o = doc_->options();
+  const QString shape = o.kernel.usesR2()
+                            ? tr("R² = %1 %2").arg(QString::number(o.r2, 'g', 4), u + QStringLiteral("²"))
+                            : tr("kernel %1 (no R²)").arg(QString::fromStdString(o.kernel.name()));
+  QString text = tr("%1 nodes · %2 · %3").arg(doc_->snapshot()->nodes.size())
+                     .arg(shape, QString::fromStdString(doc_->selectionInfo().method));
   if (state && state->ok() && state->evaluation)
     text += tr(" · tracks max %1 → %2 %3").arg(state->evaluation->before.max, 0, 'f', 2)
                 .arg(state->evaluation->after.max, 0, 'f', 2).arg(u);

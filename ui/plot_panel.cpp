@@ -117,6 +117,10 @@ void PlotPanel::updateMarker() {
     objective_->setMarker(std::nullopt);
     return;
   }
+  if (!doc_->options().kernel.usesR2()) {  // polyharmonic: the curves are flat, no R^2 to mark
+    objective_->setMarker(std::nullopt);
+    return;
+  }
   const double r2 = doc_->options().r2;
   objective_->setMarker(r2, tr("R² = %1").arg(QString::number(r2, 'g', 4)));
 }

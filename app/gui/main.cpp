@@ -26,7 +26,7 @@ struct Options {
   QCommandLineOption sample{QStringLiteral("sample"), QStringLiteral("Open bundled sample site NAME (ac, dc, ac-repeat)."), QStringLiteral("NAME")};
   QCommandLineOption pick{QStringLiteral("pick"), QStringLiteral("Pick node INDEX (0-based, file order) as a click would."), QStringLiteral("INDEX")};
   QCommandLineOption hide{QStringLiteral("hide"), QStringLiteral("Hide layers: comma-separated measured, true, vectors, tracks, comparison, axes, transmitter."), QStringLiteral("LAYERS")};
-  QCommandLineOption r2{QStringLiteral("r2"), QStringLiteral("Start with this R² (a number in the file's units², or franke, loocv, tracks, auto)."), QStringLiteral("VALUE")};
+  QCommandLineOption r2{QStringLiteral("r2"), QStringLiteral("Start with this R² (a number in the file's units², or franke, loocv, tracks, auto; model also chooses kernel, target and polynomial)."), QStringLiteral("VALUE")};
 };
 
 void configure(QCommandLineParser& parser, const Options& o) {
@@ -121,10 +121,12 @@ int main(int argc, char** argv) {
     if (isNumber && r2 > 0.0) {
       window.document()->setR2(r2, true);  // a fixed choice, as if typed in
       window.document()->setModified(false);
+    } else if (v == QLatin1String("model")) {
+      window.document()->selectModel(false);
     } else if (auto m = fieldcal::parseR2Method(v.toStdString())) {
       window.document()->selectR2(*m, false);
     } else {
-      std::fprintf(stderr, "fieldcal: --r2 expects a positive number or franke, loocv, tracks, auto (got '%s')\n",
+      std::fprintf(stderr, "fieldcal: --r2 expects a positive number or franke, loocv, tracks, auto, model (got '%s')\n",
                    v.toLocal8Bit().constData());
       return 2;
     }

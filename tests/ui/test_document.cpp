@@ -201,6 +201,39 @@ class TestDocument : public QObject {
     QVERIFY2(worst < 200, qPrintable(QString::number(worst)));
   }
 
+  void selectsTheWholeModelLikeTheCli() {
+    Document doc;
+    QVERIFY(load(doc));
+    QSignalSpy done(&doc, &Document::selectionFinished);
+    doc.selectModel();
+    QVERIFY(doc.waitForIdle(30000));
+    QCOMPARE(done.count(), 1);
+    const ModelSelection expected = fieldcal::selectModel(*doc.problem(), defaultModelCandidates(0.0));
+    const FitOptions o = doc.options();
+    QCOMPARE(modelName(o), modelName(expected.best));
+    QCOMPARE(o.r2, expected.best.r2);
+    QCOMPARE(QString::fromStdString(doc.selectionInfo().method), QStringLiteral("auto"));
+    QCOMPARE(doc.selectionInfo().candidates.size(), expected.candidates.size());
+    QVERIFY(doc.fitState()->ok());
+    QVERIFY(doc.isModified());
+  }
+
+  void orientationsAreCalibratedWhenPresent() {
+    const QString sample = QStringLiteral(FIELDCAL_UI_TEST_DATA "/../../../resources/samples/ac/snapshot.csv");
+    if (!QFileInfo::exists(sample)) QSKIP("bundled sample site not present");
+    Document doc;
+    QString error;
+    QVERIFY2(doc.openSnapshot(sample, &error), qPrintable(error));
+    if (!doc.snapshot()->hasOrientation()) QSKIP("sample without orientations");
+    QVERIFY(doc.problem()->hasOrientations());
+    QVERIFY(doc.waitForIdle(30000));
+    QVERIFY(doc.fitState()->fit->model.orientation.has_value());
+    QTemporaryDir dir;
+    const QString cal = dir.filePath(QStringLiteral("cal.json"));
+    QVERIFY2(doc.exportCalibration(cal, &error), qPrintable(error));
+    QVERIFY(readCalibrationFile(cal.toStdString()).model.orientation.has_value());
+  }
+
   void comparesSnapshots() {
     Document doc;
     QVERIFY(load(doc));
