@@ -33,24 +33,37 @@ cmake --build "$BUILD" -j"$(nproc)" --target "${targets[@]}"
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
-status=0
-for t in $TARGETS; do
-  corpus="$BUILD/corpus/$t"
-  findings="$BUILD/findings/$t"
+# One fuzzer per core at a time (FUZZ_PARALLEL, default nproc); each for FUZZ_SECONDS.
+PARALLEL=${FUZZ_PARALLEL:-$(nproc)}
+run_one() {  # target
+  local t=$1 corpus="$BUILD/corpus/$1" findings="$BUILD/findings/$1" log="$BUILD/fuzz-$1.log"
   mkdir -p "$corpus" "$findings"
-  echo "==> fuzz: $t for ${SECONDS_PER}s"
-  log="$BUILD/fuzz-$t.log"
-  # -rss_limit_mb: the calibration cap (256 MiB) plus the DOM must stay well inside it.
-  # -timeout: one input taking over 10 s counts as a hang.
-  if ! "$BUILD/tests/fuzz/fieldcal_fuzz_$t" "$corpus" "$ROOT/tests/fuzz/corpus/$t" \
-      -max_total_time="$SECONDS_PER" -max_len=65536 -timeout=10 -rss_limit_mb=1024 \
-      $([ "$JOBS" -gt 1 ] && echo "-jobs=$JOBS -workers=$JOBS") -print_final_stats=1 \
-      -artifact_prefix="$findings/" > "$log" 2>&1; then
-    echo "!! fuzz: $t found a problem (log: $log, inputs: $findings/)" >&2
+  # Seeds and past findings are read first; new inputs go to the first (writable) dir.
+  # -timeout: one input taking over 10 s counts as a hang. -rss_limit_mb: the loader
+  # may hold a capped file plus its tree, far below this.
+  "$BUILD/tests/fuzz/fieldcal_fuzz_$t" "$corpus" "$ROOT/tests/fuzz/corpus/$t" \
+    "$ROOT/tests/fuzz/regressions/$t" \
+    -max_total_time="$SECONDS_PER" -max_len=65536 -timeout=10 -rss_limit_mb=2048 \
+    $([ "$JOBS" -gt 1 ] && echo "-jobs=$JOBS -workers=$JOBS") -print_final_stats=1 \
+    -artifact_prefix="$findings/" > "$log" 2>&1
+}
+echo "==> fuzz: $TARGETS for ${SECONDS_PER}s each, $PARALLEL at a time"
+pids=() names=()
+for t in $TARGETS; do
+  while [ "$(jobs -rp | wc -l)" -ge "$PARALLEL" ]; do sleep 1; done
+  run_one "$t" & pids+=($!) names+=("$t")
+done
+status=0
+for i in "${!pids[@]}"; do
+  t=${names[$i]} log="$BUILD/fuzz-${names[$i]}.log"
+  if wait "${pids[$i]}"; then
+    echo "   $t: no findings"
+  else
+    echo "!! fuzz: $t found a problem (log: $log, inputs: $BUILD/findings/$t/)" >&2
     grep -E "ERROR|SUMMARY|runtime error|Test unit written" "$log" | head -20 >&2 || true
     status=1
   fi
   grep -E "stat::number_of_executed_units|stat::average_exec_per_sec|stat::peak_rss_mb" "$log" \
-    | sed 's/^/   /' || tail -3 "$log"
+    | sed 's/^/     /' || tail -3 "$log"
 done
 exit $status

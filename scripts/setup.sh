@@ -14,6 +14,7 @@ PACKAGES=(
   qtbase5-dev libvtk9-qt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth
+  clang libclang-rt-14-dev
 )
 
 missing=()

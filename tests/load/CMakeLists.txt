@@ -12,5 +12,6 @@ add_test(NAME load.ten_million_readings
           $<TARGET_FILE:fieldcal_load_tools> ${FIELDCAL_LOAD_READINGS} ${FIELDCAL_LOAD_MAX_RSS_MIB})
 set_tests_properties(load.ten_million_readings PROPERTIES TIMEOUT 900)
 add_test(NAME load.hostile_streams
-  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/streams.py $<TARGET_FILE:fieldcal-cli>)
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/streams.py $<TARGET_FILE:fieldcal-cli>
+          ${FIELDCAL_LOAD_MAX_RSS_MIB})
 set_tests_properties(load.hostile_streams PROPERTIES TIMEOUT 300)

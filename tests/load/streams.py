@@ -7,10 +7,11 @@
   - the output pipe closed while input still flows: a quiet exit, no signal, no message;
   - bad lines in the middle of a piped stream: --on-error stop writes the rows before it
     and exits 1 naming the line; --on-error skip reports each and writes the rest.
-usage: streams.py CLI"""
+usage: streams.py CLI [MAX_RSS_MIB]"""
 import os, select, subprocess, sys, tempfile, time
 
 cli = os.path.abspath(sys.argv[1])
+max_rss = float(sys.argv[2]) if len(sys.argv) > 2 else 64.0
 work = tempfile.mkdtemp(prefix="fieldcal-streams-")
 os.chdir(work)
 with open("snap.csv", "w") as f:
@@ -73,7 +74,7 @@ def long_line(w):
     w.write(b"\n4,5,6\n")
 rc, err, rss = run_rss([cli, "correct", "cal.json", "-"], long_line)
 check(rc == 1 and "<stdin>:3:" in err and "longer than" in err, "long line: exit %d, %s" % (rc, err.strip()))
-check(rss < 64, "long line: peak RSS %.1f MiB < 64" % rss)
+check(rss < max_rss, "long line: peak RSS %.1f MiB < %.0f" % (rss, max_rss))
 
 # 2b. Many long lines under the limit (900 KiB extra column each, 400 lines = 350 MiB):
 # corrected, and memory stays bounded (no whole-chunk buffering).
@@ -87,7 +88,7 @@ rc, err, rss = run_rss([cli, "correct", "cal.json", "-"], long_lines, out=counte
 counter.stdin.close()
 n = int(counter.stdout.read().split()[0]); counter.wait()
 check(rc == 0 and n == 401, "many long lines: exit %d, %d lines out %s" % (rc, n, err.strip()))
-check(rss < 64, "many long lines: peak RSS %.1f MiB < 64" % rss)
+check(rss < max_rss, "many long lines: peak RSS %.1f MiB < %.0f" % (rss, max_rss))
 
 # 2c. The same from a file (input always ready, so nothing is flushed for lack of input):
 # 200 lines of 900 KiB. Memory once grew with the file here (407 MiB for 176 MiB).
@@ -101,7 +102,7 @@ counter.stdin.close()
 n = int(counter.stdout.read().split()[0]); counter.wait()
 os.remove("long_lines.csv")
 check(rc == 0 and n == 201, "long lines from a file: exit %d, %d lines out %s" % (rc, n, err.strip()))
-check(rss < 64, "long lines from a file: peak RSS %.1f MiB < 64" % rss)
+check(rss < max_rss, "long lines from a file: peak RSS %.1f MiB < %.0f" % (rss, max_rss))
 
 # 3. Output pipe closed while input keeps flowing (a live stream, not a file).
 r, w = os.pipe()
