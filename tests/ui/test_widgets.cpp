@@ -4,6 +4,7 @@
 #include <QtTest>
 
 #include <QAction>
+#include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QLabel>
 #include <QMenu>
@@ -114,6 +115,35 @@ class TestWidgets : public QObject {
     QVERIFY(sel.wait(10000) || sel.count() == 1);
     QVERIFY(doc.waitForIdle());
     QCOMPARE(doc.options().r2, frankeR2(*doc.problem()));
+  }
+
+  void bestModelButtonAppliesTheCoreChoice() {
+    Document doc;
+    ControlPanel panel(&doc);
+    panel.show();
+    QString error;
+    QVERIFY(doc.openSnapshot(test::dataFile("snapshot.csv"), &error));
+    QVERIFY(doc.waitForIdle(20000));
+    QSignalSpy sel(&doc, &Document::selectionFinished);
+    QTest::mouseClick(panel.methodButton(QStringLiteral("model")), Qt::LeftButton);
+    QVERIFY(sel.wait(20000) || sel.count() == 1);
+    QVERIFY(doc.waitForIdle(20000));
+    const FitOptions best = selectModel(*doc.problem(), defaultModelCandidates(0.0)).best;
+    QCOMPARE(modelName(doc.options()), modelName(best));
+    QCOMPARE(panel.r2Slider()->isEnabled(), best.kernel.usesR2());
+    QCOMPARE(panel.methodButton(QStringLiteral("loocv"))->isEnabled(), best.kernel.usesR2());
+    // Picking a polyharmonic kernel by hand disables R² too, and r³ forces the linear tail.
+    auto* kernel = panel.findChild<QComboBox*>();
+    QVERIFY(kernel);
+    kernel->setCurrentIndex(3);
+    QVERIFY(doc.waitForIdle());
+    QCOMPARE(doc.options().kernel.family, KernelFamily::Polyharmonic);
+    QCOMPARE(doc.options().poly, PolyTail::Linear);
+    QVERIFY(!panel.r2Slider()->isEnabled());
+    QVERIFY(doc.fitState()->ok());
+    kernel->setCurrentIndex(0);
+    QVERIFY(doc.waitForIdle());
+    QVERIFY(panel.r2Slider()->isEnabled());
   }
 
   void mainWindowRefusesBadInputKeepingSession() {
