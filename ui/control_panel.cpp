@@ -123,7 +123,14 @@ ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
   table_->verticalHeader()->setDefaultSectionSize(table_->fontMetrics().height() + 6);
   table_->setMinimumHeight(140);
+  trust_ = new QLabel(devBox);
+  trust_->setObjectName(QStringLiteral("trustLabel"));
+  trust_->setWordWrap(true);
+  trust_->setToolTip(tr("Where a correction can be trusted: readings outside the convex hull of the "
+                        "snapshot's measured nodes are extrapolated; where the measured lattice folds "
+                        "over itself the map is not one-to-one (Jacobian determinant ≤ 0.2 or ≥ 5)"));
   devLayout->addWidget(overall_);
+  devLayout->addWidget(trust_);
   devLayout->addWidget(table_);
   layout->addWidget(devBox, 1);
 
@@ -285,6 +292,23 @@ void ControlPanel::showFit() {
   const TrackSet* tracks = doc_->tracks();
   table_->setHorizontalHeaderLabels({tr("Line"), tr("Axis"), tr("Raw max"), tr("Corr. max"), tr("Corr. RMS")});
   table_->setToolTip(tr("Deviation from the true line in the two fixed coordinates, in %1").arg(unit));
+  // Trust of the correction (core TrustEstimator), said plainly.
+  if (state && state->ok()) {
+    QStringList warn;
+    if (state->nodesInFold > 0)
+      warn << tr("the correction is not one-to-one (the lattice folds) at %1 of %2 nodes")
+                  .arg(state->nodesInFold).arg(doc_->problem()->size());
+    if (tracks && state->tracksOutside > 0)
+      warn << tr("%1 of %2 track readings lie outside the snapshot's hull (up to %3 %4): extrapolated, "
+                 "marked red in the view").arg(state->tracksOutside).arg(tracks->sampleCount())
+                  .arg(fixed(state->maxOutside), unit);
+    if (tracks && state->tracksInFold > 0)
+      warn << tr("%1 track readings are in a fold").arg(state->tracksInFold);
+    trust_->setText(warn.isEmpty() ? tr("Trust: every reading is inside the snapshot's hull, no folds.")
+                                   : tr("<span style='color:#a60'>Trust: %1.</span>").arg(warn.join(QStringLiteral("; ")).toHtmlEscaped()));
+  } else {
+    trust_->clear();
+  }
   if (!tracks || !state || !state->evaluation) {
     table_->setRowCount(0);
     if (!tracks) overall_->setText(tr("Open a tracks file to see how straight lines come out."));

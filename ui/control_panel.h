@@ -32,6 +32,7 @@ class ControlPanel : public QWidget {
   QDoubleSpinBox* r2SpinBox() const { return spin_; }
   QTableWidget* deviationTable() const { return table_; }
   QLabel* overallLabel() const { return overall_; }
+  QLabel* trustLabel() const { return trust_; }
   QLabel* fitStatusLabel() const { return status_; }
   QLabel* nodeLabel() const { return node_; }
   QPushButton* methodButton(const QString& method) const;
@@ -65,6 +66,7 @@ class ControlPanel : public QWidget {
   QLabel* selection_;
   QTableWidget* table_;
   QLabel* overall_;
+  QLabel* trust_;
   QLabel* node_;
   double lo_ = 1.0, hi_ = 1.0e4;
   const void* rangeFor_ = nullptr;  // the FitProblem the slider range was computed for

@@ -127,6 +127,10 @@ DistortionView::DistortionView(QWidget* parent) : QVTKOpenGLNativeWidget(parent)
   rawTracks_ = makeActor(0.90, 0.45, 0.05, 2.5);
   correctedTracks_ = makeActor(0.05, 0.60, 0.20, 2.5);
   trueTracks_ = makeActor(0.05, 0.05, 0.05, 2.0);
+  // Corrected readings that cannot be trusted (outside the hull or in a fold).
+  untrusted_ = makeActor(0.85, 0.0, 0.0);
+  untrusted_->GetProperty()->SetPointSize(8.0f);
+  untrusted_->GetProperty()->RenderPointsAsSpheresOn();
 
   otherLattice_ = makeActor(0.80, 0.10, 0.60, 1.5);
   otherLattice_->GetProperty()->SetPointSize(5.0f);
@@ -211,7 +215,7 @@ DistortionView::DistortionView(QWidget* parent) : QVTKOpenGLNativeWidget(parent)
   for (vtkProp* prop : {static_cast<vtkProp*>(axes_), static_cast<vtkProp*>(true_),
                         static_cast<vtkProp*>(measured_), static_cast<vtkProp*>(arrows_),
                         static_cast<vtkProp*>(trueTracks_), static_cast<vtkProp*>(rawTracks_),
-                        static_cast<vtkProp*>(correctedTracks_), static_cast<vtkProp*>(otherLattice_),
+                        static_cast<vtkProp*>(correctedTracks_), static_cast<vtkProp*>(untrusted_), static_cast<vtkProp*>(otherLattice_),
                         static_cast<vtkProp*>(links_), static_cast<vtkProp*>(diffNodes_),
                         static_cast<vtkProp*>(transmitter_),
                         static_cast<vtkProp*>(transmitterLabel_), static_cast<vtkProp*>(highlight_), static_cast<vtkProp*>(pickLabel_),
@@ -278,6 +282,7 @@ void DistortionView::applyVisibility() {
   }
   const auto state = document_ ? document_->fitState() : nullptr;
   correctedTracks_->SetVisibility(tracks && state && state->ok());
+  untrusted_->SetVisibility(tracks && state && state->ok() && state->tracksOutside + state->tracksInFold > 0);
   otherLattice_->SetVisibility(hasCmp && layerVisible(Comparison));
   links_->SetVisibility(hasCmp && layerVisible(Comparison));
   diffNodes_->SetVisibility(hasCmp && layerVisible(Comparison));
@@ -371,8 +376,15 @@ void DistortionView::updateTracks() {
     setInput(rawTracks_, makeRawTracks(*tracks, DashStyle::Dashed, dash_));
     setInput(trueTracks_, makeTrueTrackLines(*tracks));
     const auto state = document_->fitState();
-    if (state && state->ok())
+    if (state && state->ok()) {
       setInput(correctedTracks_, makePolylines(state->correctedTracks, DashStyle::DashDot, dash_));
+      std::vector<Eigen::Vector3d> flagged;
+      for (std::size_t t = 0; t < state->trackQuality.size() && t < state->correctedTracks.size(); ++t)
+        for (std::size_t i = 0; i < state->trackQuality[t].size() && i < state->correctedTracks[t].size(); ++i)
+          if (state->trackQuality[t][i].outsideDistance > 0.0 || state->trackQuality[t][i].fold)
+            flagged.push_back(state->correctedTracks[t][i]);
+      setInput(untrusted_, makePointSet(flagged));
+    }
   }
   applyVisibility();
   requestRender();

@@ -73,7 +73,7 @@ class DistortionView : public QVTKOpenGLNativeWidget {
   vtkSmartPointer<vtkGenericOpenGLRenderWindow> window_;
   vtkSmartPointer<vtkRenderer> renderer_;
   vtkSmartPointer<vtkActor> measured_, true_, arrows_, rawTracks_, correctedTracks_, trueTracks_;
-  vtkSmartPointer<vtkActor> otherLattice_, links_, diffNodes_, transmitter_, highlight_;
+  vtkSmartPointer<vtkActor> otherLattice_, links_, diffNodes_, transmitter_, highlight_, untrusted_;
   // Legend entries (top left): measured, true, comparison lattice; raw, corrected, true line.
   std::array<vtkSmartPointer<vtkActor2D>, 6> legend_;
   vtkSmartPointer<vtkBillboardTextActor3D> transmitterLabel_, pickLabel_;

@@ -52,7 +52,20 @@ std::shared_ptr<const FitState> runFit(quint64 generation,
   try {
     auto fit = std::make_shared<FitResult>(problem->fit(options));
     auto corrector = std::make_shared<Corrector>(fit->model);
+    const TrustEstimator trust(*corrector);
+    for (const Eigen::Vector3d& p : problem->measured())
+      if (trust.assess(p.data()).fold) ++state->nodesInFold;
     if (tracks) {
+      for (const Track& t : tracks->tracks) {
+        std::vector<ReadingQuality> q;
+        for (const TrackSample& s : t.samples) {
+          q.push_back(trust.assess(s.meas.data()));
+          if (q.back().outsideDistance > 0.0) ++state->tracksOutside;
+          if (q.back().fold) ++state->tracksInFold;
+          state->maxOutside = std::max(state->maxOutside, q.back().outsideDistance);
+        }
+        state->trackQuality.push_back(std::move(q));
+      }
       state->evaluation = evaluateTracks(corrector.get(), *tracks);
       state->correctedTracks.reserve(tracks->tracks.size());
       for (const Track& t : tracks->tracks) {

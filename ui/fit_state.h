@@ -14,6 +14,7 @@
 #include "fieldcal/corrector.h"
 #include "fieldcal/evaluate.h"
 #include "fieldcal/fit.h"
+#include "fieldcal/quality.h"
 
 namespace fieldcal::ui {
 
@@ -25,6 +26,12 @@ struct FitState {
   std::optional<TrackEvaluation> evaluation;    // when tracks are loaded
   // Corrected track samples, same shape as TrackSet::tracks[t].samples.
   std::vector<std::vector<Eigen::Vector3d>> correctedTracks;
+  // Trust (core TrustEstimator) of each raw track reading, same shape as correctedTracks,
+  // and how many readings are extrapolated (outside the nodes' hull) or in a fold.
+  std::vector<std::vector<ReadingQuality>> trackQuality;
+  std::size_t tracksOutside = 0, tracksInFold = 0;
+  double maxOutside = 0.0;
+  std::size_t nodesInFold = 0;  // lattice nodes where the correction is not one-to-one
   QString error;          // non-empty when the fit failed (FitError::what())
   double elapsedMs = 0.0; // wall time of fit + evaluation
 

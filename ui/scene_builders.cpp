@@ -160,6 +160,16 @@ vtkSmartPointer<vtkPolyData> makePolylines(const std::vector<std::vector<Eigen::
   return pd;
 }
 
+vtkSmartPointer<vtkPolyData> makePointSet(const std::vector<Eigen::Vector3d>& points) {
+  auto pd = vtkSmartPointer<vtkPolyData>::New();
+  auto pts = vtkSmartPointer<vtkPoints>::New();
+  pts->SetDataTypeToDouble();
+  for (const auto& p : points) pts->InsertNextPoint(p.data());
+  pd->SetPoints(pts);
+  addVertices(pd, points.size());
+  return pd;
+}
+
 vtkSmartPointer<vtkPolyData> makeRawTracks(const TrackSet& tracks, DashStyle style, double dash) {
   std::vector<std::vector<Eigen::Vector3d>> lines;
   for (const Track& t : tracks.tracks) {

@@ -36,6 +36,9 @@ enum class DashStyle { Solid, Dashed, DashDot };
 vtkSmartPointer<vtkPolyData> makeDashedPolyline(const std::vector<Eigen::Vector3d>& points,
                                                 DashStyle style, double dash);
 
+// Points as vertices (e.g. the readings flagged as untrusted).
+vtkSmartPointer<vtkPolyData> makePointSet(const std::vector<Eigen::Vector3d>& points);
+
 // Raw track readings (one polyline per track) in the given style.
 vtkSmartPointer<vtkPolyData> makeRawTracks(const TrackSet& tracks, DashStyle style, double dash);
 // Corrected readings, same shape as tracks.tracks[t].samples.

@@ -151,6 +151,30 @@ class TestDocument : public QObject {
     QVERIFY(doc.fitState()->evaluation->after.max < 1.0);
   }
 
+  void flagsExtrapolatedReadings() {
+    Document doc;
+    QVERIFY(load(doc));
+    QVERIFY(doc.fitState()->tracksOutside == 0 || doc.fitState()->maxOutside < 20.0);
+    // The same tracks plus one reading 150 cm beyond the lattice: flagged as extrapolated.
+    TrackSet t = readTracksFile(test::dataFile("tracks.csv").toStdString());
+    TrackSample far = t.tracks[0].samples.back();
+    far.meas.x() += 150.0;
+    far.truth.x() += 150.0;
+    t.tracks[0].samples.push_back(far);
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("tracks-far.csv"));
+    writeTracksFile(t, path.toStdString());
+    QString error;
+    QVERIFY2(doc.openTracks(path, &error), qPrintable(error));
+    QVERIFY(doc.waitForIdle());
+    auto state = doc.fitState();
+    QVERIFY(state->tracksOutside >= 1);
+    QVERIFY(state->maxOutside > 100.0);
+    QCOMPARE(state->trackQuality.size(), t.tracks.size());
+    QVERIFY(state->trackQuality[0].back().outsideDistance > 100.0);
+    QCOMPARE(state->nodesInFold, std::size_t(0));
+  }
+
   void selectsR2OffThread() {
     Document doc;
     QVERIFY(load(doc));
