@@ -207,7 +207,6 @@ std::string formatSnapshot(const Snapshot& s) {
     }
   };
   for (const auto& n : s.nodes) {
-    std::string row;
     if (lattice)
       out += std::to_string((*n.ijk)[0]) + "," + std::to_string((*n.ijk)[1]) + "," +
              std::to_string((*n.ijk)[2]) + ",";
@@ -234,9 +233,7 @@ void writeSnapshotFile(const Snapshot& snapshot, const std::string& path) {
   writeFileAtomically(path, formatSnapshot(snapshot));
 }
 
-}  // namespace fieldcal
 
-namespace fieldcal {
 void convertUnits(Snapshot& s, Unit unit) {
   double f = unitFactor(s.unit, unit);
   s.unit = unit;

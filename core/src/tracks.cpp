@@ -127,9 +127,7 @@ void writeTracksFile(const TrackSet& tracks, const std::string& path) {
   writeFileAtomically(path, formatTracks(tracks));
 }
 
-}  // namespace fieldcal
 
-namespace fieldcal {
 void convertUnits(TrackSet& set, Unit unit) {
   double f = unitFactor(set.unit, unit);
   set.unit = unit;

@@ -2,6 +2,7 @@
 // polynomial reproduction, and Rippa's leave-one-out against brute force.
 #include <gtest/gtest.h>
 
+#include "brute_force.h"
 #include "dense_reference.h"
 #include "fieldcal/errors.h"
 #include "fieldcal/fit.h"
@@ -112,14 +113,7 @@ TEST(Fit, RippaLeaveOneOutEqualsBruteForce) {
     o.smoothing = c.poly == PolyTail::Linear ? 0.5 : 0.0;  // also covers smoothing
     LeaveOneOut loo = problem.leaveOneOut(o);
     for (std::size_t k = 0; k < P.size(); ++k) {
-      std::vector<Eigen::Vector3d> P2, Q2;
-      for (std::size_t i = 0; i < P.size(); ++i)
-        if (i != k) {
-          P2.push_back(P[i]);
-          Q2.push_back(Q[i]);
-        }
-      FitResult r = FitProblem(P2, Q2).fit(o);
-      Eigen::Vector3d brute = r.model.evaluate(P[k]) - Q[k];
+      Eigen::Vector3d brute = fieldcal::testing::bruteForceLooError(P, Q, k, o);
       EXPECT_LT((loo.errors[k] - brute).norm(), 1e-7 * std::max(1.0, brute.norm()));
     }
   }

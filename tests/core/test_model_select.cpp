@@ -3,6 +3,7 @@
 // on constructed data whose best model is known.
 #include <gtest/gtest.h>
 
+#include "brute_force.h"
 #include "fieldcal/errors.h"
 #include "fieldcal/model_select.h"
 #include "synthetic.h"
@@ -14,16 +15,8 @@ namespace {
 double bruteForceLoocv(const std::vector<Eigen::Vector3d>& P, const std::vector<Eigen::Vector3d>& Q,
                        const FitOptions& o) {
   double sum = 0;
-  for (std::size_t k = 0; k < P.size(); ++k) {
-    std::vector<Eigen::Vector3d> P2, Q2;
-    for (std::size_t i = 0; i < P.size(); ++i)
-      if (i != k) {
-        P2.push_back(P[i]);
-        Q2.push_back(Q[i]);
-      }
-    Eigen::Vector3d e = FitProblem(P2, Q2).fit(o).model.evaluate(P[k]) - Q[k];
-    sum += e.squaredNorm();
-  }
+  for (std::size_t k = 0; k < P.size(); ++k)
+    sum += fieldcal::testing::bruteForceLooError(P, Q, k, o).squaredNorm();
   return std::sqrt(sum / double(P.size()));
 }
 }  // namespace
