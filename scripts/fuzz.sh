@@ -19,7 +19,9 @@ werror=OFF
 if [ "${CI:-}" = "true" ]; then werror=ON; fi
 
 echo "==> fuzz: configuring $BUILD (clang, libFuzzer + ASan + UBSan)"
-flags="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g"
+# -Wno-pass-failed: with coverage and ASan instrumentation clang cannot vectorise the
+# corrector's `omp simd` loop and says so; that is the instrumentation, not the code.
+flags="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -Wno-pass-failed"
 CC=clang CXX=clang++ cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DFIELDCAL_BUILD_GUI=OFF -DFIELDCAL_BUILD_TESTS=OFF -DFIELDCAL_BUILD_BENCHMARKS=OFF \
   -DFIELDCAL_BUILD_FUZZERS=ON -DFIELDCAL_WARNINGS_AS_ERRORS=$werror \
