@@ -29,6 +29,9 @@ const char* kUsage =
     "the true points, tunes R^2 by leave-one-out cross-validation, and keeps the model with\n"
     "the smallest leave-one-out error. Naming --kernel, --mu, --target or --poly fixes that\n"
     "part of the model (defaults hmq, displacement, linear) and auto then only tunes R^2.\n"
+    "With --tracks and auto, the candidates are ranked instead by the largest straight-line\n"
+    "deviation on the 1st, 3rd, 5th... track of the file (the paper's proposal); the\n"
+    "other tracks are held out: judge the calibration on those.\n"
     "\n"
     "options:\n"
     "  -o, --output CAL.json     calibration file to write (replaced atomically)\n"
@@ -125,12 +128,26 @@ int cmdFit(int argc, char** argv) {
     }
     SelectionInfo info;
     R2Selection sel;
+    std::string heldOut;
     if (method == R2Method::Auto && !modelGiven) {
-      ModelSelection ms = selectModel(problem, defaultModelCandidates(opt.smoothing));
+      ModelSelection ms;
+      if (tracks) {
+        auto [choose, report] = splitTracks(*tracks);
+        ms = selectModelByTracks(problem, choose, defaultModelCandidates(opt.smoothing));
+        sel.objectiveName = "track_max_deviation";
+        sel.objective = ms.trackDeviation;
+        for (const auto& t : report.tracks) heldOut += (heldOut.empty() ? "" : ",") + t.name;
+        std::string used;
+        for (const auto& t : choose.tracks) used += (used.empty() ? "" : ",") + t.name;
+        std::fprintf(stderr, "fieldcal-cli fit: model chosen on tracks %s; held out for evaluation: %s\n",
+                     used.c_str(), heldOut.empty() ? "(none)" : heldOut.c_str());
+      } else {
+        ms = selectModel(problem, defaultModelCandidates(opt.smoothing));
+        sel.objectiveName = "loocv_rms";
+        sel.objective = ms.loocvRms;
+      }
       opt = ms.best;
       sel.r2 = opt.r2;
-      sel.objectiveName = "loocv_rms";
-      sel.objective = ms.loocvRms;
       for (const auto& c : ms.candidates) info.candidates.push_back({c.name, c.options.r2, c.loocvRms});
     } else {
       sel = selectR2(problem, opt, method, tracks ? &*tracks : nullptr);

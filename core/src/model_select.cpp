@@ -1,5 +1,6 @@
 #include "fieldcal/model_select.h"
 
+#include <cmath>
 #include <limits>
 
 #include "fieldcal/errors.h"
@@ -60,6 +61,38 @@ ModelSelection selectModel(const FitProblem& problem, const std::vector<FitOptio
   }
   if (!(sel.loocvRms < std::numeric_limits<double>::infinity()))
     throw FitError("no candidate model could be fitted to this snapshot");
+  return sel;
+}
+
+}  // namespace fieldcal
+
+namespace fieldcal {
+
+std::pair<TrackSet, TrackSet> splitTracks(const TrackSet& tracks) {
+  TrackSet choose, report;
+  choose.source = report.source = tracks.source;
+  choose.unit = report.unit = tracks.unit;
+  for (std::size_t t = 0; t < tracks.tracks.size(); ++t)
+    (t % 2 == 0 ? choose : report).tracks.push_back(tracks.tracks[t]);
+  return {choose, report};
+}
+
+ModelSelection selectModelByTracks(const FitProblem& problem, const TrackSet& tracks,
+                                   const std::vector<FitOptions>& candidates) {
+  if (tracks.tracks.empty()) throw FitError("model selection by tracks needs at least one track");
+  ModelSelection sel = selectModel(problem, candidates);  // tunes each candidate's R^2
+  sel.trackDeviation = std::numeric_limits<double>::infinity();
+  for (auto& c : sel.candidates) {
+    c.trackDeviation = std::isfinite(c.loocvRms) ? tracksObjective(problem, c.options, tracks)
+                                                 : std::numeric_limits<double>::infinity();
+    if (c.trackDeviation < sel.trackDeviation) {
+      sel.trackDeviation = c.trackDeviation;
+      sel.best = c.options;
+      sel.loocvRms = c.loocvRms;
+    }
+  }
+  if (!(sel.trackDeviation < std::numeric_limits<double>::infinity()))
+    throw FitError("no candidate model gives a usable correction of the tracks");
   return sel;
 }
 

@@ -6,6 +6,7 @@
 #include "brute_force.h"
 #include "fieldcal/errors.h"
 #include "fieldcal/model_select.h"
+#include "fieldcal/r2_select.h"
 #include "synthetic.h"
 
 using namespace fieldcal;
@@ -75,4 +76,21 @@ TEST(ModelSelect, FailuresAreRecordedNotChosen) {
   EXPECT_NE(sel.candidates.back().error.find("linear polynomial tail"), std::string::npos)
       << sel.candidates.back().error;
   EXPECT_THROW(selectModel(p, {bad}), FitError);
+}
+
+TEST(ModelSelect, ByTracksRanksOnTheChoosingHalfOnly) {
+  auto s = fieldcal::testing::latticeSnapshot(5, 5, 4, 0.4, 3);
+  auto tracks = fieldcal::testing::straightTracks(20);
+  auto [choose, report] = splitTracks(tracks);
+  ASSERT_EQ(choose.tracks.size(), 2u);  // L0, L2
+  ASSERT_EQ(report.tracks.size(), 2u);  // L1, L3
+  EXPECT_EQ(choose.tracks[1].name, "L2");
+  EXPECT_EQ(report.tracks[0].name, "L1");
+  FitProblem p(s.measuredPoints(), s.truePoints());
+  ModelSelection sel = selectModelByTracks(p, choose);
+  for (const auto& c : sel.candidates) {
+    EXPECT_GE(c.trackDeviation, sel.trackDeviation) << c.name;
+    EXPECT_DOUBLE_EQ(c.trackDeviation, tracksObjective(p, c.options, choose)) << c.name;
+  }
+  EXPECT_THROW(selectModelByTracks(p, TrackSet{}), FitError);
 }
