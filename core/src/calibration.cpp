@@ -72,9 +72,10 @@ JsonShape jsonShape(std::string_view text) {
   if (inString) shape.longestToken = std::max(shape.longestToken, token);
   return shape;
 }
-// A calibration holds three lists of node_count 3-vectors (4 values each) plus a few
-// dozen scalars; these bounds leave ample room and keep the parsed tree small.
-constexpr std::size_t kMaxJsonValues = 16 * kMaxCalibrationNodes + 65536;
+// A calibration holds up to five lists of node_count small arrays (centres, coefficients,
+// node values, and with orientation its coefficients and node quaternions: 21 values a
+// node) plus a few dozen scalars; this bound leaves room and keeps the parsed tree small.
+constexpr std::size_t kMaxJsonValues = 32 * kMaxCalibrationNodes + 65536;
 constexpr std::size_t kMaxJsonToken = 64 * 1024;
 
 class Reader {

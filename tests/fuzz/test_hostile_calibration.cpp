@@ -120,7 +120,7 @@ TEST(HostileCalibration, EachIsRefusedClearlyInBoundedTimeAndMemory) {
       {"1e999 (overflows to inf)", [] { return writeFile("e999.json", withToken("1e999")); }, "numbers must be finite"},
       {"-1e999 in a centre", [] { return writeFile("e999c.json", replaceFirst(validDoc().dump(), "\"centers\":[[", "\"centers\":[[-1e999,")); },
        "numbers must be finite"},
-      {"altered coefficient (1 ulp-ish, 1e-6 relative)", [] { return writeFile("alt_coef.json", edit([](json& j) {
+      {"altered coefficient (1e-6 relative)", [] { return writeFile("alt_coef.json", edit([](json& j) {
          j["coefficients"][7][0] = j["coefficients"][7][0].get<double>() * (1 + 1e-6); })); },
        "does not reproduce its node values"},
       {"altered R^2 (+0.01 %)", [] { return writeFile("alt_r2.json", edit([](json& j) { j["r2"] = j["r2"].get<double>() * 1.0001; })); },
@@ -149,9 +149,9 @@ TEST(HostileCalibration, EachIsRefusedClearlyInBoundedTimeAndMemory) {
        "nesting deeper than 16"},
       {"deep nesting inside a valid file", [] { return writeFile("deep2.json", replaceFirst(validDoc().dump(), "\"units\":", "\"x\":" + std::string(17, '[') + std::string(17, ']') + ",\"units\":")); },
        "nesting deeper than 16"},
-      {"4 M values (8 MiB of zeros)", [] {
+      {"8 M values (16 MiB of zeros)", [] {
          std::string s = "{\"format\":\"fieldcal-calibration\",\"x\":[";
-         for (int i = 0; i < 4000000; ++i) s += "0,";
+         for (int i = 0; i < 8000000; ++i) s += "0,";
          s += "0]}";
          return writeFile("many_values.json", s); },
        "JSON values"},
