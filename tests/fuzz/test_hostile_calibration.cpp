@@ -47,16 +47,19 @@ std::string withToken(const std::string& token) {
   return replaceFirst(validDoc().dump(), "\"r2\":", "\"r2\":" + token + ",\"was_r2\":");
 }
 
-// Peak RSS (VmHWM) in KiB, after resetting it (Linux: clear_refs 5).
-void resetPeak() {
-  std::ofstream("/proc/self/clear_refs") << "5";
-}
 long statusKiB(const char* key) {
   std::ifstream in("/proc/self/status");
   std::string line;
   while (std::getline(in, line))
     if (line.rfind(key, 0) == 0) return std::stol(line.substr(std::string(key).size()));
   return -1;
+}
+// Resets the peak RSS (VmHWM) to the current RSS (Linux: clear_refs 5); false where that
+// is not possible, and then peak memory is not asserted.
+bool resetPeak() {
+  { std::ofstream("/proc/self/clear_refs") << "5"; }
+  long hwm = statusKiB("VmHWM:"), rss = statusKiB("VmRSS:");
+  return hwm >= 0 && rss >= 0 && hwm - rss < 1024;
 }
 
 struct Case {
@@ -179,7 +182,7 @@ TEST(HostileCalibration, EachIsRefusedClearlyInBoundedTimeAndMemory) {
   for (const auto& c : cases) {
     std::string path = c.make();
     long rssBefore = statusKiB("VmRSS:");
-    resetPeak();
+    bool peakKnown = resetPeak();
     char err[512] = "untouched";
     auto t0 = std::chrono::steady_clock::now();
     fieldcal_corrector* h = fieldcal_open(path.c_str(), err, sizeof err);
@@ -201,7 +204,7 @@ TEST(HostileCalibration, EachIsRefusedClearlyInBoundedTimeAndMemory) {
                        ? long(st.st_size / 1024)
                        : 0;
     EXPECT_LT(ms, 20000.0) << c.name;
-    EXPECT_LT(peakGrowth, fileKiB + 64L * 1024) << c.name;
+    if (peakKnown) EXPECT_LT(peakGrowth, fileKiB + 64L * 1024) << c.name;
     ::unlink(path.c_str());
     ::rmdir(path.c_str());
   }
