@@ -204,7 +204,9 @@ TEST(HostileCalibration, EachIsRefusedClearlyInBoundedTimeAndMemory) {
                        ? long(st.st_size / 1024)
                        : 0;
     EXPECT_LT(ms, 20000.0) << c.name;
-    if (peakKnown) EXPECT_LT(peakGrowth, fileKiB + 64L * 1024) << c.name;
+    if (peakKnown) {
+      EXPECT_LT(peakGrowth, fileKiB + 64L * 1024) << c.name;
+    }
     ::unlink(path.c_str());
     ::rmdir(path.c_str());
   }
