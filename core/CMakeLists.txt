@@ -46,6 +46,12 @@ target_link_libraries(fieldcal_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::
 # without -ffast-math (no OpenMP runtime is linked); -fno-math-errno lets sqrt vectorise
 # (the core never reads errno after a math call).
 target_compile_options(fieldcal_core PRIVATE -fopenmp-simd -fno-math-errno)
+# Clang reports an `omp simd` loop it could not vectorise as a warning (an error in CI):
+# the general-mu kernel calls pow, and sanitizer/fuzzer builds disable vectorisation.
+# The pragma is a request, so that is expected there.
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  target_compile_options(fieldcal_core PRIVATE -Wno-pass-failed)
+endif()
 fieldcal_warnings(fieldcal_core)
 
 # ---- install: headers, library, CMake package, pkg-config ----
