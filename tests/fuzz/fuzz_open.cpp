@@ -25,6 +25,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (std::fclose(f) != 0) std::abort();
   char err[512];
   fieldcal_corrector* c = fieldcal_open(path.c_str(), err, sizeof err);
+  ::unlink(path.c_str());  // leave nothing behind
   if (!c) {
     if (err[0] == '\0') std::abort();  // refused without saying why
   } else {
