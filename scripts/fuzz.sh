@@ -19,6 +19,7 @@ werror=OFF
 if [ "${CI:-}" = "true" ]; then werror=ON; fi
 
 echo "==> fuzz: configuring $BUILD (clang, libFuzzer + ASan + UBSan)"
+mkdir -p "$BUILD"
 # -Wno-pass-failed: with coverage and ASan instrumentation clang cannot vectorise the
 # corrector's `omp simd` loop and says so; that is the instrumentation, not the code.
 flags="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -Wno-pass-failed"
@@ -27,8 +28,8 @@ CC=clang CXX=clang++ cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebI
   -DFIELDCAL_BUILD_FUZZERS=ON -DFIELDCAL_WARNINGS_AS_ERRORS=$werror \
   -DCMAKE_C_FLAGS="$flags" -DCMAKE_CXX_FLAGS="$flags" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
-  -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" > "$BUILD.configure.log" 2>&1 || {
-  cat "$BUILD.configure.log" >&2; exit 1; }
+  -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" > "$BUILD/configure.log" 2>&1 || {
+  cat "$BUILD/configure.log" >&2; exit 1; }
 targets=()
 for t in $TARGETS; do targets+=("fieldcal_fuzz_$t"); done
 cmake --build "$BUILD" -j"$(nproc)" --target "${targets[@]}"

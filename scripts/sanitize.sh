@@ -19,13 +19,14 @@ if [ "${CI:-}" = "true" ]; then werror=ON; fi
 
 configure() {  # dir flags extra-cmake-args...
   local dir=$1 flags=$2; shift 2
+  mkdir -p "$dir"
   # -O1 with line tables only: quicker to build than -O2 -g, still readable stack traces.
   cmake -S "$ROOT" -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFIELDCAL_BUILD_GUI=OFF \
     -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
     -DFIELDCAL_BUILD_BENCHMARKS=OFF -DFIELDCAL_WARNINGS_AS_ERRORS=$werror \
     -DCMAKE_C_FLAGS="$flags" -DCMAKE_CXX_FLAGS="$flags" \
     -DCMAKE_EXE_LINKER_FLAGS="$flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags" "$@" \
-    > "$dir.configure.log" 2>&1 || { cat "$dir.configure.log" >&2; exit 1; }
+    > "$dir/configure.log" 2>&1 || { cat "$dir/configure.log" >&2; exit 1; }
 }
 
 for mode in "${modes[@]}"; do
