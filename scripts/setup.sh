@@ -37,9 +37,10 @@ fi
 werror=OFF
 if [ "${CI:-}" = "true" ]; then werror=ON; fi
 echo "==> configuring ($FIELDCAL_BUILD_DIR)"
+mkdir -p "$FIELDCAL_BUILD_DIR"
 cmake -S "$FIELDCAL_ROOT" -B "$FIELDCAL_BUILD_DIR" -DCMAKE_BUILD_TYPE=Release \
-  -DFIELDCAL_WARNINGS_AS_ERRORS=$werror > "$FIELDCAL_BUILD_DIR.configure.log" 2>&1 || {
-  cat "$FIELDCAL_BUILD_DIR.configure.log" >&2
+  -DFIELDCAL_WARNINGS_AS_ERRORS=$werror > "$FIELDCAL_BUILD_DIR/configure.log" 2>&1 || {
+  cat "$FIELDCAL_BUILD_DIR/configure.log" >&2
   exit 1
 }
 echo "==> building"
