@@ -18,7 +18,9 @@ inline constexpr const char* kCalibrationFormat = "fieldcal-calibration";
 inline constexpr int kCalibrationVersion = 1;
 // Limits enforced before anything is allocated from a file's claims.
 inline constexpr std::size_t kMaxCalibrationBytes = std::size_t(256) << 20;
-inline constexpr std::size_t kMaxCalibrationNodes = 200000;
+// Loading verifies every node against every centre (O(N^2)): 20 000 nodes take about a
+// second or two; a dense fit of that size already needs 6.4 GB (docs/PERFORMANCE.md).
+inline constexpr std::size_t kMaxCalibrationNodes = 20000;
 inline constexpr int kMaxJsonDepth = 16;
 
 struct Provenance {
