@@ -133,10 +133,38 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
                                  .arg((n.truePos - n.measPos).norm(), 0, 'f', 2).arg(u));
   });
 
+  // Crash-safe session: the open files and the fit options are written to the settings
+  // shortly after every change, not only on a clean exit, so a killed or crashed window
+  // comes back as it was (restoreSession).
+  sessionTimer_ = new QTimer(this);
+  sessionTimer_->setSingleShot(true);
+  sessionTimer_->setInterval(300);
+  connect(sessionTimer_, &QTimer::timeout, this, &MainWindow::saveSettings);
+  auto scheduleSave = [this] { sessionTimer_->start(); };
+  connect(doc_, &Document::snapshotChanged, this, scheduleSave);
+  connect(doc_, &Document::tracksChanged, this, scheduleSave);
+  connect(doc_, &Document::comparisonChanged, this, scheduleSave);
+  connect(doc_, &Document::optionsChanged, this, scheduleSave);
+
   resize(1280, 860);
   updateTitle();
   updateActions();
   updateStatus();
+}
+
+bool MainWindow::restoreSession() {
+  QSettings s;
+  const QString snapshot = s.value(QStringLiteral("session/snapshot")).toString();
+  if (snapshot.isEmpty() || !QFileInfo::exists(snapshot)) return false;
+  if (!openSnapshotFile(snapshot, false)) return false;
+  const QString tracks = s.value(QStringLiteral("session/tracks")).toString();
+  if (!tracks.isEmpty() && QFileInfo::exists(tracks)) openTracksFile(tracks);
+  const QString comparison = s.value(QStringLiteral("session/comparison")).toString();
+  if (!comparison.isEmpty() && QFileInfo::exists(comparison)) openComparisonFile(comparison);
+  bool isNumber = false;
+  const double r2 = s.value(QStringLiteral("session/r2")).toDouble(&isNumber);
+  if (isNumber && r2 > 0.0) doc_->setR2(r2, false);
+  return true;
 }
 
 MainWindow::~MainWindow() = default;
@@ -298,6 +326,10 @@ void MainWindow::saveSettings() {
   s.setValue(QStringLiteral("fit/kernel"), QString::fromStdString(o.kernel.name()));
   s.setValue(QStringLiteral("fit/target"), QString::fromLatin1(targetName(o.target)));
   s.setValue(QStringLiteral("fit/poly"), QString::fromLatin1(polyName(o.poly)));
+  s.setValue(QStringLiteral("session/snapshot"), doc_->snapshotPath());
+  s.setValue(QStringLiteral("session/tracks"), doc_->tracksPath());
+  s.setValue(QStringLiteral("session/comparison"), doc_->comparisonPath());
+  s.setValue(QStringLiteral("session/r2"), o.r2);
 }
 
 void MainWindow::report(const QString& title, const QString& message) {

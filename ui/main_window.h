@@ -6,6 +6,7 @@
 #pragma once
 
 #include <QMainWindow>
+#include <QTimer>
 #include <QStringList>
 
 #include <array>
@@ -38,6 +39,9 @@ class MainWindow : public QMainWindow {
   // Off in --screenshot mode and tests so runs do not change the user's settings.
   void setPersistSettings(bool persist) { persist_ = persist; }
   void restoreSettings();
+  // Reopens the files and R^2 of the last session (saved shortly after every change, so
+  // this works after a crash or kill too). False when there is no session to restore.
+  bool restoreSession();
 
   // Each returns false and reports (dialog or stderr) when the file cannot be used; the
   // session is then unchanged. `siblingTracks` also opens a tracks.csv found beside it.
@@ -102,6 +106,7 @@ class MainWindow : public QMainWindow {
   QString lastDir_;
   bool interactive_ = true;
   bool persist_ = true;
+  QTimer* sessionTimer_ = nullptr;  // debounces saving the session while the slider moves
 };
 
 }  // namespace fieldcal::ui

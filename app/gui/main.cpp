@@ -106,6 +106,8 @@ int main(int argc, char** argv) {
   if (!args.isEmpty()) {
     ok = window.openSnapshotFile(args[0], args.size() < 2);
     if (ok && args.size() == 2) ok = window.openTracksFile(args[1]);
+  } else if (!headless && !parser.isSet(sampleOpt) && window.restoreSession()) {
+    // The last session (saved continuously, so also after a crash or kill).
   } else {
     const QString site = parser.isSet(sampleOpt) ? parser.value(sampleOpt) : QStringLiteral("ac");
     // Interactive without bundled data (a bare install): start empty rather than with an

@@ -276,6 +276,35 @@ class TestWidgets : public QObject {
     QSettings().clear();
   }
 
+  void sessionSurvivesAKill() {
+    QSettings().clear();
+    double r2 = 0;
+    QString snapshot;
+    {
+      MainWindow w;
+      w.setInteractive(false);
+      w.show();
+      openTestSite(w);
+      w.document()->setR2(777.0);
+      QVERIFY(w.document()->waitForIdle());
+      snapshot = w.document()->snapshotPath();
+      r2 = w.document()->options().r2;
+      QTest::qWait(600);  // the debounced save
+      // No close(): the window is destroyed as by a crash, without closeEvent.
+    }
+    MainWindow w2;
+    w2.setInteractive(false);
+    w2.restoreSettings();
+    QVERIFY(w2.restoreSession());
+    QVERIFY(w2.document()->waitForIdle());
+    QCOMPARE(w2.document()->snapshotPath(), snapshot);
+    QVERIFY(w2.document()->tracks() != nullptr);
+    QCOMPARE(w2.document()->options().r2, r2);
+    QSettings().clear();
+    MainWindow w3;
+    QVERIFY(!w3.restoreSession());  // nothing saved: no session
+  }
+
   void dragAndDropOpensFiles() {
     MainWindow w;
     w.setInteractive(false);
