@@ -38,6 +38,8 @@ add_library(fieldcal_ui STATIC
   plot_panel.cpp
   plot_panel.h
   main_window.cpp
+  main_window_settings.cpp
+  layer_keys.h
   main_window.h
   window_grab.cpp
   window_grab.h
