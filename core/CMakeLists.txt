@@ -23,6 +23,7 @@ add_library(fieldcal_core SHARED
   src/r2_select.cpp
   src/model_select.cpp
   src/quality.cpp
+  src/trust_map.cpp
   src/evaluate.cpp
   src/compare.cpp
   src/c_api.cpp

@@ -25,6 +25,10 @@ Eigen::Quaterniond rotationExp(const Eigen::Vector3d& v) {
   return q;
 }
 
+Eigen::Vector3d orientationError(const Eigen::Quaterniond& measured, const Eigen::Quaterniond& truth) {
+  return rotationLog(truth.normalized() * measured.normalized().conjugate());
+}
+
 double angleBetween(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
   // atan2 of the relative rotation's parts: accurate near zero, where acos(dot) loses
   // half the digits (acos(1 - eps) = 2e-8).
