@@ -1,4 +1,5 @@
 #include "fieldcal/fit.h"
+#include "fieldcal/quality.h"
 
 #include <Eigen/Dense>
 
@@ -125,7 +126,8 @@ void assembleSystem(const Eigen::MatrixXd& dist2, const std::vector<Eigen::Vecto
       M(j, i) = v;
       maxKernel = std::max(maxKernel, std::abs(v));
     }
-  if (o.smoothing > 0) M.topLeftCorner(n, n).diagonal().array() += o.smoothing;
+  if (o.smoothing > 0)
+    M.topLeftCorner(n, n).diagonal().array() += o.kernel.definitenessSign() * o.smoothing;
   sys.scale = Eigen::VectorXd::Ones(n + m);
   if (m == 0) return;
   if (!(maxKernel > 0)) maxKernel = 1;
@@ -196,6 +198,28 @@ FitProblem::FitProblem(std::vector<Eigen::Vector3d> measured, std::vector<Eigen:
     sumNN += std::sqrt(best);
   }
   meanNN_ = sumNN / double(n);
+  // Interior nodes, for the leave-one-out figure that ignores extrapolation at the hull.
+  // Judged in true space: the measured lattice is warped, and a node on a face bent
+  // inwards lies deep inside the measured hull although leaving it out still extrapolates.
+  std::vector<Eigen::Vector3d> normals;
+  std::vector<double> offsets;
+  convexHullPlanes(truth_, normals, offsets);
+  double trueSpacing = 0;  // mean nearest-neighbour distance of the true points
+  for (std::size_t i = 0; i < truth_.size(); ++i) {
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j < truth_.size(); ++j)
+      if (j != i) best = std::min(best, (truth_[i] - truth_[j]).squaredNorm());
+    trueSpacing += std::sqrt(best) / double(truth_.size());
+  }
+  interior_.assign(measured_.size(), false);
+  if (!normals.empty()) {
+    for (std::size_t i = 0; i < measured_.size(); ++i) {
+      double depth = std::numeric_limits<double>::infinity();
+      for (std::size_t f = 0; f < normals.size(); ++f)
+        depth = std::min(depth, offsets[f] - normals[f].dot(truth_[i]));
+      interior_[i] = depth >= 0.25 * trueSpacing;
+    }
+  }
 }
 
 void FitProblem::setOrientations(const std::vector<Eigen::Quaterniond>& measured,
@@ -250,7 +274,7 @@ FitResult FitProblem::fit(const FitOptions& o) const {
   for (long i = 0; i < n; ++i) {
     Eigen::RowVector3d e = -Y.block<1, 3>(i, 0);
     for (long j = 0; j < n; ++j) e += o.kernel(dist2_(i, j), o.r2) * X.block<1, 3>(j, 0);
-    e += o.smoothing * X.block<1, 3>(i, 0);
+    e += o.kernel.definitenessSign() * o.smoothing * X.block<1, 3>(i, 0);
     if (m >= 1) e += X.block<1, 3>(n, 0);
     if (m == 4)
       for (long k = 0; k < 3; ++k) e += measured_[size_t(i)][k] * X.block<1, 3>(n + 1 + k, 0);
@@ -306,17 +330,22 @@ LeaveOneOut FitProblem::leaveOneOut(const FitOptions& o) const {
   LeaveOneOut out;
   out.rcond = rcond;
   out.errors.resize(size_t(n));
-  double sumSq = 0, sum = 0;
+  double sumSq = 0, sum = 0, interiorSq = 0;
   for (long k = 0; k < n; ++k) {
     Eigen::Vector3d e = -X.row(k).transpose() / Minv(k, k);  // predicted minus held-out
     out.errors[size_t(k)] = e;
     double len = e.norm();
     sumSq += len * len;
+    if (interior_[size_t(k)]) {
+      interiorSq += len * len;
+      ++out.interiorCount;
+    }
     sum += len;
     out.max = std::max(out.max, len);
   }
   out.rms = std::sqrt(sumSq / double(n));
   out.mean = sum / double(n);
+  if (out.interiorCount > 0) out.interiorRms = std::sqrt(interiorSq / double(out.interiorCount));
   if (!std::isfinite(out.rms)) throw FitError("leave-one-out errors are not finite");
   return out;
 }

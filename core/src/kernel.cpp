@@ -53,4 +53,13 @@ int Kernel::minimumPolyDegree() const {
   return int(std::ceil(exponent)) - 1;
 }
 
+int Kernel::definitenessSign() const {
+  // (-1)^ceil(mu) for the multiquadric family with mu > 0 (Micchelli 1986), +1 for the
+  // positive definite mu < 0; r^k, k odd, is conditionally positive definite with the
+  // sign (-1)^((k+1)/2).
+  if (family == KernelFamily::Polyharmonic) return (int(exponent) + 1) / 2 % 2 == 0 ? 1 : -1;
+  if (exponent < 0) return 1;
+  return int(std::ceil(exponent)) % 2 == 0 ? 1 : -1;
+}
+
 }  // namespace fieldcal

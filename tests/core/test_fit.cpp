@@ -129,9 +129,42 @@ TEST(Fit, SmoothingTradesNodeExactnessForStability) {
   double maxDev = 0;
   for (const auto& n : s.nodes) maxDev = std::max(maxDev, (r.model.evaluate(n.measPos) - n.truePos).norm());
   EXPECT_GT(maxDev, 1e-3);  // no longer interpolates
-  auto ref = fieldcal::testing::referenceFit(s.measuredPoints(), s.truePoints(), 0.5, 900, false, 4, true, 5.0);
+  // HMQ is conditionally negative definite: smoothing lambda enters as A - lambda I.
+  auto ref = fieldcal::testing::referenceFit(s.measuredPoints(), s.truePoints(), 0.5, 900, false, 4, true, -5.0);
   for (const auto& q : fieldcal::testing::queryPoints(50, 9))
     EXPECT_LT((r.model.evaluate(q) - ref(q)).norm(), 1e-9 * ref(q).norm());
+}
+
+TEST(Fit, SmoothingHasTheKernelsDefinitenessSignSoEveryLambdaIsWellPosed) {
+  // (A + s lambda I) with s = the kernel's definiteness sign is a Tikhonov problem for
+  // every lambda: it never becomes singular, and the node residual grows monotonically
+  // with lambda towards the least-squares polynomial. With the wrong sign (+lambda for
+  // the conditionally negative definite HMQ and r) lambda sweeps the matrix through
+  // singularity, where the fit fails or its residual jumps.
+  EXPECT_EQ(Kernel::hmq().definitenessSign(), -1);
+  EXPECT_EQ(Kernel::polyharmonic(1).definitenessSign(), -1);
+  EXPECT_EQ(Kernel::rmq().definitenessSign(), 1);
+  EXPECT_EQ(Kernel::polyharmonic(3).definitenessSign(), 1);
+  Snapshot s = latticeSnapshot(5, 5, 3, 1.0, 8);
+  FitProblem problem(s.measuredPoints(), s.truePoints());
+  for (Kernel k : {Kernel::hmq(), Kernel::polyharmonic(1), Kernel::polyharmonic(3)}) {
+    SCOPED_TRACE(k.name());
+    FitOptions o;
+    o.kernel = k;
+    o.r2 = 900;
+    const double h = problem.meanNearestNeighbour();
+    const double phiH = std::abs(k(h * h, o.r2));
+    double previous = -1;
+    for (int step = 0; step <= 24; ++step) {
+      o.smoothing = phiH * std::pow(10.0, -3.0 + 0.25 * step);
+      FitResult r = problem.fit(o);
+      double sumSq = 0;
+      for (const auto& n : s.nodes) sumSq += (r.model.evaluate(n.measPos) - n.truePos).squaredNorm();
+      const double rms = std::sqrt(sumSq / double(s.nodes.size()));
+      EXPECT_GE(rms, previous * (1 - 1e-9)) << "lambda " << o.smoothing;
+      previous = rms;
+    }
+  }
 }
 
 TEST(Fit, IllPosedSystemsAreClearErrors) {

@@ -35,6 +35,11 @@ struct Kernel {
   double operator()(double d2, double r2) const;
   // Minimum polynomial tail degree for a well-posed system (-1: none needed).
   int minimumPolyDegree() const;
+  // The sign s for which s * phi is conditionally positive definite: -1 for HMQ (and mq
+  // with 0 < mu < 1) and r, +1 for RMQ and r^3. Smoothing adds s * lambda to the
+  // diagonal; with the other sign a large lambda would drive the matrix through
+  // singularity instead of towards the least-squares polynomial.
+  int definitenessSign() const;
 };
 
 }  // namespace fieldcal
