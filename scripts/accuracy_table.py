@@ -20,9 +20,19 @@ configs = {
  "rmq disp linear loocv": ["--kernel","rmq","--target","displacement","--poly","linear","--r2","loocv"],
  "r disp linear": ["--kernel","r","--target","displacement","--poly","linear"],
  "r3 disp linear": ["--kernel","r3","--target","displacement","--poly","linear"],
- "hmq disp linear loocv s=0.1": ["--kernel","hmq","--target","displacement","--poly","linear","--r2","loocv","--smoothing","0.1"],
- "hmq disp linear loocv s=1": ["--kernel","hmq","--target","displacement","--poly","linear","--r2","loocv","--smoothing","1"],
+ "r3 disp linear, lambda=1 h^3": ["--kernel","r3","--target","displacement","--poly","linear","--smoothing","H3*1"],
+ "r3 disp linear, lambda=3 h^3": ["--kernel","r3","--target","displacement","--poly","linear","--smoothing","H3*3"],
+ "r3 disp linear, lambda=10 h^3": ["--kernel","r3","--target","displacement","--poly","linear","--smoothing","H3*10"],
+ "r3 disp linear, lambda=30 h^3": ["--kernel","r3","--target","displacement","--poly","linear","--smoothing","H3*30"],
+ "r disp linear, lambda=1 h": ["--kernel","r","--target","displacement","--poly","linear","--smoothing","H1*1"],
+ "r disp linear, lambda=3 h": ["--kernel","r","--target","displacement","--poly","linear","--smoothing","H1*3"],
 }
+# Smoothing is given relative to the kernel at the node spacing h (lambda = s * phi(h)),
+# as `auto` does, so that it means the same in every room and unit: "H3*s" and "H1*s".
+def resolve(arg, h):
+    if arg.startswith("H3*"): return repr(float(arg[3:]) * h**3)
+    if arg.startswith("H1*"): return repr(float(arg[3:]) * h)
+    return arg
 sites = []
 for prof in ["ac","dc"]:
     for seed in [1,2,3,4,5,6]:
@@ -41,11 +51,15 @@ for prof in ["ac","dc"]:
             f.write(lines[0])
             f.writelines(l for l in lines[1:] if l.split(",", 1)[0] in held)
         sites.append(d)
+spacing = {}
+for d in sites:
+    out = subprocess.run([CLI,"fit",d+"/snapshot.csv","-o",d+"/cal.json","--json","--kernel","r3"],capture_output=True,text=True,check=True)
+    spacing[d] = json.loads(out.stdout)["mean_node_spacing"]
 res = {}
 for name, args in configs.items():
     row = []
     for d in sites:
-        out = subprocess.run([CLI,"fit",d+"/snapshot.csv","-o",d+"/cal.json","--json"]+[a.replace("TRACKS", d+"/tracks.csv") for a in args],capture_output=True,text=True)
+        out = subprocess.run([CLI,"fit",d+"/snapshot.csv","-o",d+"/cal.json","--json"]+[resolve(a.replace("TRACKS", d+"/tracks.csv"), spacing[d]) for a in args],capture_output=True,text=True)
         if out.returncode: row.append((float('nan'),float('nan'),float('nan'))); continue
         fit = json.loads(out.stdout)
         ev = json.loads(subprocess.run([CLI,"evaluate",d+"/cal.json",d+"/heldout.csv","--json"],capture_output=True,text=True,check=True).stdout)

@@ -1,6 +1,7 @@
 // fieldcal-cli fit: snapshot -> calibration file.
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <ctime>
 
@@ -25,9 +26,11 @@ const char* kUsage =
     "\n"
     "Fits the distortion correction to a snapshot and writes a calibration file.\n"
     "With no options it uses the recommended automatic fit (--r2 auto): it tries the\n"
-    "kernels hmq, r3, r, rmq on the displacement with a linear tail, and the paper's hmq on\n"
-    "the true points, tunes R^2 by leave-one-out cross-validation, and keeps the model with\n"
-    "the smallest leave-one-out error. Naming --kernel, --mu, --target or --poly fixes that\n"
+    "kernels hmq, r3, r, rmq on the displacement with a linear tail, r3 and r smoothed\n"
+    "(lambda = 1, 3, 10 x phi(h) for r3, 1 x phi(h) for r; h the node spacing), and the\n"
+    "paper's hmq on the true points, tunes R^2 by leave-one-out cross-validation, and keeps\n"
+    "the model with the smallest leave-one-out error over the interior nodes (those not on\n"
+    "the nodes' hull). Naming --kernel, --mu, --target or --poly fixes that\n"
     "part of the model (defaults hmq, displacement, linear) and auto then only tunes R^2.\n"
     "With --tracks and auto, the candidates are ranked instead by the largest straight-line\n"
     "deviation on the 1st, 3rd, 5th... track of the file (the paper's proposal); the\n"
@@ -133,22 +136,24 @@ int cmdFit(int argc, char** argv) {
       ModelSelection ms;
       if (tracks) {
         auto [choose, report] = splitTracks(*tracks);
-        ms = selectModelByTracks(problem, choose, defaultModelCandidates(opt.smoothing));
-        sel.objectiveName = "track_max_deviation";
-        sel.objective = ms.trackDeviation;
+        ms = selectModelByTracks(problem, choose, defaultModelCandidates(problem, opt.smoothing));
         for (const auto& t : report.tracks) heldOut += (heldOut.empty() ? "" : ",") + t.name;
         std::string used;
         for (const auto& t : choose.tracks) used += (used.empty() ? "" : ",") + t.name;
         std::fprintf(stderr, "fieldcal-cli fit: model chosen on tracks %s; held out for evaluation: %s\n",
                      used.c_str(), heldOut.empty() ? "(none)" : heldOut.c_str());
       } else {
-        ms = selectModel(problem, defaultModelCandidates(opt.smoothing));
-        sel.objectiveName = "loocv_rms";
-        sel.objective = ms.loocvRms;
+        ms = selectModel(problem, defaultModelCandidates(problem, opt.smoothing));
       }
+      sel.objectiveName = ms.criterion;
+      sel.objective = ms.score;
       opt = ms.best;
       sel.r2 = opt.r2;
-      for (const auto& c : ms.candidates) info.candidates.push_back({c.name, c.options.r2, c.loocvRms});
+      info.criterion = ms.criterion;
+      for (const auto& c : ms.candidates)
+        info.candidates.push_back({c.name, c.options.r2, c.options.smoothing, c.loocvRms,
+                                   c.loocvInteriorRms,
+                                   tracks ? c.trackDeviation : std::numeric_limits<double>::quiet_NaN()});
     } else {
       sel = selectR2(problem, opt, method, tracks ? &*tracks : nullptr);
     }
@@ -179,15 +184,19 @@ int cmdFit(int argc, char** argv) {
                           {"r2", opt.r2},
                           {"r_over_h", std::sqrt(opt.r2) / h},
                           {"r2_method", info.method},
+                          {"mean_node_spacing", h},
                           {"loocv_rms", loocv},
                           {"max_node_residual", fit.diagnostics.maxNodeResidual},
                           {"rcond", fit.diagnostics.rcond},
                           {"seconds", seconds}};
       nlohmann::json cands = nlohmann::json::array();
+      auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
       for (const auto& c : info.candidates)
-        cands.push_back({{"model", c.model}, {"r2", c.r2},
-                         {"loocv_rms", std::isfinite(c.loocvRms) ? nlohmann::json(c.loocvRms) : nlohmann::json(nullptr)}});
+        cands.push_back({{"model", c.model}, {"r2", c.r2}, {"smoothing", c.smoothing},
+                         {"loocv_rms", num(c.loocvRms)}, {"loocv_interior_rms", num(c.loocvInteriorRms)},
+                         {"track_deviation", num(c.trackDeviation)}});
       j["candidates"] = cands;
+      if (!info.criterion.empty()) j["criterion"] = info.criterion;
       std::printf("%s\n", j.dump(2).c_str());
     } else {
       std::printf("fit %s: %zu nodes, units %s, mean node spacing h = %.4g %s\n", path.c_str(),
@@ -199,10 +208,17 @@ int cmdFit(int argc, char** argv) {
         std::printf("  R^2 = %.6g %s^2 (R/h = %.3g), chosen by %s\n", opt.r2, u,
                     std::sqrt(opt.r2) / h, info.method.c_str());
       if (!info.candidates.empty()) {
-        std::printf("  model selection by leave-one-out RMS error (%s):\n", u);
-        for (const auto& c : info.candidates)
-          std::printf("    %-28s R^2 %-10.4g loocv %.4g%s\n", c.model.c_str(), c.r2, c.loocvRms,
-                      c.model == modelName(opt) ? "  <- chosen" : "");
+        std::printf("  model selection by %s (%s):\n", info.criterion.c_str(), u);
+        std::printf("    %-24s %-10s %-10s %-9s %-9s%s\n", "model", "R^2", "smoothing", "loocv",
+                    "interior", tracks ? " tracks" : "");
+        for (const auto& c : info.candidates) {
+          const bool chosen = c.model == modelName(opt) && c.smoothing == opt.smoothing &&
+                              (c.r2 == opt.r2 || !opt.kernel.usesR2());
+          std::printf("    %-24s %-10.4g %-10.4g %-9.4g %-9.4g", c.model.c_str(), c.r2, c.smoothing,
+                      c.loocvRms, c.loocvInteriorRms);
+          if (tracks) std::printf(" %-7.4g", c.trackDeviation);
+          std::printf("%s\n", chosen ? "  <- chosen" : "");
+        }
       }
       std::printf("  leave-one-out RMS error %.4g %s; node residual %.3g; rcond %.3g\n", loocv, u,
                   fit.diagnostics.maxNodeResidual, fit.diagnostics.rcond);

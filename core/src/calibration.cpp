@@ -128,7 +128,12 @@ class Reader {
 json candidatesJson(const SelectionInfo& s) {
   json a = json::array();
   for (const auto& c : s.candidates)
-    a.push_back({{"model", c.model}, {"r2", num(c.r2)}, {"loocv_rms", num(c.loocvRms)}});
+    a.push_back({{"model", c.model},
+                 {"r2", num(c.r2)},
+                 {"smoothing", num(c.smoothing)},
+                 {"loocv_rms", num(c.loocvRms)},
+                 {"loocv_interior_rms", num(c.loocvInteriorRms)},
+                 {"track_deviation", num(c.trackDeviation)}});
   return a;
 }
 
@@ -196,6 +201,7 @@ std::string calibrationToJson(const Calibration& c) {
         {"objective", c.selection.objective},
         {"objective_value", num(c.selection.objectiveValue)},
         {"loocv_rms", num(c.selection.loocvRms)},
+        {"criterion", c.selection.criterion},
         {"candidates", candidatesJson(c.selection)}}},
       {"diagnostics",
        {{"max_node_residual", num(c.diagnostics.maxNodeResidual)},
@@ -357,6 +363,7 @@ Calibration parseCalibration(std::string_view text, const std::string& source) {
     c.selection.objective = optString(*s, "objective");
     c.selection.objectiveValue = optNumber(*s, "objective_value");
     c.selection.loocvRms = optNumber(*s, "loocv_rms");
+    c.selection.criterion = optString(*s, "criterion");
     if (auto cand = s->find("candidates"); cand != s->end() && cand->is_array()) {
       if (cand->size() > 64) rd.fail("'selection.candidates' has too many entries");
       for (const auto& e : *cand) {
@@ -365,6 +372,9 @@ Calibration parseCalibration(std::string_view text, const std::string& source) {
         k.model = optString(e, "model");
         k.r2 = optNumber(e, "r2");
         k.loocvRms = optNumber(e, "loocv_rms");
+        k.smoothing = e.contains("smoothing") ? optNumber(e, "smoothing") : 0.0;
+        k.loocvInteriorRms = optNumber(e, "loocv_interior_rms");
+        k.trackDeviation = optNumber(e, "track_deviation");
         c.selection.candidates.push_back(k);
       }
     }

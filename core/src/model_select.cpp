@@ -1,5 +1,6 @@
 #include "fieldcal/model_select.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -30,9 +31,32 @@ std::vector<FitOptions> defaultModelCandidates(double smoothing) {
   return out;
 }
 
+std::vector<FitOptions> defaultModelCandidates(const FitProblem& problem, double smoothing) {
+  std::vector<FitOptions> out = defaultModelCandidates(smoothing);
+  if (smoothing > 0) return out;
+  const double h = problem.meanNearestNeighbour();
+  auto addSmoothed = [&](int k, double s) {
+    FitOptions o;
+    o.kernel = Kernel::polyharmonic(k);
+    o.r2 = 0.0;
+    o.target = Target::Displacement;
+    o.poly = PolyTail::Linear;
+    o.smoothing = s * o.kernel(h * h, 0.0);
+    out.push_back(o);
+  };
+  for (double s : {1.0, 3.0, 10.0}) addSmoothed(3, s);
+  addSmoothed(1, 1.0);
+  return out;
+}
+
 ModelSelection selectModel(const FitProblem& problem, const std::vector<FitOptions>& candidates) {
   ModelSelection sel;
+  const std::size_t interiorNodes =
+      std::size_t(std::count(problem.interior().begin(), problem.interior().end(), true));
+  const bool byInterior = interiorNodes >= kMinInteriorNodes;
+  sel.criterion = byInterior ? "loocv_interior_rms" : "loocv_rms";
   sel.loocvRms = std::numeric_limits<double>::infinity();
+  sel.score = std::numeric_limits<double>::infinity();
   for (const FitOptions& base : candidates) {
     ModelCandidate c;
     c.name = modelName(base);
@@ -53,13 +77,24 @@ ModelSelection selectModel(const FitProblem& problem, const std::vector<FitOptio
         c.error = e.what();
       }
     }
-    if (c.loocvRms < sel.loocvRms) {
+    c.loocvInteriorRms = std::numeric_limits<double>::infinity();
+    if (std::isfinite(c.loocvRms)) {
+      try {
+        c.loocvInteriorRms = problem.leaveOneOut(c.options).interiorRms;
+      } catch (const FitError& e) {
+        c.loocvRms = c.loocvInteriorRms;  // infinite: not usable
+        c.error = e.what();
+      }
+    }
+    c.score = byInterior ? c.loocvInteriorRms : c.loocvRms;
+    if (c.score < sel.score) {
+      sel.score = c.score;
       sel.loocvRms = c.loocvRms;
       sel.best = c.options;
     }
     sel.candidates.push_back(std::move(c));
   }
-  if (!(sel.loocvRms < std::numeric_limits<double>::infinity()))
+  if (!(sel.score < std::numeric_limits<double>::infinity()))
     throw FitError("no candidate model could be fitted to this snapshot");
   return sel;
 }
@@ -81,12 +116,15 @@ ModelSelection selectModelByTracks(const FitProblem& problem, const TrackSet& tr
                                    const std::vector<FitOptions>& candidates) {
   if (tracks.tracks.empty()) throw FitError("model selection by tracks needs at least one track");
   ModelSelection sel = selectModel(problem, candidates);  // tunes each candidate's R^2
+  sel.criterion = "track_max_deviation";
   sel.trackDeviation = std::numeric_limits<double>::infinity();
   for (auto& c : sel.candidates) {
     c.trackDeviation = std::isfinite(c.loocvRms) ? tracksObjective(problem, c.options, tracks)
                                                  : std::numeric_limits<double>::infinity();
+    c.score = c.trackDeviation;
     if (c.trackDeviation < sel.trackDeviation) {
       sel.trackDeviation = c.trackDeviation;
+      sel.score = c.trackDeviation;
       sel.best = c.options;
       sel.loocvRms = c.loocvRms;
     }

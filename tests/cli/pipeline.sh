@@ -106,7 +106,10 @@ for r in rows[:20]:
     print(",".join(r[k] for k in ("meas_x","meas_y","meas_z","meas_qw","meas_qx","meas_qy","meas_qz",
                                   "true_qw","true_qx","true_qy","true_qz")))
 PY
-"$CLI" correct pose.json nodes_pose.csv | python3 -c '
+# Exactness at the nodes is a property of interpolation: the default may smooth, so fix an
+# interpolating model (r3, no smoothing) for this check.
+expect_ok "fit sample, interpolating" "$CLI" fit "$SAMPLE/snapshot.csv" -o pose_exact.json --kernel r3
+"$CLI" correct pose_exact.json nodes_pose.csv | python3 -c '
 import csv, math, sys
 worst = 0
 for r in csv.DictReader(sys.stdin):

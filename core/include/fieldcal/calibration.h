@@ -35,13 +35,18 @@ struct SelectionInfo {
   std::string objective;         // name of the minimised objective, "" if none
   double objectiveValue = 0.0;   // NaN if none
   double loocvRms = 0.0;         // leave-one-out RMS error of the final fit (NaN if unknown)
-  // Model selection (auto): each candidate "kernel/target/poly" with its tuned R^2 and
-  // leave-one-out RMS (inf when it could not be fitted).
+  // Model selection (auto): each candidate "kernel/target/poly" with its smoothing, tuned
+  // R^2, leave-one-out RMS over all and over the interior nodes (inf when it could not be
+  // fitted) and, with tracks, its track deviation; `criterion` names what was ranked by.
   struct Candidate {
     std::string model;
     double r2 = 0.0;
+    double smoothing = 0.0;
     double loocvRms = 0.0;
+    double loocvInteriorRms = 0.0;     // NaN if unknown (older files)
+    double trackDeviation = 0.0;       // NaN unless chosen by tracks
   };
+  std::string criterion;  // "" when no model selection ran
   std::vector<Candidate> candidates;
 };
 

@@ -83,6 +83,11 @@ struct LeaveOneOut {
   double max = 0.0;
   double mean = 0.0;
   double rcond = 0.0;  // of the system it came from
+  // The same over the interior nodes only (FitProblem::interior): leaving out a node on
+  // the hull makes its prediction an extrapolation, which says little about the
+  // correction inside the lattice where it is used. 0 when there are none.
+  double interiorRms = 0.0;
+  std::size_t interiorCount = 0;
 };
 
 // The nodes of a fit, validated once, with their pairwise squared distances cached so
@@ -107,6 +112,9 @@ class FitProblem {
                        const std::vector<Eigen::Quaterniond>& truth);
   bool hasOrientations() const { return !rotationTargets_.empty(); }
   double boundingDiameter() const { return diameter_; }   // D of the bounding sphere
+  // Whether each node's true position lies inside the convex hull of all true positions
+  // by at least a quarter of their spacing (false on the hull's faces, edges, corners).
+  const std::vector<bool>& interior() const { return interior_; }
 
   // Throws FitError when the options are invalid or the system is singular.
   FitResult fit(const FitOptions& options) const;
@@ -119,6 +127,7 @@ class FitProblem {
   std::vector<Eigen::Vector3d> rotationTargets_;  // log(reference^-1 G_i)
   double meanNN_ = 0.0;
   double diameter_ = 0.0;
+  std::vector<bool> interior_;
 };
 
 // Indices of two measured points closer than `tolerance`, if any.

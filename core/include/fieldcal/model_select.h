@@ -1,7 +1,9 @@
 // The recommended automatic fit (`--r2 auto` with no model options): choose kernel,
-// target and polynomial tail together, each candidate's R^2 tuned by leave-one-out
-// cross-validation, and keep the candidate with the smallest leave-one-out RMS error
-// (Rippa's closed form for every candidate). See docs/ACCURACY.md for the measurements.
+// target, polynomial tail and smoothing together, each candidate's R^2 tuned by
+// leave-one-out cross-validation, and keep the candidate with the smallest leave-one-out
+// RMS error over the interior nodes (Rippa's closed form for every candidate; all nodes
+// when fewer than kMinInteriorNodes are interior). See docs/ACCURACY.md for the
+// measurements that chose this criterion.
 #pragma once
 
 #include <string>
@@ -16,21 +18,34 @@ struct ModelCandidate {
   std::string name;      // e.g. "hmq/displacement/linear"
   FitOptions options;    // with the tuned R^2
   double loocvRms = 0;   // +inf when the candidate could not be fitted
+  double loocvInteriorRms = 0;  // over FitProblem::interior nodes (+inf when not fitted)
+  double score = 0;      // what selectModel ranks by (see ModelSelection::criterion)
   double trackDeviation = 0;  // selectModelByTracks only: max deviation on the choosing tracks
   std::string error;     // why not, when loocvRms is +inf
 };
 
 struct ModelSelection {
   FitOptions best;
+  std::string criterion;  // "loocv_interior_rms", "loocv_rms" or "track_max_deviation"
+  double score = 0;       // the best candidate's value of the criterion
   double loocvRms = 0;
   double trackDeviation = 0;  // selectModelByTracks only
   std::vector<ModelCandidate> candidates;  // in evaluation order
 };
 
-// The candidate set: HMQ and RMQ (R^2 by LOOCV) and the polyharmonic r and r^3, fitted to
-// the displacement with a linear tail, plus the paper's setting (HMQ on the true points,
-// no tail, R^2 by LOOCV). `smoothing` applies to all of them.
+// Fewer interior nodes than this and selectModel ranks by the LOOCV over all nodes.
+inline constexpr std::size_t kMinInteriorNodes = 8;
+
+// The base candidate set: HMQ and RMQ (R^2 by LOOCV) and the polyharmonic r and r^3,
+// fitted to the displacement with a linear tail, plus the paper's setting (HMQ on the
+// true points, no tail, R^2 by LOOCV). `smoothing` applies to all of them.
 std::vector<FitOptions> defaultModelCandidates(double smoothing = 0.0);
+
+// The default set for a problem (what `fieldcal-cli fit` and the GUI try): with
+// `smoothing` > 0 the base set with that smoothing; with 0, the base set plus smoothed
+// polyharmonic variants, lambda = s * phi(h) for r^3 (s = 1, 3, 10) and r (s = 1), so the
+// smoothing follows the node spacing h and the units like R^2 does.
+std::vector<FitOptions> defaultModelCandidates(const FitProblem& problem, double smoothing);
 
 // Evaluates every candidate and returns the best. Throws FitError when none can be fitted.
 ModelSelection selectModel(const FitProblem& problem,
