@@ -8,6 +8,7 @@ add_executable(fieldcal_core_tests
   test_model_select.cpp
   test_orientation.cpp
   test_quality.cpp
+  test_trust_map.cpp
   test_evaluate_compare.cpp
   test_c_api.cpp
   test_io_util.cpp
