@@ -7,8 +7,10 @@
 #include <QThread>
 #include <QtConcurrent/QtConcurrentRun>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "exports.h"
 #include "fieldcal/corrector.h"
@@ -84,12 +86,53 @@ std::shared_ptr<const FitState> runFit(quint64 generation,
   return state;
 }
 
+// The trust map of one fit; runs on a pool thread. `cached` holds the leave-one-out
+// errors of the same fit when only the slice moved.
+std::shared_ptr<const TrustMapOutcome> runTrustMap(quint64 request,
+                                                   std::shared_ptr<const FitProblem> problem,
+                                                   std::shared_ptr<const FitState> state,
+                                                   std::shared_ptr<const ErrorEstimate> cached,
+                                                   int axis, double fraction, int cells) {
+  auto out = std::make_shared<TrustMapOutcome>();
+  out->request = request;
+  out->fitGeneration = state ? state->generation : 0;
+  try {
+    if (!state || !state->ok()) throw std::runtime_error("no successful fit");
+    QElapsedTimer timer;
+    timer.start();
+    std::shared_ptr<const ErrorEstimate> errors = cached;
+    if (!errors) {
+      errors = std::make_shared<ErrorEstimate>(*problem, state->options);
+      out->errorsMs = static_cast<double>(timer.nsecsElapsed()) / 1e6;
+      timer.restart();
+    }
+    const TrustEstimator trust(*state->corrector);
+    auto slice = std::make_shared<TrustSlice>(
+        computeTrustSlice(*errors, trust, defaultSliceSpec(*problem, axis, fraction, cells)));
+    out->sliceMs = static_cast<double>(timer.nsecsElapsed()) / 1e6;
+    std::size_t outside = 0, fold = 0;
+    for (std::size_t i = 0; i < slice->outsideDistance.size(); ++i) {
+      if (slice->outsideDistance[i] > 0.0) ++outside;
+      if (slice->fold[i]) ++fold;
+    }
+    const double n = static_cast<double>(std::max<std::size_t>(1, slice->outsideDistance.size()));
+    out->outsideFraction = static_cast<double>(outside) / n;
+    out->foldFraction = static_cast<double>(fold) / n;
+    out->errors = std::move(errors);
+    out->slice = std::move(slice);
+  } catch (const std::exception& e) {
+    out->error = QString::fromUtf8(e.what());
+  }
+  return out;
+}
+
 }  // namespace
 
 Document::Document(QObject* parent) : QObject(parent) {
   connect(&fitWatcher_, &QFutureWatcherBase::finished, this, &Document::onFitDone);
   connect(&selectionWatcher_, &QFutureWatcherBase::finished, this, &Document::onSelectionDone);
   connect(&curvesWatcher_, &QFutureWatcherBase::finished, this, &Document::onCurvesDone);
+  connect(&trustWatcher_, &QFutureWatcherBase::finished, this, &Document::onTrustMapDone);
   selection_.objectiveValue = kNaN;
   selection_.loocvRms = kNaN;
 }
@@ -99,6 +142,7 @@ Document::~Document() {
   fitWatcher_.waitForFinished();
   selectionWatcher_.waitForFinished();
   curvesWatcher_.waitForFinished();
+  trustWatcher_.waitForFinished();
 }
 
 QString Document::unitName() const {
@@ -156,14 +200,24 @@ void Document::resetForNewSnapshot() {
   selection_.objectiveValue = kNaN;
   selection_.loocvRms = kNaN;
   ++optionsRevision_;
+  ++modelRevision_;
+  modelSelection_.reset();
+  lastModelStale_ = false;
+  trustMap_.reset();
   emit snapshotChanged();
   emit tracksChanged();
   emit comparisonChanged();
   emit optionsChanged();
+  emit modelSelectionChanged();
+  emit trustMapChanged();
   setModified(false);
   requestFit();
   requestCurves();
-  selectR2(R2Method::Auto, false);
+  // The same default as `fieldcal-cli fit`: choose the whole model (kernel, target,
+  // polynomial, R^2 by leave-one-out); only R^2 when the options were restored or given.
+  openedWithModel_ = selectModelOnOpen_;
+  if (openedWithModel_) selectModel(false);
+  else selectR2(R2Method::Auto, false);
 }
 
 bool Document::openTracks(const QString& path, QString* error) {
@@ -184,8 +238,9 @@ bool Document::openTracks(const QString& path, QString* error) {
   emit tracksChanged();
   requestFit();
   requestCurves();
-  // The automatic choice may use the tracks: redo it unless the user chose R^2 themselves.
-  if (!modified_) selectR2(R2Method::Auto, false);
+  // The automatic R^2 choice may use the tracks: redo it unless the user chose R^2
+  // themselves. The model selection (leave-one-out only) does not depend on them.
+  if (!modified_ && !openedWithModel_) selectR2(R2Method::Auto, false);
   return true;
 }
 
@@ -235,6 +290,7 @@ void Document::setOptions(const FitOptions& options, bool userChoice) {
   if (!shapeChanged && !r2Changed) return;
   options_ = options;
   ++optionsRevision_;
+  ++modelRevision_;
   if (userChoice) {
     selection_ = SelectionInfo{};
     selection_.method = "fixed";
@@ -243,8 +299,19 @@ void Document::setOptions(const FitOptions& options, bool userChoice) {
     setModified(true);
   }
   emit optionsChanged();
+  if (modelSelectionStale() != lastModelStale_) {
+    lastModelStale_ = !lastModelStale_;
+    emit modelSelectionChanged();
+  }
   requestFit();
   if (shapeChanged) requestCurves();
+}
+
+bool Document::modelSelectionStale() const {
+  if (!modelSelection_) return false;
+  const FitOptions& b = modelSelection_->best;
+  return modelName(b) != modelName(options_) || b.kernel.exponent != options_.kernel.exponent ||
+         (b.kernel.usesR2() && b.r2 != options_.r2) || b.smoothing != options_.smoothing;
 }
 
 void Document::setR2(double r2, bool userChoice) {
@@ -273,6 +340,7 @@ void Document::onFitDone() {
   if (state->generation == generation_) {
     fitState_ = std::move(state);
     emit fitFinished(generation_);
+    requestTrustMap();
   } else {
     // Superseded while it ran (slider moved on): drop it and fit the latest request.
     ++dropped_;
@@ -313,7 +381,7 @@ void Document::selectModel(bool userChoice) {
   selectionMethod_ = QStringLiteral("model");
   selectionUserChoice_ = userChoice;
   selectionRunning_ = true;
-  const quint64 revision = optionsRevision_;
+  const quint64 revision = modelRevision_;
   auto problem = problem_;
   const double smoothing = options_.smoothing;
   selectionWatcher_.setFuture(QtConcurrent::run([=]() {
@@ -333,7 +401,9 @@ void Document::selectModel(bool userChoice) {
 void Document::onSelectionDone() {
   selectionRunning_ = false;
   const SelectionOutcome out = selectionWatcher_.result();
-  if (out.revision != optionsRevision_) {
+  // The model selection uses no tracks: only option and snapshot changes overtake it.
+  const bool isModel = selectionMethod_ == QLatin1String("model");
+  if (out.revision != (isModel ? modelRevision_ : optionsRevision_)) {
     ++dropped_;  // the user changed something meanwhile: their choice wins
     emit selectionDropped(selectionMethod_);
   } else if (out.model) {
@@ -346,6 +416,9 @@ void Document::onSelectionDone() {
     selection_.loocvRms = kNaN;
     for (const ModelCandidate& c : ms.candidates)
       selection_.candidates.push_back({c.name, c.options.r2, c.loocvRms});
+    modelSelection_ = ms;
+    lastModelStale_ = modelSelectionStale();
+    emit modelSelectionChanged();
     if (selectionUserChoice_) setModified(true);
     emit selectionFinished(QStringLiteral("model %1").arg(QString::fromStdString(modelName(ms.best))), ms.best.r2);
   } else if (!out.selection) {
@@ -394,7 +467,66 @@ void Document::onCurvesDone() {
   updateBusy();
 }
 
-bool Document::busy() const { return fitRunning_ || selectionRunning_ || curvesRunning_; }
+void Document::setTrustMapEnabled(bool enabled) {
+  if (enabled == trustEnabled_) return;
+  trustEnabled_ = enabled;
+  emit trustMapSettingsChanged();
+  // A map of the current fit is still valid; otherwise compute one (a fit that is
+  // running will request it when it finishes).
+  if (enabled && (!trustMap_ || !fitState_ || trustMap_->fitGeneration != fitState_->generation)) requestTrustMap();
+}
+
+void Document::setTrustSlice(int axis, double fraction) {
+  axis = std::clamp(axis, 0, 2);
+  fraction = std::clamp(std::isfinite(fraction) ? fraction : 0.5, 0.0, 1.0);
+  if (axis == trustAxis_ && fraction == trustFraction_) return;
+  trustAxis_ = axis;
+  trustFraction_ = fraction;
+  emit trustMapSettingsChanged();
+  requestTrustMap();
+}
+
+void Document::requestTrustMap() {
+  if (!trustEnabled_ || !problem_ || !fitState_) return;
+  ++trustRequest_;
+  if (!trustRunning_) startTrustMap();
+  updateBusy();
+}
+
+void Document::startTrustMap() {
+  trustRunning_ = true;
+  // Same fit as the last map: only the slice moved, keep its leave-one-out errors.
+  std::shared_ptr<const ErrorEstimate> cached;
+  if (trustMap_ && trustMap_->errors && fitState_ && trustMap_->fitGeneration == fitState_->generation)
+    cached = trustMap_->errors;
+  const quint64 request = trustRequest_;
+  const int axis = trustAxis_;
+  const double fraction = trustFraction_;
+  auto problem = problem_;
+  auto state = fitState_;
+  trustWatcher_.setFuture(QtConcurrent::run([=]() {
+    return runTrustMap(request, problem, state, cached, axis, fraction, kTrustCells);
+  }));
+}
+
+void Document::onTrustMapDone() {
+  trustRunning_ = false;
+  std::shared_ptr<const TrustMapOutcome> out = trustWatcher_.result();
+  const bool sameFit = fitState_ && out->fitGeneration == fitState_->generation;
+  // A map of the current fit is shown even when the slice has moved on meanwhile (an
+  // older slice is better than none while the latest is computed); a map of an older fit
+  // is dropped.
+  if (sameFit) {
+    trustMap_ = std::move(out);
+    emit trustMapChanged();
+  } else {
+    ++dropped_;
+  }
+  if (trustEnabled_ && fitState_ && (!trustMap_ || trustMap_->request != trustRequest_)) startTrustMap();
+  updateBusy();
+}
+
+bool Document::busy() const { return fitRunning_ || selectionRunning_ || curvesRunning_ || trustRunning_; }
 
 void Document::updateBusy() {
   const bool b = busy();

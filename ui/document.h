@@ -19,6 +19,7 @@
 #include "fieldcal/r2_select.h"
 #include "fieldcal/snapshot.h"
 #include "fieldcal/tracks.h"
+#include "fieldcal/trust_map.h"
 #include "fit_state.h"
 
 namespace fieldcal::ui {
@@ -36,6 +37,22 @@ struct CurvesOutcome {
   quint64 revision = 0;
   R2Curve loocv;
   R2Curve tracks;  // empty without tracks
+};
+
+// The trust map of one fit (core ErrorEstimate + TrustEstimator sampled by
+// computeTrustSlice), computed off-thread after every fit and slice change while the
+// trust map is enabled. The leave-one-out errors are reused while only the slice moves.
+struct TrustMapOutcome {
+  quint64 request = 0;        // trust-map request counter value this result answers
+  quint64 fitGeneration = 0;  // FitState::generation it was computed for
+  std::shared_ptr<const ErrorEstimate> errors;  // null on failure
+  std::shared_ptr<const TrustSlice> slice;      // null on failure
+  double outsideFraction = 0.0;  // of the slice's samples outside the nodes' hull
+  double foldFraction = 0.0;     // of the slice's samples in a fold
+  double errorsMs = 0.0;         // leave-one-out errors (0 when reused)
+  double sliceMs = 0.0;          // sampling the slice
+  QString error;                 // why there is no map
+  bool ok() const { return slice != nullptr; }
 };
 
 class Document : public QObject {
@@ -81,6 +98,26 @@ class Document : public QObject {
   // Runs core selectModel off-thread (kernel, target, polynomial and R^2 together, the
   // choice `fieldcal-cli fit` makes by default), then applies the best candidate.
   void selectModel(bool userChoice = true);
+  // What opening a snapshot chooses automatically: the whole model (selectModel, the
+  // CLI's default; on by default) or, when off, only R^2 (selectR2 auto) with the current
+  // kernel, target and polynomial — for a restored session or options given on the
+  // command line.
+  void setSelectModelOnOpen(bool on) { selectModelOnOpen_ = on; }
+  bool selectModelOnOpen() const { return selectModelOnOpen_; }
+  // The last model selection with every candidate's figures; stale once the current
+  // options are no longer the chosen model's (changed by hand or by another choice).
+  const std::optional<ModelSelection>& modelSelection() const { return modelSelection_; }
+  bool modelSelectionStale() const;
+
+  // --- trust map (off until enabled; the 3D view's trust layer enables it)
+  void setTrustMapEnabled(bool enabled);
+  bool trustMapEnabled() const { return trustEnabled_; }
+  // Slice normal to `axis` (0 x, 1 y, 2 z) at `fraction` (0..1) of the padded node box.
+  void setTrustSlice(int axis, double fraction);
+  int trustAxis() const { return trustAxis_; }
+  double trustFraction() const { return trustFraction_; }
+  static constexpr int kTrustCells = 64;
+  std::shared_ptr<const TrustMapOutcome> trustMap() const { return trustMap_; }
   std::shared_ptr<const FitState> fitState() const { return fitState_; }
   const SelectionInfo& selectionInfo() const { return selection_; }
 
@@ -118,6 +155,9 @@ class Document : public QObject {
   void curvesChanged();
   void modifiedChanged(bool modified);
   void busyChanged(bool busy);
+  void modelSelectionChanged();    // a new selection, cleared, or stale
+  void trustMapSettingsChanged();  // enabled, axis or position
+  void trustMapChanged();          // trustMap() is the new result (or null)
 
  private:
   void requestFit();
@@ -128,6 +168,9 @@ class Document : public QObject {
   void onCurvesDone();
   void resetForNewSnapshot();
   void updateBusy();
+  void requestTrustMap();
+  void startTrustMap();
+  void onTrustMapDone();
 
   std::shared_ptr<const Snapshot> snapshot_;
   std::shared_ptr<const FitProblem> problem_;
@@ -156,6 +199,20 @@ class Document : public QObject {
   QFutureWatcher<CurvesOutcome> curvesWatcher_;
   bool selectionRunning_ = false;
   bool curvesRunning_ = false;
+
+  bool selectModelOnOpen_ = true;
+  bool openedWithModel_ = false;  // the open's automatic choice was the whole model
+  quint64 modelRevision_ = 0;     // bumps on options and snapshot changes (not tracks)
+  std::optional<ModelSelection> modelSelection_;
+  bool lastModelStale_ = false;
+
+  bool trustEnabled_ = false;
+  int trustAxis_ = 2;
+  double trustFraction_ = 0.5;
+  quint64 trustRequest_ = 0;
+  bool trustRunning_ = false;
+  std::shared_ptr<const TrustMapOutcome> trustMap_;
+  QFutureWatcher<std::shared_ptr<const TrustMapOutcome>> trustWatcher_;
 };
 
 }  // namespace fieldcal::ui

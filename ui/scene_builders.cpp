@@ -4,8 +4,12 @@
 #include <vtkDoubleArray.h>
 #include <vtkPointData.h>
 #include <vtkCellData.h>
+#include <vtkContourFilter.h>
 #include <vtkPoints.h>
 
+#include "fieldcal/rotation.h"
+
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
@@ -265,6 +269,106 @@ vtkSmartPointer<vtkPolyData> makeDistortionPolyData(const Snapshot& snapshot,
     pd->GetPointData()->AddArray(corr);
   }
   return pd;
+}
+
+vtkSmartPointer<vtkPolyData> makeOrientationErrors(const Snapshot& snapshot, double maxLength) {
+  std::vector<std::size_t> nodes;
+  std::vector<Eigen::Vector3d> rotation;
+  double largest = 0.0;
+  for (std::size_t i = 0; i < snapshot.nodes.size(); ++i) {
+    const SnapshotNode& n = snapshot.nodes[i];
+    if (!n.measQuat || !n.trueQuat) continue;
+    nodes.push_back(i);
+    rotation.push_back(orientationError(*n.measQuat, *n.trueQuat));
+    largest = std::max(largest, rotation.back().norm());
+  }
+  auto pd = vtkSmartPointer<vtkPolyData>::New();
+  auto pts = vtkSmartPointer<vtkPoints>::New();
+  pts->SetDataTypeToDouble();
+  auto rv = makeArray("rotation_vector", 3, nodes.size());
+  auto deg = makeArray("angle_deg", 1, nodes.size());
+  auto glyph = makeArray("glyph", 3, nodes.size());
+  auto index = makeArray("node", 1, nodes.size());
+  const double scale = largest > 0.0 && maxLength > 0.0 ? maxLength / largest : 0.0;
+  for (std::size_t k = 0; k < nodes.size(); ++k) {
+    pts->InsertNextPoint(snapshot.nodes[nodes[k]].measPos.data());
+    const Eigen::Vector3d& r = rotation[k];
+    const Eigen::Vector3d g = r * scale;
+    rv->SetTuple(toId(k), r.data());
+    deg->SetValue(toId(k), r.norm() * (180.0 / 3.14159265358979323846));
+    glyph->SetTuple(toId(k), g.data());
+    index->SetValue(toId(k), static_cast<double>(nodes[k]));
+  }
+  pd->SetPoints(pts);
+  addVertices(pd, nodes.size());
+  pd->GetPointData()->AddArray(rv);
+  pd->GetPointData()->AddArray(index);
+  pd->GetPointData()->SetScalars(deg);
+  pd->GetPointData()->SetVectors(glyph);
+  return pd;
+}
+
+vtkSmartPointer<vtkPolyData> makeTrustSlicePolyData(const TrustSlice& slice) {
+  const int nu = slice.spec.nu, nv = slice.spec.nv;
+  const std::size_t n = std::size_t(std::max(nu, 0)) * std::size_t(std::max(nv, 0));
+  auto pd = vtkSmartPointer<vtkPolyData>::New();
+  if (nu < 2 || nv < 2 || slice.estimatedError.size() != n || slice.outsideDistance.size() != n ||
+      slice.jacobianDet.size() != n || slice.fold.size() != n)
+    return pd;
+  auto pts = vtkSmartPointer<vtkPoints>::New();
+  pts->SetDataTypeToDouble();
+  pts->SetNumberOfPoints(toId(n));
+  auto err = makeArray("estimated_error", 1, n);
+  auto out = makeArray("outside_distance", 1, n);
+  auto det = makeArray("jacobian_det", 1, n);
+  auto fold = makeArray("fold", 1, n);
+  for (int iv = 0; iv < nv; ++iv)
+    for (int iu = 0; iu < nu; ++iu) {
+      const std::size_t i = slice.index(iu, iv);
+      const Eigen::Vector3d p = slice.point(iu, iv);
+      pts->SetPoint(toId(i), p.data());
+      err->SetValue(toId(i), slice.estimatedError[i]);
+      out->SetValue(toId(i), slice.outsideDistance[i]);
+      det->SetValue(toId(i), slice.jacobianDet[i]);
+      fold->SetValue(toId(i), slice.fold[i] ? 1.0 : 0.0);
+    }
+  auto quads = vtkSmartPointer<vtkCellArray>::New();
+  for (int iv = 0; iv + 1 < nv; ++iv)
+    for (int iu = 0; iu + 1 < nu; ++iu) {
+      const vtkIdType ids[4] = {toId(slice.index(iu, iv)), toId(slice.index(iu + 1, iv)),
+                                toId(slice.index(iu + 1, iv + 1)), toId(slice.index(iu, iv + 1))};
+      quads->InsertNextCell(4, ids);
+    }
+  pd->SetPoints(pts);
+  pd->SetPolys(quads);
+  pd->GetPointData()->AddArray(out);
+  pd->GetPointData()->AddArray(det);
+  pd->GetPointData()->AddArray(fold);
+  pd->GetPointData()->SetScalars(err);
+  return pd;
+}
+
+vtkSmartPointer<vtkPolyData> makeSliceContour(vtkPolyData* slice, const char* array, double value) {
+  auto empty = vtkSmartPointer<vtkPolyData>::New();
+  if (!slice || slice->GetNumberOfPoints() == 0 || !slice->GetPointData()->GetArray(array)) return empty;
+  auto contour = vtkSmartPointer<vtkContourFilter>::New();
+  contour->SetInputData(slice);
+  contour->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, array);
+  contour->SetValue(0, value);
+  contour->ComputeScalarsOff();
+  contour->Update();
+  vtkSmartPointer<vtkPolyData> result = contour->GetOutput();
+  return result ? result : empty;
+}
+
+vtkSmartPointer<vtkPolyData> makeFoldSamples(const TrustSlice& slice) {
+  std::vector<Eigen::Vector3d> points;
+  for (int iv = 0; iv < slice.spec.nv; ++iv)
+    for (int iu = 0; iu < slice.spec.nu; ++iu) {
+      const std::size_t i = slice.index(iu, iv);
+      if (i < slice.fold.size() && slice.fold[i]) points.push_back(slice.point(iu, iv));
+    }
+  return makePointSet(points);
 }
 
 }  // namespace fieldcal::ui

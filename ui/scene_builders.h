@@ -13,6 +13,7 @@
 #include "fieldcal/compare.h"
 #include "fieldcal/snapshot.h"
 #include "fieldcal/tracks.h"
+#include "fieldcal/trust_map.h"
 
 namespace fieldcal::ui {
 
@@ -58,6 +59,26 @@ vtkSmartPointer<vtkPolyData> makeComparisonLinks(const Snapshot& a, const Snapsh
 // so the comparison can colour each node by how far it moved.
 vtkSmartPointer<vtkPolyData> makeComparisonNodes(const Snapshot& a, const Snapshot& b,
                                                  const SnapshotComparison& comparison);
+
+// Orientation error at the nodes (core orientationError: G = R_true R_measured^T as a
+// rotation vector), for nodes with both orientations: points at the measured positions
+// with point data "rotation_vector" (axis * angle, radians), "angle_deg" (the active
+// scalars) and "glyph" (the active vectors: along the axis, the largest `maxLength` long,
+// the others in proportion to their angle) and "node" (the node's index). Empty without
+// orientations.
+vtkSmartPointer<vtkPolyData> makeOrientationErrors(const Snapshot& snapshot, double maxLength);
+
+// A trust slice (core computeTrustSlice) as a grid of quads: point (iu, iv) is
+// slice.point(iu, iv), point id slice.index(iu, iv), with point data "estimated_error"
+// (the active scalars), "outside_distance", "jacobian_det" and "fold" (0 or 1).
+vtkSmartPointer<vtkPolyData> makeTrustSlicePolyData(const TrustSlice& slice);
+// Iso-lines of a point array of such a slice (marching squares, vtkContourFilter): the
+// hull boundary is "outside_distance" at kHullContourFraction * h, the fold outline
+// "fold" at 0.5. Empty when the array never crosses the value.
+vtkSmartPointer<vtkPolyData> makeSliceContour(vtkPolyData* slice, const char* array, double value);
+inline constexpr double kHullContourFraction = 0.01;
+// The slice's samples in a fold, as vertices.
+vtkSmartPointer<vtkPolyData> makeFoldSamples(const TrustSlice& slice);
 
 // The export for ParaView: measured lattice (vertices + edges) with point data
 // "true_position", "error", "error_magnitude" and, when given, "corrected_position".

@@ -13,6 +13,8 @@
 #include "fieldcal/calibration.h"
 #include "fieldcal/corrector.h"
 #include "fieldcal/fieldcal.h"
+#include "fieldcal/quality.h"
+#include "fieldcal/trust_map.h"
 #include "test_support.h"
 
 using namespace fieldcal;
@@ -367,6 +369,162 @@ class TestDocument : public QObject {
     // A failed export leaves nothing behind and reports the path.
     QVERIFY(!doc.exportCalibration(dir.filePath(QStringLiteral("no/such/dir/cal.json")), &error));
     QVERIFY(!error.isEmpty());
+  }
+
+  void openingChoosesTheWholeModelLikeTheCli() {
+    Document doc;
+    QSignalSpy changed(&doc, &Document::modelSelectionChanged);
+    QVERIFY(load(doc));
+    QVERIFY(doc.modelSelection().has_value());
+    QVERIFY(!doc.modelSelectionStale());
+    QVERIFY(!doc.isModified());  // an automatic choice, not the user's
+    const ModelSelection expected = fieldcal::selectModel(*doc.problem(), defaultModelCandidates(0.0));
+    const ModelSelection& got = *doc.modelSelection();
+    QCOMPARE(modelName(doc.options()), modelName(expected.best));
+    QCOMPARE(doc.options().r2, expected.best.r2);
+    QCOMPARE(got.candidates.size(), expected.candidates.size());
+    for (std::size_t i = 0; i < got.candidates.size(); ++i) {
+      QCOMPARE(got.candidates[i].name, expected.candidates[i].name);
+      QCOMPARE(got.candidates[i].loocvRms, expected.candidates[i].loocvRms);
+    }
+    // Opening the tracks (beside it) does not replace the model choice with an R^2 choice.
+    QCOMPARE(QString::fromStdString(doc.selectionInfo().method), QStringLiteral("auto"));
+    QCOMPARE(doc.selectionInfo().candidates.size(), expected.candidates.size());
+
+    // Changing the model by hand makes the table stale; choosing it again makes it current.
+    const int before = changed.count();
+    FitOptions o = doc.options();
+    o.poly = PolyTail::Constant;
+    doc.setOptions(o);
+    QVERIFY(doc.modelSelectionStale());
+    QCOMPARE(changed.count(), before + 1);
+    QVERIFY(doc.waitForIdle());
+    doc.setOptions(expected.best);
+    QVERIFY(!doc.modelSelectionStale());
+
+    // A new snapshot clears it until its own selection arrives.
+    QString error;
+    QVERIFY(doc.openSnapshot(test::dataFile("repeat.csv"), &error));
+    QVERIFY(!doc.modelSelection());
+    QVERIFY(doc.waitForIdle(30000));
+    QVERIFY(doc.modelSelection());
+  }
+
+  void restoredOptionsOnlyRefineR2() {
+    Document doc;
+    doc.setSelectModelOnOpen(false);
+    FitOptions o;
+    o.target = Target::Position;
+    o.poly = PolyTail::None;
+    doc.setOptions(o, false);
+    QVERIFY(load(doc, false));
+    QVERIFY(!doc.modelSelection());
+    QCOMPARE(doc.options().target, Target::Position);  // kept
+    QCOMPARE(doc.options().poly, PolyTail::None);
+    QCOMPARE(QString::fromStdString(doc.selectionInfo().method), QStringLiteral("auto"));
+    QVERIFY(doc.selectionInfo().candidates.empty());
+  }
+
+  void trustMapIsTheCoreSliceComputedOffThread() {
+    Document doc;
+    QVERIFY(load(doc));
+    QVERIFY(!doc.trustMap());  // off by default: nothing computed
+    QSignalSpy maps(&doc, &Document::trustMapChanged);
+    doc.setTrustMapEnabled(true);
+    QVERIFY(doc.busy());
+    QVERIFY(doc.waitForIdle());
+    auto map = doc.trustMap();
+    QVERIFY(map && map->ok());
+    QCOMPARE(map->fitGeneration, doc.fitState()->generation);
+    QVERIFY(map->errorsMs > 0.0);
+    // The same numbers as the core computes for the same fit and slice.
+    const ErrorEstimate errors(*doc.problem(), doc.fitState()->options);
+    const TrustEstimator trust(*doc.fitState()->corrector);
+    const SliceSpec spec = defaultSliceSpec(*doc.problem(), 2, 0.5, Document::kTrustCells);
+    const TrustSlice expected = computeTrustSlice(errors, trust, spec);
+    QCOMPARE(map->slice->spec.nu, spec.nu);
+    QCOMPARE(map->slice->spec.position, spec.position);
+    QCOMPARE(map->slice->estimatedError, expected.estimatedError);
+    QCOMPARE(map->slice->outsideDistance, expected.outsideDistance);
+    QCOMPARE(map->errors->rms(), errors.rms());
+    QVERIFY(map->outsideFraction > 0.0 && map->outsideFraction < 1.0);  // the padded border
+    QCOMPARE(map->foldFraction, 0.0);
+
+    // Moving the slice reuses the fit's leave-one-out errors.
+    doc.setTrustSlice(0, 0.25);
+    QVERIFY(doc.waitForIdle());
+    map = doc.trustMap();
+    QCOMPARE(map->slice->spec.axis, 0);
+    QCOMPARE(map->slice->spec.position, defaultSliceSpec(*doc.problem(), 0, 0.25, Document::kTrustCells).position);
+    QCOMPARE(map->errorsMs, 0.0);
+    // A drag (many positions without events in between) ends on the latest.
+    for (int i = 0; i <= 50; ++i) doc.setTrustSlice(1, i / 50.0);
+    QVERIFY(doc.waitForIdle());
+    QCOMPARE(doc.trustMap()->slice->spec.axis, 1);
+    QCOMPARE(doc.trustMap()->slice->spec.position, defaultSliceSpec(*doc.problem(), 1, 1.0, Document::kTrustCells).position);
+    // A refit recomputes it for the new fit.
+    doc.setR2(900.0);
+    QVERIFY(doc.waitForIdle());
+    QCOMPARE(doc.trustMap()->fitGeneration, doc.fitState()->generation);
+    QVERIFY(doc.trustMap()->errorsMs > 0.0);
+    // A failed fit: no map, a reason, no crash.
+    FitOptions bad = doc.options();
+    bad.smoothing = -1.0;
+    doc.setOptions(bad);
+    QVERIFY(doc.waitForIdle());
+    QVERIFY(doc.trustMap() && !doc.trustMap()->ok());
+    QVERIFY(!doc.trustMap()->error.isEmpty());
+    // Off: no more computing.
+    doc.setTrustMapEnabled(false);
+    const int count = maps.count();
+    doc.setR2(1000.0);
+    QVERIFY(doc.waitForIdle());
+    QCOMPARE(maps.count(), count);
+  }
+
+  void guiThreadStaysResponsiveWhileTheTrustMapIsComputed() {
+    // 1000 nodes (fieldcal-cli simulate): the leave-one-out errors take tens of ms.
+    QTemporaryDir dir;
+    QProcess sim;
+    sim.start(QStringLiteral(FIELDCAL_CLI_EXE),
+              {QStringLiteral("simulate"), QStringLiteral("--profile"), QStringLiteral("ac"), QStringLiteral("--seed"),
+               QStringLiteral("3"), QStringLiteral("--lattice"), QStringLiteral("10x10x10"), QStringLiteral("--samples"),
+               QStringLiteral("5"), QStringLiteral("-o"), dir.path()});
+    QVERIFY(sim.waitForFinished(60000));
+    QVERIFY2(sim.exitCode() == 0, sim.readAllStandardError().constData());
+    Document doc;
+    doc.setSelectModelOnOpen(false);  // a fixed model: time the trust map alone
+    QString error;
+    QVERIFY2(doc.openSnapshot(dir.filePath(QStringLiteral("snapshot.csv")), &error), qPrintable(error));
+    QCOMPARE(doc.problem()->size(), std::size_t(1000));
+    doc.setR2(frankeR2(*doc.problem()));
+    QVERIFY(doc.waitForIdle(60000));
+    QElapsedTimer clock;
+    clock.start();
+    qint64 last = 0, worst = 0;
+    QTimer timer;
+    connect(&timer, &QTimer::timeout, [&] {
+      const qint64 now = clock.elapsed();
+      worst = std::max(worst, now - last);
+      last = now;
+    });
+    timer.start(5);
+    double looMs = 0.0;
+    connect(&doc, &Document::trustMapChanged, [&] {
+      if (doc.trustMap()) looMs = std::max(looMs, doc.trustMap()->errorsMs);
+    });
+    doc.setTrustMapEnabled(true);
+    for (int i = 0; i < 5; ++i) doc.setTrustSlice(2, 0.3 + 0.1 * i);  // and the slider moves
+    const qint64 returned = clock.elapsed();
+    while (doc.busy() && clock.elapsed() < 60000) QCoreApplication::processEvents(QEventLoop::WaitForMoreEvents, 50);
+    const qint64 total = clock.elapsed();
+    QVERIFY(doc.trustMap() && doc.trustMap()->ok());
+    qInfo("1000 nodes: calls returned after %lld ms; trust map ready after %lld ms (leave-one-out %.1f ms, "
+          "last slice %.1f ms); longest event-loop gap %lld ms",
+          returned, total, looMs, doc.trustMap()->sliceMs, worst);
+    QVERIFY2(returned < 50, qPrintable(QString::number(returned)));
+    QVERIFY2(worst < 200, qPrintable(QString::number(worst)));
+    QCOMPARE(doc.trustMap()->slice->spec.position, defaultSliceSpec(*doc.problem(), 2, 0.7, Document::kTrustCells).position);
   }
 
   void fitErrorsAreReported() {

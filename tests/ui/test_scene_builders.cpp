@@ -7,7 +7,15 @@
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
 
+#include <vtkArrowSource.h>
+#include <vtkGlyph3D.h>
+
 #include "fieldcal/compare.h"
+#include "fieldcal/corrector.h"
+#include "fieldcal/fit.h"
+#include "fieldcal/quality.h"
+#include "fieldcal/rotation.h"
+#include "fieldcal/trust_map.h"
 #include "fieldcal/snapshot.h"
 #include "fieldcal/tracks.h"
 #include "scene_builders.h"
@@ -131,6 +139,144 @@ class TestSceneBuilders : public QObject {
     QVERIFY(pd->GetPointData()->GetArray("error_magnitude"));
     QVERIFY(pd->GetPointData()->GetArray("corrected_position"));
     QCOMPARE(pd->GetNumberOfLines(), vtkIdType(104));
+  }
+
+  // --- orientation error glyphs
+  static Snapshot withOrientations() {
+    Snapshot s = readSnapshotFile(test::dataFile("snapshot.csv").toStdString());
+    for (std::size_t i = 0; i < s.nodes.size(); ++i) {
+      const double k = static_cast<double>(i);
+      s.nodes[i].trueQuat = Eigen::Quaterniond(Eigen::AngleAxisd(0.3 + 0.01 * k, Eigen::Vector3d(1, 2, 3).normalized()));
+      // Error about a varying axis, 0 .. ~14 degrees.
+      const Eigen::Vector3d axis = Eigen::Vector3d(std::cos(k), std::sin(k), 0.5).normalized();
+      s.nodes[i].measQuat = Eigen::Quaterniond(Eigen::AngleAxisd(0.005 * k, axis)).inverse() * *s.nodes[i].trueQuat;
+    }
+    return s;
+  }
+
+  void orientationGlyphsAreCoreOrientationErrors() {
+    const Snapshot s = withOrientations();
+    QVERIFY(s.hasOrientation());
+    const double maxLength = 25.0;
+    auto pd = makeOrientationErrors(s, maxLength);
+    QCOMPARE(pd->GetNumberOfPoints(), vtkIdType(s.nodes.size()));
+    vtkDataArray* deg = pd->GetPointData()->GetScalars();
+    vtkDataArray* glyph = pd->GetPointData()->GetVectors();
+    QVERIFY(deg && glyph);
+    QCOMPARE(QString::fromLatin1(deg->GetName()), QStringLiteral("angle_deg"));
+    double largest = 0.0, longest = 0.0;
+    for (std::size_t i = 0; i < s.nodes.size(); ++i) {
+      const Eigen::Vector3d r = orientationError(*s.nodes[i].measQuat, *s.nodes[i].trueQuat);
+      const vtkIdType id = static_cast<vtkIdType>(i);
+      QVERIFY(std::abs(deg->GetTuple1(id) - r.norm() * 180.0 / 3.14159265358979323846) < 1e-12);
+      double p[3], g[3];
+      pd->GetPoint(id, p);
+      QCOMPARE(p[0], s.nodes[i].measPos.x());
+      glyph->GetTuple(id, g);
+      const Eigen::Vector3d gv(g[0], g[1], g[2]);
+      // Along the rotation axis, in proportion to the angle.
+      if (r.norm() > 1e-9) QVERIFY(gv.normalized().dot(r.normalized()) > 1.0 - 1e-12);
+      largest = std::max(largest, r.norm());
+      longest = std::max(longest, gv.norm());
+    }
+    QVERIFY(largest > 0.0);
+    QVERIFY(std::abs(longest - maxLength) < 1e-9);
+    // One arrow per node through the view's glyph filter.
+    auto arrow = vtkSmartPointer<vtkArrowSource>::New();
+    arrow->Update();
+    auto glyphs = vtkSmartPointer<vtkGlyph3D>::New();
+    glyphs->SetSourceConnection(arrow->GetOutputPort());
+    glyphs->SetInputData(pd);
+    glyphs->SetVectorModeToUseVector();
+    glyphs->SetScaleModeToScaleByVector();
+    glyphs->Update();
+    QCOMPARE(glyphs->GetOutput()->GetNumberOfCells(),
+             vtkIdType(s.nodes.size()) * arrow->GetOutput()->GetNumberOfCells());
+    // Without orientations: nothing to draw.
+    const Snapshot plain = readSnapshotFile(test::dataFile("snapshot.csv").toStdString());
+    QCOMPARE(makeOrientationErrors(plain, maxLength)->GetNumberOfPoints(), vtkIdType(0));
+  }
+
+  // --- trust map slice
+  void trustSliceCarriesTheCoreValuesAndTheHullBoundary() {
+    const Snapshot s = readSnapshotFile(test::dataFile("snapshot.csv").toStdString());
+    const FitProblem problem(s.measuredPoints(), s.truePoints());
+    FitOptions o;
+    o.r2 = 1600.0;
+    const FitResult fit = problem.fit(o);
+    const Corrector corrector(fit.model);
+    const TrustEstimator trust(corrector);
+    const ErrorEstimate errors(problem, o);
+    const SliceSpec spec = defaultSliceSpec(problem, 2, 0.5, 40);
+    const TrustSlice slice = computeTrustSlice(errors, trust, spec);
+    auto pd = makeTrustSlicePolyData(slice);
+    QCOMPARE(pd->GetNumberOfPoints(), vtkIdType(spec.nu) * spec.nv);
+    QCOMPARE(pd->GetNumberOfPolys(), vtkIdType(spec.nu - 1) * (spec.nv - 1));
+    vtkDataArray* err = pd->GetPointData()->GetScalars();
+    QCOMPARE(QString::fromLatin1(err->GetName()), QStringLiteral("estimated_error"));
+    for (std::size_t i = 0; i < slice.estimatedError.size(); ++i)
+      QCOMPARE(err->GetTuple1(static_cast<vtkIdType>(i)), slice.estimatedError[i]);
+    double p[3];
+    pd->GetPoint(static_cast<vtkIdType>(slice.index(7, 11)), p);
+    QCOMPARE(Eigen::Vector3d(p[0], p[1], p[2]), slice.point(7, 11));
+    QCOMPARE(pd->GetPointData()->GetArray("outside_distance")->GetTuple1(5), slice.outsideDistance[5]);
+
+    // The slice is padded by one node spacing: its border is outside the hull, so the
+    // boundary is a closed line strictly inside the slice.
+    const double h = problem.meanNearestNeighbour();
+    auto hull = makeSliceContour(pd, "outside_distance", kHullContourFraction * h);
+    QVERIFY(hull->GetNumberOfCells() > 10);
+    double b[6];
+    hull->GetBounds(b);
+    QVERIFY(b[0] > spec.u0 + 0.5 * h && b[1] < spec.u1 - 0.5 * h);
+    QVERIFY(b[2] > spec.v0 + 0.5 * h && b[3] < spec.v1 - 0.5 * h);
+    // A slice wholly inside the nodes' hull has no boundary to draw.
+    SliceSpec inner = spec;
+    inner.u0 = spec.u0 + 0.4 * (spec.u1 - spec.u0);
+    inner.u1 = spec.u0 + 0.6 * (spec.u1 - spec.u0);
+    inner.v0 = spec.v0 + 0.4 * (spec.v1 - spec.v0);
+    inner.v1 = spec.v0 + 0.6 * (spec.v1 - spec.v0);
+    inner.nu = inner.nv = 8;
+    auto innerPd = makeTrustSlicePolyData(computeTrustSlice(errors, trust, inner));
+    QCOMPARE(makeSliceContour(innerPd, "outside_distance", kHullContourFraction * h)->GetNumberOfCells(), vtkIdType(0));
+    // No folds in this smooth site: nothing to outline.
+    QCOMPARE(makeSliceContour(pd, "fold", 0.5)->GetNumberOfCells(), vtkIdType(0));
+    QCOMPARE(makeFoldSamples(slice)->GetNumberOfPoints(), vtkIdType(0));
+  }
+
+  void foldsAreOutlined() {
+    // A slice with a block of fold samples (as TrustEstimator flags them): outlined, and
+    // each fold sample drawn.
+    TrustSlice slice;
+    slice.spec.nu = 10;
+    slice.spec.nv = 8;
+    slice.spec.u0 = 0;
+    slice.spec.u1 = 9;
+    slice.spec.v0 = 0;
+    slice.spec.v1 = 7;
+    const std::size_t n = 80;
+    slice.estimatedError.assign(n, 1.0);
+    slice.outsideDistance.assign(n, 0.0);
+    slice.jacobianDet.assign(n, 1.0);
+    slice.fold.assign(n, 0);
+    int folds = 0;
+    for (int iv = 3; iv <= 5; ++iv)
+      for (int iu = 2; iu <= 4; ++iu) {
+        slice.fold[slice.index(iu, iv)] = 1;
+        slice.jacobianDet[slice.index(iu, iv)] = -0.5;
+        ++folds;
+      }
+    auto pd = makeTrustSlicePolyData(slice);
+    auto outline = makeSliceContour(pd, "fold", 0.5);
+    QVERIFY(outline->GetNumberOfCells() >= 4);
+    double b[6];
+    outline->GetBounds(b);
+    QVERIFY(b[0] > 1.0 && b[1] < 5.0 && b[2] > 2.0 && b[3] < 6.0);
+    QCOMPARE(makeFoldSamples(slice)->GetNumberOfPoints(), vtkIdType(folds));
+    // Inconsistent sizes give an empty slice, not a crash.
+    slice.fold.pop_back();
+    QCOMPARE(makeTrustSlicePolyData(slice)->GetNumberOfPoints(), vtkIdType(0));
+    QCOMPARE(makeSliceContour(nullptr, "fold", 0.5)->GetNumberOfCells(), vtkIdType(0));
   }
 };
 
