@@ -6,6 +6,7 @@ add_library(fieldcal_cli_lib STATIC
   correct_stream.cpp
   cmd_evaluate.cpp
   cmd_compare.cpp
+  cmd_trustmap.cpp
   cmd_simulate.cpp
   cmd_bench.cpp
   baseline_direct_sum.cpp

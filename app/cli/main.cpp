@@ -18,6 +18,7 @@ const Command kCommands[] = {
     {"correct", fieldcal::cli::cmdCorrect, "correct readings (x,y,z columns) with a calibration"},
     {"evaluate", fieldcal::cli::cmdEvaluate, "the paper's straight-line accuracy, before and after"},
     {"compare", fieldcal::cli::cmdCompare, "repeatability statistics of two snapshots"},
+    {"trustmap", fieldcal::cli::cmdTrustmap, "estimated error, hull and folds on a slice: where to trust it"},
     {"simulate", fieldcal::cli::cmdSimulate, "write a physically simulated site (snapshot + tracks)"},
     {"bench", fieldcal::cli::cmdBench, "time fitting and correction beside a direct-sum baseline"},
 };
