@@ -1,5 +1,6 @@
 #include "control_panel.h"
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
@@ -107,6 +108,27 @@ ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent
   grid->addWidget(status_, 5, 0, 1, 3);
   layout->addWidget(fitBox);
 
+  // --- the model selection's candidates (what "Best model" and opening a snapshot chose)
+  auto* modelBox = new QGroupBox(tr("Model choice (leave-one-out cross-validation)"), this);
+  auto* modelLayout = new QVBoxLayout(modelBox);
+  modelLabel_ = new QLabel(modelBox);
+  modelLabel_->setObjectName(QStringLiteral("modelLabel"));
+  modelLabel_->setWordWrap(true);
+  models_ = new QTableWidget(0, 4, modelBox);
+  models_->setObjectName(QStringLiteral("modelTable"));
+  models_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  models_->setSelectionMode(QAbstractItemView::NoSelection);
+  models_->verticalHeader()->hide();
+  models_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  models_->horizontalHeader()->setSectionResizeMode(0, QHeaderView::Stretch);
+  models_->verticalHeader()->setDefaultSectionSize(models_->fontMetrics().height() + 6);
+  models_->setMinimumHeight(6 * (models_->fontMetrics().height() + 6) + 8);
+  models_->setToolTip(tr("Each candidate's R² is tuned by leave-one-out cross-validation (Rippa); the "
+                         "candidate with the smallest leave-one-out RMS error is kept, as fieldcal-cli fit does"));
+  modelLayout->addWidget(modelLabel_);
+  modelLayout->addWidget(models_);
+  layout->addWidget(modelBox);
+
   // --- straight-line deviation (paper §4.1)
   auto* devBox = new QGroupBox(tr("Straight-line deviation"), this);
   auto* devLayout = new QVBoxLayout(devBox);
@@ -133,6 +155,35 @@ ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent
   devLayout->addWidget(trust_);
   devLayout->addWidget(table_);
   layout->addWidget(devBox, 1);
+
+  // --- trust map: where the correction can be trusted, on a slice
+  auto* trustBox = new QGroupBox(tr("Trust map"), this);
+  auto* trustGrid = new QGridLayout(trustBox);
+  trustCheck_ = new QCheckBox(tr("Show the trust map"), trustBox);
+  trustCheck_->setObjectName(QStringLiteral("trustMapCheck"));
+  trustCheck_->setToolTip(tr("A slice coloured by the estimated correction error (the nodes' leave-one-out "
+                             "errors spread by inverse-distance weighting), with the nodes' hull and folds "
+                             "marked: add nodes where it is red or outside the hull"));
+  trustAxis_ = new QComboBox(trustBox);
+  trustAxis_->setObjectName(QStringLiteral("trustAxis"));
+  trustAxis_->addItem(tr("x slice"), 0);
+  trustAxis_->addItem(tr("y slice"), 1);
+  trustAxis_->addItem(tr("z slice"), 2);
+  trustAxis_->setToolTip(tr("The axis the slice is normal to"));
+  trustPos_ = new QSlider(Qt::Horizontal, trustBox);
+  trustPos_->setObjectName(QStringLiteral("trustPosition"));
+  trustPos_->setRange(0, kTrustSliderSteps);
+  trustPos_->setPageStep(kTrustSliderSteps / 10);
+  trustPos_->setToolTip(tr("Position of the slice in the nodes' box padded by one node spacing"));
+  trustInfo_ = new QLabel(trustBox);
+  trustInfo_->setObjectName(QStringLiteral("trustMapInfo"));
+  trustInfo_->setWordWrap(true);
+  trustGrid->addWidget(trustCheck_, 0, 0, 1, 2);
+  trustGrid->addWidget(trustAxis_, 1, 0);
+  trustGrid->addWidget(trustPos_, 1, 1);
+  trustGrid->addWidget(trustInfo_, 2, 0, 1, 2);
+  trustGrid->setColumnStretch(1, 1);
+  layout->addWidget(trustBox);
 
   auto* nodeBox = new QGroupBox(tr("Picked node"), this);
   auto* nodeLayout = new QVBoxLayout(nodeBox);
@@ -180,8 +231,109 @@ ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent
   connect(doc_, &Document::selectionFailed, this, [this](const QString& m, const QString& msg) {
     selection_->setText(tr("<span style='color:#b00'>%1 failed: %2</span>").arg(m, msg.toHtmlEscaped()));
   });
+  connect(trustCheck_, &QCheckBox::toggled, this, [this](bool on) { doc_->setTrustMapEnabled(on); });
+  connect(trustAxis_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this](int axis) {
+    doc_->setTrustSlice(axis, static_cast<double>(trustPos_->value()) / kTrustSliderSteps);
+  });
+  connect(trustPos_, &QSlider::valueChanged, this, [this](int pos) {
+    doc_->setTrustSlice(trustAxis_->currentIndex(), static_cast<double>(pos) / kTrustSliderSteps);
+  });
+  connect(doc_, &Document::modelSelectionChanged, this, &ControlPanel::showModelSelection);
+  connect(doc_, &Document::trustMapSettingsChanged, this, &ControlPanel::syncTrustControls);
+  connect(doc_, &Document::trustMapChanged, this, &ControlPanel::showTrustMap);
   syncFromDocument();
   showFit();
+  showModelSelection();
+  syncTrustControls();
+  showTrustMap();
+}
+
+void ControlPanel::showModelSelection() {
+  const auto& ms = doc_->modelSelection();
+  const QString unit = doc_->unitName();
+  models_->setHorizontalHeaderLabels({tr("Model"), tr("R² (%1²)").arg(unit), tr("LOOCV RMS (%1)").arg(unit), tr("Error")});
+  if (!ms) {
+    models_->setRowCount(0);
+    modelLabel_->setText(doc_->hasSnapshot() ? tr("No model selection yet: “Best model” compares the candidates.")
+                                             : QString());
+    return;
+  }
+  const bool stale = doc_->modelSelectionStale();
+  bool anyFailed = false;
+  models_->setRowCount(static_cast<int>(ms->candidates.size()));
+  const std::string chosen = modelName(ms->best);
+  QFont bold = models_->font();
+  bold.setBold(true);
+  for (std::size_t i = 0; i < ms->candidates.size(); ++i) {
+    const ModelCandidate& c = ms->candidates[i];
+    // The chosen row: the selection's best (same model and R²).
+    const bool isBest = c.name == chosen && c.options.r2 == ms->best.r2;
+    const bool failed = !std::isfinite(c.loocvRms);
+    anyFailed = anyFailed || failed;
+    // The chosen candidate is marked with a check and bold.
+    const QStringList cells = {(isBest ? QStringLiteral("✔ ") : QStringLiteral("   ")) + QString::fromStdString(c.name),
+                               c.options.kernel.usesR2() ? num(c.options.r2, 4) : tr("—"),
+                               failed ? tr("not fitted") : num(c.loocvRms, 4),
+                               failed ? QString::fromStdString(c.error) : QString()};
+    for (int col = 0; col < cells.size(); ++col) {
+      auto* item = models_->item(static_cast<int>(i), col);
+      if (!item) {
+        item = new QTableWidgetItem;
+        models_->setItem(static_cast<int>(i), col, item);
+      }
+      item->setText(cells[col]);
+      item->setToolTip(failed ? QString::fromStdString(c.error) : (isBest ? tr("chosen: smallest leave-one-out RMS") : QString()));
+      item->setFont(isBest ? bold : models_->font());
+      item->setData(Qt::UserRole, isBest);
+      if (col == 1 || col == 2) item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
+      item->setForeground(stale ? palette().color(QPalette::Disabled, QPalette::Text)
+                                : (failed ? QColor(0xb0, 0, 0) : palette().color(QPalette::Text)));
+    }
+  }
+  models_->setColumnHidden(3, !anyFailed);  // the error column only when a candidate failed
+  const QString best = tr("%1%2, leave-one-out RMS %3 %4")
+                           .arg(QString::fromStdString(chosen),
+                                ms->best.kernel.usesR2() ? tr(", R² = %1 %2²").arg(num(ms->best.r2, 4), unit) : QString(),
+                                num(ms->loocvRms, 4), unit);
+  modelLabel_->setText(stale ? tr("<span style='color:#a60'>Stale: the model was changed since the selection "
+                                  "chose %1.</span>").arg(best.toHtmlEscaped())
+                             : tr("Chosen: <b>%1</b>").arg(best.toHtmlEscaped()));
+}
+
+void ControlPanel::syncTrustControls() {
+  const QSignalBlocker b1(trustCheck_), b2(trustAxis_), b3(trustPos_);
+  trustCheck_->setChecked(doc_->trustMapEnabled());
+  trustAxis_->setCurrentIndex(doc_->trustAxis());
+  trustPos_->setValue(static_cast<int>(std::lround(doc_->trustFraction() * kTrustSliderSteps)));
+  trustAxis_->setEnabled(doc_->trustMapEnabled());
+  trustPos_->setEnabled(doc_->trustMapEnabled());
+  showTrustMap();
+}
+
+void ControlPanel::showTrustMap() {
+  const auto map = doc_->trustMap();
+  if (!doc_->trustMapEnabled()) {
+    trustInfo_->setText(tr("Off. Shows where the correction can be trusted and where to add nodes."));
+    return;
+  }
+  if (!map) {
+    trustInfo_->setText(tr("Computing the trust map…"));
+    return;
+  }
+  if (!map->ok()) {
+    trustInfo_->setText(tr("<span style='color:#b00'>No trust map: %1</span>").arg(map->error.toHtmlEscaped()));
+    return;
+  }
+  const QString unit = doc_->unitName();
+  const SliceSpec& spec = map->slice->spec;
+  QString text = tr("Node leave-one-out error: RMS %1 %3, max %2 %3.").arg(num(map->errors->rms()), num(map->errors->max()), unit);
+  text += tr("\nSlice %1 = %2 %3: %4 % outside the nodes' hull, %5 % in a fold.")
+              .arg(QChar("xyz"[spec.axis])).arg(fixed(spec.position, 1), unit)
+              .arg(fixed(100.0 * map->outsideFraction, 1), fixed(100.0 * map->foldFraction, 1));
+  text += map->errorsMs > 0.0
+              ? tr("\nComputed in %1 ms (leave-one-out errors %2 ms).").arg(fixed(map->errorsMs + map->sliceMs, 1), fixed(map->errorsMs, 1))
+              : tr("\nSlice computed in %1 ms (leave-one-out errors reused).").arg(fixed(map->sliceMs, 1));
+  trustInfo_->setText(text);
 }
 
 QPushButton* ControlPanel::methodButton(const QString& method) const {

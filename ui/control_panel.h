@@ -1,11 +1,13 @@
 // The control panel (the paper's interactive program, figures 3 and 4): R^2 on a
 // log-scale slider with a numeric field in the file's units and R/h beside it, the
 // kernel, target and polynomial choices, the automatic choices, and the straight-line
-// deviation per line and overall, updating as the slider moves.
+// deviation per line and overall, updating as the slider moves; the model selection's
+// candidates with their cross-validation figures; the trust map's slice controls.
 #pragma once
 
 #include <QWidget>
 
+class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
 class QLabel;
@@ -36,6 +38,16 @@ class ControlPanel : public QWidget {
   QLabel* fitStatusLabel() const { return status_; }
   QLabel* nodeLabel() const { return node_; }
   QPushButton* methodButton(const QString& method) const;
+  // Model selection: one row per candidate (model, R², LOOCV RMS, note), the chosen one
+  // marked; greyed out once the model is changed by hand.
+  QTableWidget* modelTable() const { return models_; }
+  QLabel* modelLabel() const { return modelLabel_; }
+  // Trust map: show it, the slice's axis and position, and its figures.
+  QCheckBox* trustCheckBox() const { return trustCheck_; }
+  QComboBox* trustAxisBox() const { return trustAxis_; }
+  QSlider* trustSlider() const { return trustPos_; }
+  QLabel* trustMapLabel() const { return trustInfo_; }
+  static constexpr int kTrustSliderSteps = 100;
 
  public slots:
   void showNode(int index);
@@ -46,6 +58,9 @@ class ControlPanel : public QWidget {
   void onSlider(int position);
   void onSpin(double value);
   void onChoices();
+  void showModelSelection();
+  void showTrustMap();
+  void syncTrustControls();
 
  private:
   Document* doc_;
@@ -68,6 +83,12 @@ class ControlPanel : public QWidget {
   QLabel* overall_;
   QLabel* trust_;
   QLabel* node_;
+  QTableWidget* models_;
+  QLabel* modelLabel_;
+  QCheckBox* trustCheck_;
+  QComboBox* trustAxis_;
+  QSlider* trustPos_;
+  QLabel* trustInfo_;
   double lo_ = 1.0, hi_ = 1.0e4;
   const void* rangeFor_ = nullptr;  // the FitProblem the slider range was computed for
 };

@@ -28,6 +28,7 @@
 #include <cmath>
 
 #include "document.h"
+#include "layer_keys.h"
 #include "scene_builders.h"
 
 namespace fieldcal::ui {
@@ -124,6 +125,58 @@ DistortionView::DistortionView(QWidget* parent) : QVTKOpenGLNativeWidget(parent)
   arrows_->PickableOff();
   errorBar_ = makeBar(errorLut_, 0.89);
 
+  // Orientation error: chunky arrows along the rotation axis, pale to dark violet by angle.
+  orientLut_ = makeLut();
+  orientLut_->SetHueRange(0.76, 0.76);
+  orientLut_->SetSaturationRange(0.3, 1.0);
+  orientLut_->SetValueRange(0.95, 0.45);
+  orientLut_->Build();
+  orientGlyphs_ = vtkSmartPointer<vtkGlyph3D>::New();
+  auto axisArrow = vtkSmartPointer<vtkArrowSource>::New();
+  axisArrow->SetTipResolution(12);
+  axisArrow->SetShaftResolution(8);
+  axisArrow->SetShaftRadius(0.07);
+  axisArrow->SetTipRadius(0.17);
+  axisArrow->SetTipLength(0.35);
+  orientGlyphs_->SetSourceConnection(axisArrow->GetOutputPort());
+  orientGlyphs_->SetVectorModeToUseVector();
+  orientGlyphs_->SetScaleModeToScaleByVector();
+  orientGlyphs_->SetColorModeToColorByScalar();
+  orientGlyphs_->OrientOn();
+  orientGlyphs_->SetScaleFactor(1.0);  // the builder scales the vectors
+  orientation_ = vtkSmartPointer<vtkActor>::New();
+  auto orientMapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+  orientMapper->SetInputConnection(orientGlyphs_->GetOutputPort());
+  orientMapper->SetLookupTable(orientLut_);
+  orientMapper->SetScalarModeToUsePointData();
+  orientMapper->ScalarVisibilityOn();
+  orientation_->SetMapper(orientMapper);
+  orientation_->PickableOff();
+  orientBar_ = makeBar(orientLut_, 0.80);
+  orientBar_->SetTitle("orientation\nerror (deg)");
+
+  // Trust map: the slice green (small estimated error) to red (large), a little
+  // translucent; the hull boundary black, folds magenta.
+  trustLut_ = makeLut();
+  trustLut_->SetHueRange(0.33, 0.0);
+  trustLut_->SetSaturationRange(0.75, 0.85);
+  trustLut_->SetValueRange(0.85, 0.95);
+  trustLut_->Build();
+  trustSurface_ = makeActor(1, 1, 1);
+  auto trustMapper = vtkPolyDataMapper::SafeDownCast(trustSurface_->GetMapper());
+  trustMapper->SetLookupTable(trustLut_);
+  trustMapper->SetScalarModeToUsePointData();
+  trustMapper->InterpolateScalarsBeforeMappingOn();
+  trustMapper->ScalarVisibilityOn();
+  trustSurface_->GetProperty()->SetOpacity(0.85);
+  trustSurface_->GetProperty()->SetAmbient(0.35);
+  trustSurface_->GetProperty()->SetDiffuse(0.65);
+  trustHull_ = makeActor(0.05, 0.05, 0.05, 3.0);
+  trustFold_ = makeActor(0.80, 0.0, 0.80, 3.0);
+  trustFoldSamples_ = makeActor(0.80, 0.0, 0.80);
+  trustFoldSamples_->GetProperty()->SetPointSize(5.0f);
+  trustBar_ = makeBar(trustLut_, 0.68);
+
   rawTracks_ = makeActor(0.90, 0.45, 0.05, 2.5);
   correctedTracks_ = makeActor(0.05, 0.60, 0.20, 2.5);
   trueTracks_ = makeActor(0.05, 0.05, 0.05, 2.0);
@@ -156,11 +209,13 @@ DistortionView::DistortionView(QWidget* parent) : QVTKOpenGLNativeWidget(parent)
   diffMapper->ScalarVisibilityOn();
 
   // Legend (top left): what each colour and line style is.
-  const char* legend[6] = {"-----  measured lattice (tracker space)", "-----  true lattice",
+  const char* legend[8] = {"-----  measured lattice (tracker space)", "-----  true lattice",
                            "-----  comparison snapshot B", "- - -  raw tracker readings",
-                           "-  .  -  corrected readings", "-----  true line"};
-  const double colors[6][3] = {{0.10, 0.22, 0.55}, {0.15, 0.55, 0.55}, {0.80, 0.10, 0.60},
-                               {0.90, 0.45, 0.05}, {0.05, 0.60, 0.20}, {0.05, 0.05, 0.05}};
+                           "-  .  -  corrected readings", "-----  true line",
+                           "-----  hull of the nodes (trust map)", "-----  fold (trust map)"};
+  const double colors[8][3] = {{0.10, 0.22, 0.55}, {0.15, 0.55, 0.55}, {0.80, 0.10, 0.60},
+                               {0.90, 0.45, 0.05}, {0.05, 0.60, 0.20}, {0.05, 0.05, 0.05},
+                               {0.05, 0.05, 0.05}, {0.80, 0.0, 0.80}};
   for (std::size_t i = 0; i < legend_.size(); ++i) {
     auto text = vtkSmartPointer<vtkTextActor>::New();
     text->SetInput(legend[i]);
@@ -219,7 +274,11 @@ DistortionView::DistortionView(QWidget* parent) : QVTKOpenGLNativeWidget(parent)
                         static_cast<vtkProp*>(links_), static_cast<vtkProp*>(diffNodes_),
                         static_cast<vtkProp*>(transmitter_),
                         static_cast<vtkProp*>(transmitterLabel_), static_cast<vtkProp*>(highlight_), static_cast<vtkProp*>(pickLabel_),
-                        static_cast<vtkProp*>(errorBar_), static_cast<vtkProp*>(diffBar_)}) {
+                        static_cast<vtkProp*>(errorBar_), static_cast<vtkProp*>(diffBar_),
+                        static_cast<vtkProp*>(orientation_), static_cast<vtkProp*>(trustSurface_),
+                        static_cast<vtkProp*>(trustHull_), static_cast<vtkProp*>(trustFold_),
+                        static_cast<vtkProp*>(trustFoldSamples_), static_cast<vtkProp*>(orientBar_),
+                        static_cast<vtkProp*>(trustBar_)}) {
     renderer_->AddViewProp(prop);
   }
   for (auto& t : legend_) renderer_->AddViewProp(t);
@@ -229,13 +288,21 @@ DistortionView::DistortionView(QWidget* parent) : QVTKOpenGLNativeWidget(parent)
   picker_->PickFromListOn();
   picker_->AddPickList(measured_);
 
-  visible_.fill(true);
+  for (std::size_t i = 0; i < visible_.size(); ++i) visible_[i] = kLayerDefaultVisible[i];
   rebuildScene();
 }
 
 DistortionView::~DistortionView() = default;
 
 vtkRenderer* DistortionView::renderer() const { return renderer_; }
+vtkActor* DistortionView::orientationActor() const { return orientation_; }
+vtkGlyph3D* DistortionView::orientationGlyphs() const { return orientGlyphs_; }
+vtkActor* DistortionView::trustSurfaceActor() const { return trustSurface_; }
+vtkActor* DistortionView::trustHullActor() const { return trustHull_; }
+vtkActor* DistortionView::trustFoldActor() const { return trustFold_; }
+vtkActor* DistortionView::trustFoldSamplesActor() const { return trustFoldSamples_; }
+vtkScalarBarActor* DistortionView::orientationBar() const { return orientBar_; }
+vtkScalarBarActor* DistortionView::trustBar() const { return trustBar_; }
 vtkGenericOpenGLRenderWindow* DistortionView::vtkWindow() const { return window_; }
 
 void DistortionView::setDocument(Document* document) {
@@ -250,6 +317,9 @@ void DistortionView::setDocument(Document* document) {
     connect(document_, &Document::comparisonChanged, this, &DistortionView::rebuildScene);
     connect(document_, &Document::tracksChanged, this, &DistortionView::updateTracks);
     connect(document_, &Document::fitFinished, this, &DistortionView::updateTracks);
+    connect(document_, &Document::trustMapChanged, this, &DistortionView::updateTrustMap);
+    // The document computes the trust map only while someone shows it.
+    document_->setTrustMapEnabled(layerVisible(TrustMap));
   }
   rebuildScene();
   resetCamera();
@@ -257,6 +327,7 @@ void DistortionView::setDocument(Document* document) {
 
 void DistortionView::setLayerVisible(Layer layer, bool visible) {
   visible_[static_cast<std::size_t>(layer)] = visible;
+  if (layer == TrustMap && document_) document_->setTrustMapEnabled(visible);
   applyVisibility();
   requestRender();
 }
@@ -273,8 +344,22 @@ void DistortionView::applyVisibility() {
   const bool tracks = hasTracks && layerVisible(Tracks);
   rawTracks_->SetVisibility(tracks);
   trueTracks_->SetVisibility(tracks);
-  const bool shown[6] = {measured_->GetVisibility() != 0, true_->GetVisibility() != 0,
-                         hasCmp && layerVisible(Comparison), tracks, tracks, tracks};
+  const bool hasOrientation = hasSnap && snap->hasOrientation();
+  orientation_->SetVisibility(hasOrientation && layerVisible(OrientationErrors));
+  orientBar_->SetVisibility(hasOrientation && layerVisible(OrientationErrors));
+  const auto trust = document_ ? document_->trustMap() : nullptr;
+  const bool trustShown = hasSnap && layerVisible(TrustMap) && trust && trust->ok();
+  trustSurface_->SetVisibility(trustShown);
+  trustBar_->SetVisibility(trustShown);
+  const bool hullShown = trustShown && trustHull_->GetMapper()->GetInput() &&
+                         trustHull_->GetMapper()->GetInput()->GetNumberOfCells() > 0;
+  const bool foldShown = trustShown && trust->foldFraction > 0.0;
+  trustHull_->SetVisibility(hullShown);
+  trustFold_->SetVisibility(foldShown);
+  trustFoldSamples_->SetVisibility(foldShown);
+  placeColourBars();
+  const bool shown[8] = {measured_->GetVisibility() != 0, true_->GetVisibility() != 0,
+                         hasCmp && layerVisible(Comparison), tracks, tracks, tracks, hullShown, foldShown};
   int row = 0;
   for (std::size_t i = 0; i < legend_.size(); ++i) {
     legend_[i]->SetVisibility(shown[i]);
@@ -295,6 +380,35 @@ void DistortionView::applyVisibility() {
   pickLabel_->SetVisibility(hasSnap && picked_ >= 0);
 }
 
+void DistortionView::placeColourBars() {
+  // Bars from the right edge inwards: the error arrows' (where it always was), then the
+  // orientation glyphs' and the trust map's, each in the next free place.
+  double x = 0.89;
+  for (vtkScalarBarActor* bar : {errorBar_.GetPointer(), orientBar_.GetPointer(), trustBar_.GetPointer()}) {
+    if (!bar->GetVisibility()) continue;
+    bar->SetPosition(x, 0.06);
+    x -= 0.105;
+  }
+}
+
+void DistortionView::updateTrustMap() {
+  const auto trust = document_ ? document_->trustMap() : nullptr;
+  if (trust && trust->ok()) {
+    auto slice = makeTrustSlicePolyData(*trust->slice);
+    setInput(trustSurface_, slice);
+    double range[2] = {0.0, std::max(trust->errors->max(), 1e-12)};
+    trustLut_->SetTableRange(range);
+    trustSurface_->GetMapper()->SetScalarRange(range);
+    const double h = document_->nodeSpacing();
+    setInput(trustHull_, makeSliceContour(slice, "outside_distance", kHullContourFraction * h));
+    setInput(trustFold_, makeSliceContour(slice, "fold", 0.5));
+    setInput(trustFoldSamples_, makeFoldSamples(*trust->slice));
+    trustBar_->SetTitle(QStringLiteral("estimated\nerror (%1)").arg(document_->unitName()).toUtf8().constData());
+  }
+  applyVisibility();
+  requestRender();
+}
+
 void DistortionView::rebuildScene() {
   const Snapshot* snap = document_ ? document_->snapshot() : nullptr;
   if (snap && !snap->nodes.empty()) {
@@ -310,6 +424,17 @@ void DistortionView::rebuildScene() {
     errorLut_->SetTableRange(range);
     arrows_->GetMapper()->SetScalarRange(range);
     errorBar_->SetTitle(QStringLiteral("error (%1)").arg(unit).toUtf8().constData());
+
+    if (snap->hasOrientation()) {
+      auto orient = makeOrientationErrors(*snap, 0.6 * document_->nodeSpacing());
+      orientGlyphs_->SetInputData(orient);
+      double deg[2];
+      orient->GetPointData()->GetScalars()->GetRange(deg);
+      deg[0] = 0.0;
+      if (!(deg[1] > 0.0)) deg[1] = 1.0;
+      orientLut_->SetTableRange(deg);
+      orientation_->GetMapper()->SetScalarRange(deg);
+    }
 
     // Bounds of both lattices; dashes and markers scale with the site.
     double b[6];
@@ -367,6 +492,7 @@ void DistortionView::rebuildScene() {
       pickLabel_->SetPosition(p.x(), p.y(), p.z() + diag * 0.035);
     }
   }
+  updateTrustMap();
   updateTracks();
 }
 

@@ -2,7 +2,10 @@
 // lattice warped in tracker space, the true lattice faint, error vectors as arrows
 // coloured by length with a colour bar, the transmitter, axes with units and a grid,
 // the straight-line tracks (raw dashed, corrected dash-dotted, true solid) and, in
-// compare mode, the second snapshot's lattice with per-node differences coloured.
+// compare mode, the second snapshot's lattice with per-node differences coloured; beyond
+// the paper, the orientation error at the nodes as arrows along the rotation axis and the
+// trust map (a slice coloured by the estimated correction error, with the hull boundary
+// and folds marked).
 #pragma once
 
 #include <QImage>
@@ -33,7 +36,18 @@ class DistortionView : public QVTKOpenGLNativeWidget {
   Q_OBJECT
 
  public:
-  enum Layer { MeasuredLattice, TrueLattice, ErrorVectors, Tracks, Comparison, Axes, Transmitter, LayerCount };
+  enum Layer {
+    MeasuredLattice,
+    TrueLattice,
+    ErrorVectors,
+    Tracks,
+    Comparison,
+    Axes,
+    Transmitter,
+    OrientationErrors,  // off by default; needs orientations in the snapshot
+    TrustMap,           // off by default; showing it enables the document's trust map
+    LayerCount
+  };
 
   explicit DistortionView(QWidget* parent = nullptr);
   ~DistortionView() override;
@@ -53,10 +67,21 @@ class DistortionView : public QVTKOpenGLNativeWidget {
   int pickedNode() const { return picked_; }
   void setPickedNode(int index);
 
+  // For tests: the actors of the new layers and their inputs.
+  vtkActor* orientationActor() const;
+  vtkGlyph3D* orientationGlyphs() const;
+  vtkActor* trustSurfaceActor() const;
+  vtkActor* trustHullActor() const;
+  vtkActor* trustFoldActor() const;
+  vtkActor* trustFoldSamplesActor() const;
+  vtkScalarBarActor* orientationBar() const;
+  vtkScalarBarActor* trustBar() const;
+
  public slots:
   void resetCamera();
   void rebuildScene();   // snapshot or comparison changed
   void updateTracks();   // tracks loaded or a new fit arrived
+  void updateTrustMap(); // the document's trust map changed
 
  signals:
   void nodePicked(int index);
@@ -68,18 +93,21 @@ class DistortionView : public QVTKOpenGLNativeWidget {
  private:
   void applyVisibility();
   void requestRender();
+  void placeColourBars();
 
   Document* document_ = nullptr;
   vtkSmartPointer<vtkGenericOpenGLRenderWindow> window_;
   vtkSmartPointer<vtkRenderer> renderer_;
   vtkSmartPointer<vtkActor> measured_, true_, arrows_, rawTracks_, correctedTracks_, trueTracks_;
   vtkSmartPointer<vtkActor> otherLattice_, links_, diffNodes_, transmitter_, highlight_, untrusted_;
-  // Legend entries (top left): measured, true, comparison lattice; raw, corrected, true line.
-  std::array<vtkSmartPointer<vtkActor2D>, 6> legend_;
+  vtkSmartPointer<vtkActor> orientation_, trustSurface_, trustHull_, trustFold_, trustFoldSamples_;
+  // Legend entries (top left): measured, true, comparison lattice; raw, corrected, true
+  // line; hull boundary and fold outline of the trust map.
+  std::array<vtkSmartPointer<vtkActor2D>, 8> legend_;
   vtkSmartPointer<vtkBillboardTextActor3D> transmitterLabel_, pickLabel_;
-  vtkSmartPointer<vtkGlyph3D> glyphs_;
-  vtkSmartPointer<vtkLookupTable> errorLut_, diffLut_;
-  vtkSmartPointer<vtkScalarBarActor> errorBar_, diffBar_;
+  vtkSmartPointer<vtkGlyph3D> glyphs_, orientGlyphs_;
+  vtkSmartPointer<vtkLookupTable> errorLut_, diffLut_, orientLut_, trustLut_;
+  vtkSmartPointer<vtkScalarBarActor> errorBar_, diffBar_, orientBar_, trustBar_;
   vtkSmartPointer<vtkCubeAxesActor> axes_;
   vtkSmartPointer<vtkPointPicker> picker_;
   std::array<bool, LayerCount> visible_{};

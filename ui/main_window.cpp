@@ -20,6 +20,7 @@
 #include <QToolBar>
 
 #include <cstdio>
+#include <iterator>
 
 #include "control_panel.h"
 #include "distortion_view.h"
@@ -60,7 +61,11 @@ QString displayName(const QString& path) {
 }
 
 const char* const kLayerNames[] = {"Measured lattice", "True lattice", "Error vectors", "Tracks",
-                                   "Comparison", "Axes and grid", "Transmitter"};
+                                   "Comparison", "Axes and grid", "Transmitter",
+                                   "Orientation errors", "Trust map"};
+static_assert(std::size(kLayerNames) == DistortionView::LayerCount, "a name for every layer");
+static_assert(std::size(kLayerKeys) == DistortionView::LayerCount, "a key for every layer");
+static_assert(std::size(kLayerDefaultVisible) == DistortionView::LayerCount, "a default for every layer");
 
 }  // namespace
 
@@ -118,6 +123,10 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(doc_, &Document::fitFinished, this, &MainWindow::updateActions);
   connect(doc_, &Document::selectionFailed, this, [this](const QString& m, const QString& msg) {
     statusBar()->showMessage(tr("%1 could not choose R²: %2").arg(m, msg), 8000);
+  });
+  // The trust map's checkbox in the control panel and the View menu's toggle are one switch.
+  connect(doc_, &Document::trustMapSettingsChanged, this, [this] {
+    layerActions_[DistortionView::TrustMap]->setChecked(doc_->trustMapEnabled());
   });
   connect(view_, &DistortionView::nodePicked, panel_, &ControlPanel::showNode);
   connect(view_, &DistortionView::nodePicked, this, [this](int index) {
@@ -221,7 +230,7 @@ void MainWindow::createActions() {
   for (int i = 0; i < DistortionView::LayerCount; ++i) {
     auto* a = new QAction(tr(kLayerNames[i]), this);
     a->setCheckable(true);
-    a->setChecked(true);
+    a->setChecked(kLayerDefaultVisible[i]);
     a->setShortcut(QKeySequence(QStringLiteral("Ctrl+%1").arg(i + 1)));
     connect(a, &QAction::toggled, this, [this, i](bool on) {
       view_->setLayerVisible(static_cast<DistortionView::Layer>(i), on);

@@ -11,6 +11,8 @@
 
 #include <array>
 
+#include "distortion_view.h"
+
 class QAction;
 class QLabel;
 class QMenu;
@@ -18,7 +20,6 @@ class QMenu;
 namespace fieldcal::ui {
 
 class ControlPanel;
-class DistortionView;
 class Document;
 class PlotPanel;
 
@@ -60,7 +61,8 @@ class MainWindow : public QMainWindow {
   // Picks node `index` as a click would (highlight, panel, status bar); false if out of range.
   bool pickNode(int index);
   // Sets layer visibility by the names used in settings and on the command line
-  // (measured, true, vectors, tracks, comparison, axes, transmitter); false if unknown.
+  // (measured, true, vectors, tracks, comparison, axes, transmitter, orientation, trust;
+  // kLayerKeys); false if unknown.
   bool setLayerByName(const QString& name, bool visible);
 
   QStringList recentFiles() const { return recent_; }
@@ -100,7 +102,7 @@ class MainWindow : public QMainWindow {
   QAction *openAct_, *openTracksAct_, *openCompareAct_, *closeCompareAct_, *openSampleAct_;
   QAction *exportCalAct_, *exportShotAct_, *exportWindowShotAct_, *exportTracksAct_, *exportVtpAct_;
   QAction *quitAct_, *resetCameraAct_, *aboutAct_;
-  std::array<QAction*, 7> layerActions_{};
+  std::array<QAction*, DistortionView::LayerCount> layerActions_{};
   QStringList recent_;
   QString lastError_;
   QString lastDir_;

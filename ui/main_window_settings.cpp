@@ -21,7 +21,7 @@ void MainWindow::restoreSettings() {
   lastDir_ = s.value(QStringLiteral("lastDirectory")).toString();
   for (int i = 0; i < DistortionView::LayerCount; ++i)
     layerActions_[static_cast<std::size_t>(i)]->setChecked(
-        s.value(QStringLiteral("view/") + QLatin1String(kLayerKeys[i]), true).toBool());
+        s.value(QStringLiteral("view/") + QLatin1String(kLayerKeys[i]), kLayerDefaultVisible[i]).toBool());
   FitOptions o = doc_->options();
   if (auto k = Kernel::parse(s.value(QStringLiteral("fit/kernel")).toString().toStdString())) o.kernel = *k;
   if (auto t = parseTarget(s.value(QStringLiteral("fit/target")).toString().toStdString())) o.target = *t;
@@ -53,7 +53,13 @@ bool MainWindow::restoreSession() {
   QSettings s;
   const QString snapshot = s.value(QStringLiteral("session/snapshot")).toString();
   if (snapshot.isEmpty() || !QFileInfo::exists(snapshot)) return false;
-  if (!openSnapshotFile(snapshot, false)) return false;
+  // The session's options are restored, not chosen again: only R^2 is refined until
+  // the session's own R^2 below replaces it.
+  const bool model = doc_->selectModelOnOpen();
+  doc_->setSelectModelOnOpen(false);
+  const bool opened = openSnapshotFile(snapshot, false);
+  doc_->setSelectModelOnOpen(model);
+  if (!opened) return false;
   const QString tracks = s.value(QStringLiteral("session/tracks")).toString();
   if (!tracks.isEmpty() && QFileInfo::exists(tracks)) openTracksFile(tracks);
   const QString comparison = s.value(QStringLiteral("session/comparison")).toString();

@@ -1,5 +1,5 @@
 // fieldcal — the desktop application.
-//   fieldcal [SNAPSHOT.csv [TRACKS.csv]] [--compare B.csv] [--screenshot OUT.png]
+//   fieldcal [SNAPSHOT.csv [TRACKS.csv]] [--compare B.csv] [--show/--hide LAYERS] [--screenshot OUT.png]
 // With no snapshot it opens the bundled sample site. --screenshot renders the whole
 // window (3D view and plots) once every fit and scan has finished, writes the PNG
 // atomically and exits: 0 on success, 1 when the image cannot be written, 2 when an
@@ -25,7 +25,9 @@ struct Options {
   QCommandLineOption size{QStringLiteral("size"), QStringLiteral("Window size for --screenshot (default 1280x860)."), QStringLiteral("WxH"), QStringLiteral("1280x860")};
   QCommandLineOption sample{QStringLiteral("sample"), QStringLiteral("Open bundled sample site NAME (ac, dc, ac-repeat)."), QStringLiteral("NAME")};
   QCommandLineOption pick{QStringLiteral("pick"), QStringLiteral("Pick node INDEX (0-based, file order) as a click would."), QStringLiteral("INDEX")};
-  QCommandLineOption hide{QStringLiteral("hide"), QStringLiteral("Hide layers: comma-separated measured, true, vectors, tracks, comparison, axes, transmitter."), QStringLiteral("LAYERS")};
+  QCommandLineOption hide{QStringLiteral("hide"), QStringLiteral("Hide layers: comma-separated measured, true, vectors, tracks, comparison, axes, transmitter, orientation, trust."), QStringLiteral("LAYERS")};
+  QCommandLineOption show{QStringLiteral("show"), QStringLiteral("Show layers: comma-separated, the same names as --hide (orientation and trust are off by default)."), QStringLiteral("LAYERS")};
+  QCommandLineOption slice{QStringLiteral("slice"), QStringLiteral("Trust map slice: AXIS[:FRACTION], e.g. z:0.5 (axis x, y or z; fraction 0..1 of the padded node box)."), QStringLiteral("AXIS[:F]")};
   QCommandLineOption r2{QStringLiteral("r2"), QStringLiteral("Start with this R² (a number in the file's units², or franke, loocv, tracks, auto; model also chooses kernel, target and polynomial)."), QStringLiteral("VALUE")};
 };
 
@@ -37,7 +39,7 @@ void configure(QCommandLineParser& parser, const Options& o) {
   parser.addVersionOption();
   parser.addPositionalArgument(QStringLiteral("snapshot"), QStringLiteral("Snapshot CSV (default: the bundled sample site)"), QStringLiteral("[SNAPSHOT.csv"));
   parser.addPositionalArgument(QStringLiteral("tracks"), QStringLiteral("Straight-line tracks CSV (default: tracks.csv beside the snapshot)"), QStringLiteral("[TRACKS.csv]]"));
-  parser.addOptions({o.compare, o.screenshot, o.size, o.sample, o.r2, o.pick, o.hide});
+  parser.addOptions({o.compare, o.screenshot, o.size, o.sample, o.r2, o.pick, o.hide, o.show, o.slice});
 }
 
 bool wantsHelpOrVersion(int argc, char** argv) {
@@ -101,6 +103,9 @@ int main(int argc, char** argv) {
   window.setInteractive(!headless);
   window.setPersistSettings(!headless);
   if (!headless) window.restoreSettings();
+  // Opening a snapshot chooses the whole model, as `fieldcal-cli fit` does by default,
+  // unless --r2 says how to choose.
+  if (parser.isSet(r2Opt)) window.document()->setSelectModelOnOpen(false);
 
   bool ok = true;
   if (!args.isEmpty()) {
@@ -141,6 +146,26 @@ int main(int argc, char** argv) {
         return 2;
       }
     }
+  }
+  if (ok && parser.isSet(opt.show)) {
+    for (const QString& layer : parser.value(opt.show).split(QLatin1Char(','), Qt::SkipEmptyParts)) {
+      if (!window.setLayerByName(layer.trimmed(), true)) {
+        std::fprintf(stderr, "fieldcal: --show: unknown layer '%s'\n", layer.toLocal8Bit().constData());
+        return 2;
+      }
+    }
+  }
+  if (ok && parser.isSet(opt.slice)) {
+    const QStringList parts = parser.value(opt.slice).split(QLatin1Char(':'));
+    const int axis = QStringLiteral("xyz").indexOf(parts[0].trimmed().toLower());
+    bool isNumber = parts.size() < 2;
+    const double fraction = parts.size() < 2 ? 0.5 : parts[1].toDouble(&isNumber);
+    if (parts[0].trimmed().size() != 1 || axis < 0 || parts.size() > 2 || !isNumber || !(fraction >= 0.0 && fraction <= 1.0)) {
+      std::fprintf(stderr, "fieldcal: --slice expects AXIS[:FRACTION] with AXIS x, y or z and FRACTION in 0..1 (got '%s')\n",
+                   parser.value(opt.slice).toLocal8Bit().constData());
+      return 2;
+    }
+    window.document()->setTrustSlice(axis, fraction);
   }
   if (ok && parser.isSet(opt.pick)) {
     bool isInt = false;

@@ -122,6 +122,26 @@ class TestRendering : public QObject {
     checkAgainstBaseline(view, QStringLiteral("compare_view"));
   }
 
+  void trustMapView() {
+    // The trust map on the z slice at 40 %: the slice coloured by the estimated error,
+    // the hull boundary, its colour bar and legend entry; arrows and tracks hidden.
+    Document doc;
+    load(doc, false);
+    DistortionView view;
+    view.setFixedSize(kSize);
+    view.setDocument(&doc);
+    view.setLayerVisible(DistortionView::ErrorVectors, false);
+    view.setLayerVisible(DistortionView::Tracks, false);
+    doc.setTrustSlice(2, 0.4);
+    view.setLayerVisible(DistortionView::TrustMap, true);
+    QVERIFY(doc.waitForIdle(20000));
+    QVERIFY(doc.trustMap() && doc.trustMap()->ok());
+    view.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&view));
+    view.resetCamera();
+    checkAgainstBaseline(view, QStringLiteral("trust_map_view"));
+  }
+
   void baselineComparisonDetectsAMissingLayer() {
     // The tolerance must not hide real changes: without the lattice the image fails.
     Document doc;

@@ -4,6 +4,7 @@
 #include <QtTest>
 
 #include <QAction>
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QLabel>
@@ -20,13 +21,21 @@
 #include <QTemporaryDir>
 #include <QVTKOpenGLNativeWidget.h>
 
+#include <vtkActor.h>
+#include <vtkDataArray.h>
+#include <vtkGlyph3D.h>
+#include <vtkMapper.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
 #include <vtkRenderer.h>
+#include <vtkScalarBarActor.h>
 
 #include <memory>
 
 #include "control_panel.h"
 #include "distortion_view.h"
 #include "document.h"
+#include "fieldcal/rotation.h"
 #include "main_window.h"
 #include "plot_panel.h"
 #include "plot_widget.h"
@@ -144,6 +153,119 @@ class TestWidgets : public QObject {
     kernel->setCurrentIndex(0);
     QVERIFY(doc.waitForIdle());
     QVERIFY(panel.r2Slider()->isEnabled());
+  }
+
+  void modelTableListsTheCandidates() {
+    Document doc;
+    ControlPanel panel(&doc);
+    panel.show();
+    QString error;
+    QVERIFY(doc.openSnapshot(test::dataFile("snapshot.csv"), &error));  // chooses the model
+    QVERIFY(doc.waitForIdle(20000));
+    QVERIFY(doc.modelSelection());
+    const ModelSelection& ms = *doc.modelSelection();
+    QTableWidget* table = panel.modelTable();
+    QCOMPARE(table->rowCount(), int(ms.candidates.size()));
+    // Exactly one row is marked, and it is the candidate with the smallest LOOCV RMS.
+    int marked = -1, smallest = 0;
+    for (int r = 0; r < table->rowCount(); ++r) {
+      QCOMPARE(table->item(r, 0)->text().trimmed().endsWith(QString::fromStdString(ms.candidates[std::size_t(r)].name)), true);
+      QCOMPARE(table->item(r, 2)->text(), QString::number(ms.candidates[std::size_t(r)].loocvRms, 'g', 4));
+      if (table->item(r, 0)->data(Qt::UserRole).toBool()) {
+        QCOMPARE(marked, -1);
+        marked = r;
+        QVERIFY(table->item(r, 0)->text().startsWith(QStringLiteral("✔")));
+        QVERIFY(table->item(r, 0)->font().bold());
+      }
+      if (ms.candidates[std::size_t(r)].loocvRms < ms.candidates[std::size_t(smallest)].loocvRms) smallest = r;
+    }
+    QCOMPARE(marked, smallest);
+    QVERIFY(panel.modelLabel()->text().contains(QString::fromStdString(modelName(ms.best))));
+    QVERIFY(!panel.modelLabel()->text().contains(QStringLiteral("Stale")));
+    // Changing the model by hand keeps the table but marks it stale.
+    auto* poly = panel.findChildren<QComboBox*>().at(2);
+    poly->setCurrentIndex(1);  // constant tail
+    QVERIFY(doc.waitForIdle());
+    QVERIFY(doc.modelSelectionStale());
+    QCOMPARE(table->rowCount(), int(ms.candidates.size()));
+    QVERIFY2(panel.modelLabel()->text().contains(QStringLiteral("Stale")), qPrintable(panel.modelLabel()->text()));
+  }
+
+  void trustMapControlsTheLayerAndShowsTheCoreSlice() {
+    MainWindow w;
+    w.setInteractive(false);
+    w.setPersistSettings(false);
+    w.show();
+    openTestSite(w);
+    DistortionView* view = w.view();
+    ControlPanel* panel = w.controlPanel();
+    QVERIFY(!view->layerVisible(DistortionView::TrustMap));  // off by default
+    QVERIFY(!w.layerAction(DistortionView::TrustMap)->isChecked());
+    QVERIFY(!view->trustSurfaceActor()->GetVisibility());
+    // The panel's checkbox and the View menu's toggle are one switch.
+    panel->trustCheckBox()->setChecked(true);
+    QVERIFY(w.document()->trustMapEnabled());
+    QVERIFY(w.layerAction(DistortionView::TrustMap)->isChecked());
+    QVERIFY(view->layerVisible(DistortionView::TrustMap));
+    QVERIFY(w.document()->waitForIdle());
+    auto map = w.document()->trustMap();
+    QVERIFY(map && map->ok());
+    view->renderImage();
+    QVERIFY(view->trustSurfaceActor()->GetVisibility());
+    QVERIFY(view->trustBar()->GetVisibility());
+    QVERIFY(view->trustHullActor()->GetVisibility());  // the padded slice crosses the hull
+    QVERIFY(!view->trustFoldActor()->GetVisibility());  // no folds at this site
+    // The drawn scalars are the core's estimated errors.
+    auto* pd = vtkPolyData::SafeDownCast(view->trustSurfaceActor()->GetMapper()->GetInput());
+    QVERIFY(pd);
+    vtkDataArray* err = pd->GetPointData()->GetScalars();
+    QCOMPARE(err->GetNumberOfTuples(), vtkIdType(map->slice->estimatedError.size()));
+    for (std::size_t i = 0; i < map->slice->estimatedError.size(); i += 7)
+      QCOMPARE(err->GetTuple1(vtkIdType(i)), map->slice->estimatedError[i]);
+    const QString info = panel->trustMapLabel()->text();
+    QVERIFY2(info.contains(QStringLiteral("RMS %1").arg(QString::number(map->errors->rms(), 'g', 3))), qPrintable(info));
+    QVERIFY2(info.contains(QStringLiteral("outside the nodes' hull")), qPrintable(info));
+    // Axis and position controls move the slice.
+    panel->trustAxisBox()->setCurrentIndex(0);
+    panel->trustSlider()->setValue(20);
+    QVERIFY(w.document()->waitForIdle());
+    QCOMPARE(w.document()->trustMap()->slice->spec.axis, 0);
+    QCOMPARE(w.document()->trustFraction(), 0.2);
+    // Hiding it by name (as --hide does) unchecks the panel too.
+    QVERIFY(w.setLayerByName(QStringLiteral("trust"), false));
+    QVERIFY(!w.document()->trustMapEnabled());
+    QVERIFY(!panel->trustCheckBox()->isChecked());
+    view->renderImage();
+    QVERIFY(!view->trustSurfaceActor()->GetVisibility());
+  }
+
+  void orientationGlyphLayer() {
+    MainWindow w;
+    w.setInteractive(false);
+    w.setPersistSettings(false);
+    w.show();
+    openTestSite(w);  // no orientations: nothing to show even when on
+    QVERIFY(!w.view()->layerVisible(DistortionView::OrientationErrors));
+    QVERIFY(w.setLayerByName(QStringLiteral("orientation"), true));
+    QVERIFY(w.view()->layerVisible(DistortionView::OrientationErrors));
+    QVERIFY(!w.view()->orientationActor()->GetVisibility());
+    const QString sample = QStringLiteral(FIELDCAL_UI_TEST_DATA "/../../../resources/samples/ac/snapshot.csv");
+    if (!QFileInfo::exists(sample)) QSKIP("bundled sample site not present");
+    QVERIFY(w.openSnapshotFile(sample, false));
+    QVERIFY(w.document()->waitForIdle(30000));
+    QVERIFY(w.document()->snapshot()->hasOrientation());
+    w.view()->renderImage();
+    QVERIFY(w.view()->orientationActor()->GetVisibility());
+    QVERIFY(w.view()->orientationBar()->GetVisibility());
+    auto* input = vtkPolyData::SafeDownCast(w.view()->orientationGlyphs()->GetInput());
+    QVERIFY(input);
+    QCOMPARE(input->GetNumberOfPoints(), vtkIdType(w.document()->snapshot()->nodes.size()));
+    const SnapshotNode& n = w.document()->snapshot()->nodes[10];
+    QVERIFY(std::abs(input->GetPointData()->GetScalars()->GetTuple1(10) -
+                     orientationError(*n.measQuat, *n.trueQuat).norm() * 180.0 / 3.14159265358979323846) < 1e-9);
+    QVERIFY(w.setLayerByName(QStringLiteral("orientation"), false));
+    w.view()->renderImage();
+    QVERIFY(!w.view()->orientationActor()->GetVisibility());
   }
 
   void mainWindowRefusesBadInputKeepingSession() {
@@ -384,6 +506,9 @@ class TestWidgets : public QObject {
 
     // Bad options are refused with exit 2 too.
     for (const QStringList& args : {QStringList{QStringLiteral("--hide"), QStringLiteral("nonsense")},
+                                    QStringList{QStringLiteral("--show"), QStringLiteral("trust,nonsense")},
+                                    QStringList{QStringLiteral("--slice"), QStringLiteral("w:0.5")},
+                                    QStringList{QStringLiteral("--slice"), QStringLiteral("z:1.5")},
                                     QStringList{QStringLiteral("--pick"), QStringLiteral("4800")},
                                     QStringList{QStringLiteral("--r2"), QStringLiteral("-5")}}) {
       QProcess p;
@@ -392,6 +517,39 @@ class TestWidgets : public QObject {
       QVERIFY(p.waitForFinished(60000));
       QVERIFY2(p.exitCode() == 2, qPrintable(args.join(QLatin1Char(' '))));
     }
+  }
+
+  void showAndHideLayersFromTheCommandLine() {
+    // --show trust draws the trust map over the same view --hide alone gives.
+    QTemporaryDir dir;
+    auto shoot = [&](const QString& name, const QStringList& extra) {
+      const QString out = dir.filePath(name);
+      QProcess app;
+      app.start(QStringLiteral(FIELDCAL_GUI_EXE), QStringList{test::dataFile("snapshot.csv"), QStringLiteral("--r2"),
+                                                              QStringLiteral("1600"), QStringLiteral("--size"),
+                                                              QStringLiteral("900x700"), QStringLiteral("--screenshot"), out} + extra);
+      app.waitForFinished(60000);
+      if (app.exitCode() != 0) qWarning("%s", app.readAllStandardError().constData());
+      return app.exitCode() == 0 ? QImage(out).convertToFormat(QImage::Format_RGB32) : QImage();
+    };
+    const QImage plain = shoot(QStringLiteral("plain.png"), {QStringLiteral("--hide"), QStringLiteral("vectors")});
+    const QImage trust = shoot(QStringLiteral("trust.png"), {QStringLiteral("--hide"), QStringLiteral("vectors"),
+                                                              QStringLiteral("--show"), QStringLiteral("trust"),
+                                                              QStringLiteral("--slice"), QStringLiteral("z:0.4")});
+    QVERIFY(!plain.isNull() && !trust.isNull());
+    QCOMPARE(plain.size(), trust.size());
+    // The slice's green-to-red surface: many more greenish pixels than without it.
+    auto greenish = [](const QImage& img) {
+      int n = 0;
+      for (int y = 0; y < img.height(); y += 2)
+        for (int x = 0; x < img.width(); x += 2) {
+          const QColor c = img.pixelColor(x, y);
+          if (c.green() > 150 && c.green() > c.blue() + 60 && c.red() < 220) ++n;
+        }
+      return n;
+    };
+    const int before = greenish(plain), after = greenish(trust);
+    QVERIFY2(after > before + 2000, qPrintable(QStringLiteral("%1 -> %2").arg(before).arg(after)));
   }
 };
 
