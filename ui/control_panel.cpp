@@ -121,40 +121,17 @@ ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent
   models_->verticalHeader()->hide();
   models_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   models_->horizontalHeader()->setSectionResizeMode(0, QHeaderView::Stretch);
+  models_->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  models_->setWordWrap(false);
+  models_->setTextElideMode(Qt::ElideMiddle);
   models_->verticalHeader()->setDefaultSectionSize(models_->fontMetrics().height() + 6);
-  models_->setMinimumHeight(6 * (models_->fontMetrics().height() + 6) + 8);
+  models_->setMinimumHeight(6 * (models_->fontMetrics().height() + 6) + 4);  // header + 5 candidates
+  models_->setMaximumHeight(models_->minimumHeight());
   models_->setToolTip(tr("Each candidate's R² is tuned by leave-one-out cross-validation (Rippa); the "
                          "candidate with the smallest leave-one-out RMS error is kept, as fieldcal-cli fit does"));
   modelLayout->addWidget(modelLabel_);
   modelLayout->addWidget(models_);
   layout->addWidget(modelBox);
-
-  // --- straight-line deviation (paper §4.1)
-  auto* devBox = new QGroupBox(tr("Straight-line deviation"), this);
-  auto* devLayout = new QVBoxLayout(devBox);
-  overall_ = new QLabel(devBox);
-  overall_->setObjectName(QStringLiteral("overallDeviation"));
-  QFont big = overall_->font();
-  big.setBold(true);
-  overall_->setFont(big);
-  overall_->setWordWrap(true);
-  table_ = new QTableWidget(0, 5, devBox);
-  table_->setObjectName(QStringLiteral("deviationTable"));
-  table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
-  table_->verticalHeader()->hide();
-  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
-  table_->verticalHeader()->setDefaultSectionSize(table_->fontMetrics().height() + 6);
-  table_->setMinimumHeight(140);
-  trust_ = new QLabel(devBox);
-  trust_->setObjectName(QStringLiteral("trustLabel"));
-  trust_->setWordWrap(true);
-  trust_->setToolTip(tr("Where a correction can be trusted: readings outside the convex hull of the "
-                        "snapshot's measured nodes are extrapolated; where the measured lattice folds "
-                        "over itself the map is not one-to-one (Jacobian determinant ≤ 0.2 or ≥ 5)"));
-  devLayout->addWidget(overall_);
-  devLayout->addWidget(trust_);
-  devLayout->addWidget(table_);
-  layout->addWidget(devBox, 1);
 
   // --- trust map: where the correction can be trusted, on a slice
   auto* trustBox = new QGroupBox(tr("Trust map"), this);
@@ -184,6 +161,33 @@ ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent
   trustGrid->addWidget(trustInfo_, 2, 0, 1, 2);
   trustGrid->setColumnStretch(1, 1);
   layout->addWidget(trustBox);
+
+  // --- straight-line deviation (paper §4.1)
+  auto* devBox = new QGroupBox(tr("Straight-line deviation"), this);
+  auto* devLayout = new QVBoxLayout(devBox);
+  overall_ = new QLabel(devBox);
+  overall_->setObjectName(QStringLiteral("overallDeviation"));
+  QFont big = overall_->font();
+  big.setBold(true);
+  overall_->setFont(big);
+  overall_->setWordWrap(true);
+  table_ = new QTableWidget(0, 5, devBox);
+  table_->setObjectName(QStringLiteral("deviationTable"));
+  table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  table_->verticalHeader()->hide();
+  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+  table_->verticalHeader()->setDefaultSectionSize(table_->fontMetrics().height() + 6);
+  table_->setMinimumHeight(140);
+  trust_ = new QLabel(devBox);
+  trust_->setObjectName(QStringLiteral("trustLabel"));
+  trust_->setWordWrap(true);
+  trust_->setToolTip(tr("Where a correction can be trusted: readings outside the convex hull of the "
+                        "snapshot's measured nodes are extrapolated; where the measured lattice folds "
+                        "over itself the map is not one-to-one (Jacobian determinant ≤ 0.2 or ≥ 5)"));
+  devLayout->addWidget(overall_);
+  devLayout->addWidget(trust_);
+  devLayout->addWidget(table_);
+  layout->addWidget(devBox, 1);
 
   auto* nodeBox = new QGroupBox(tr("Picked node"), this);
   auto* nodeLayout = new QVBoxLayout(nodeBox);
@@ -251,7 +255,11 @@ ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent
 void ControlPanel::showModelSelection() {
   const auto& ms = doc_->modelSelection();
   const QString unit = doc_->unitName();
-  models_->setHorizontalHeaderLabels({tr("Model"), tr("R² (%1²)").arg(unit), tr("LOOCV RMS (%1)").arg(unit), tr("Error")});
+  // Short headers so the model names fit the dock; the units are in the tooltips.
+  models_->setHorizontalHeaderLabels({tr("Model"), tr("R²"), tr("LOOCV"), tr("Error")});
+  models_->horizontalHeaderItem(1)->setToolTip(tr("R² tuned by leave-one-out, %1²").arg(unit));
+  models_->horizontalHeaderItem(2)->setToolTip(tr("leave-one-out RMS error, %1").arg(unit));
+  models_->setVisible(ms.has_value());  // no empty table before the first selection
   if (!ms) {
     models_->setRowCount(0);
     modelLabel_->setText(doc_->hasSnapshot() ? tr("No model selection yet: “Best model” compares the candidates.")
@@ -271,7 +279,7 @@ void ControlPanel::showModelSelection() {
     const bool failed = !std::isfinite(c.loocvRms);
     anyFailed = anyFailed || failed;
     // The chosen candidate is marked with a check and bold.
-    const QStringList cells = {(isBest ? QStringLiteral("✔ ") : QStringLiteral("   ")) + QString::fromStdString(c.name),
+    const QStringList cells = {(isBest ? QStringLiteral("✔ ") : QString()) + QString::fromStdString(c.name),
                                c.options.kernel.usesR2() ? num(c.options.r2, 4) : tr("—"),
                                failed ? tr("not fitted") : num(c.loocvRms, 4),
                                failed ? QString::fromStdString(c.error) : QString()};
