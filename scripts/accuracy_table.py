@@ -1,12 +1,14 @@
 """Straight-line accuracy of several fit configurations on simulated rooms (docs/ACCURACY.md).
 
 usage: python3 scripts/accuracy_table.py [path/to/fieldcal-cli] [workdir]
-Simulates AC and DC sites with seeds 1-6, fits each configuration, evaluates on the
-site's held-out tracks (the 2nd, 4th, ... track of its file: the ones that
-`fit --tracks` does not use to choose) and prints the largest corrected deviation (cm)
-per site and the mean.
+Simulates AC and DC sites with seeds 1-6, in the documented cave and in six rearranged
+rooms (24 sites), fits each configuration, and prints Markdown tables per site and their
+means: the largest corrected deviation on the site's held-out tracks (the 2nd, 4th, ...
+track of its file: the ones that `fit --tracks` does not use to choose), the RMS and
+largest 3D error on a dense check grid of single readings inside the tracks' span, and
+the leave-one-out RMS at the nodes.
 """
-import json, os, subprocess, sys, tempfile
+import csv, json, math, os, subprocess, sys, tempfile
 CLI = sys.argv[1] if len(sys.argv) > 1 else "build/app/cli/fieldcal-cli"
 WORK = sys.argv[2] if len(sys.argv) > 2 else tempfile.mkdtemp(prefix="fieldcal-accuracy-")
 configs = {
@@ -34,40 +36,84 @@ def resolve(arg, h):
     if arg.startswith("H1*"): return repr(float(arg[3:]) * h)
     return arg
 sites = []
-for prof in ["ac","dc"]:
-    for seed in [1,2,3,4,5,6]:
-        d = os.path.join(WORK, f"{prof}{seed}")
-        if not os.path.exists(d+"/snapshot.csv"):
-            subprocess.run([CLI,"simulate","--profile",prof,"--seed",str(seed),"-o",d],check=True,capture_output=True)
-        # Held-out tracks: the 2nd, 4th, ... track of the file (the ones `fit --tracks`
-        # does not use to choose), so every configuration is judged on the same lines.
-        lines = [l for l in open(d + "/tracks.csv") if not l.startswith("#")]
-        order = []
-        for l in lines[1:]:
-            name = l.split(",", 1)[0]
-            if name not in order: order.append(name)
-        held = set(order[1::2])
-        with open(d + "/heldout.csv", "w") as f:
-            f.write(lines[0])
-            f.writelines(l for l in lines[1:] if l.split(",", 1)[0] in held)
-        sites.append(d)
+# Two profiles x six seeds in the documented cave (room 0: the seed varies only noise and
+# placement) and in six rearranged rooms (room = seed: the metal moved and resized).
+for room in [0, 1]:
+    for prof in ["ac", "dc"]:
+        for seed in [1, 2, 3, 4, 5, 6]:
+            arrangement = seed * room
+            name = f"{prof}{seed}" + (f"r{arrangement}" if arrangement else "")
+            d = os.path.join(WORK, name)
+            if not os.path.exists(d + "/snapshot.csv"):
+                subprocess.run([CLI, "simulate", "--profile", prof, "--seed", str(seed), "--room",
+                                str(arrangement), "-o", d], check=True, capture_output=True)
+            # A dense check grid in the same room: single readings (like tracks) with exact
+            # truth at a 10x10x6 lattice; its points strictly inside the tracks' span
+            # (25..215 cm on every axis) are a second, denser judge than the 9 lines.
+            if not os.path.exists(d + "/check.csv"):
+                subprocess.run([CLI, "simulate", "--profile", prof, "--seed", str(100 + seed), "--room",
+                                str(arrangement), "--lattice", "10x10x6", "--samples", "1",
+                                "--placement-sd", "0", "--tracks", "0", "-o", d + "/check"],
+                               check=True, capture_output=True)
+                rows = list(csv.DictReader(l for l in open(d + "/check/snapshot.csv") if not l.startswith("#")))
+                with open(d + "/check.csv", "w") as f:
+                    f.write("x,y,z,true_x,true_y,true_z\n")
+                    for r in rows:
+                        t = [float(r["true_" + c]) for c in "xyz"]
+                        if all(25 <= v <= 215 for v in t):
+                            f.write("%s,%s,%s,%r,%r,%r\n" % (r["meas_x"], r["meas_y"], r["meas_z"], *t))
+            # Held-out tracks: the 2nd, 4th, ... track of the file (the ones `fit --tracks`
+            # does not use to choose), so every configuration is judged on the same lines.
+            lines = [l for l in open(d + "/tracks.csv") if not l.startswith("#")]
+            order = []
+            for l in lines[1:]:
+                n = l.split(",", 1)[0]
+                if n not in order: order.append(n)
+            held = set(order[1::2])
+            with open(d + "/heldout.csv", "w") as f:
+                f.write(lines[0])
+                f.writelines(l for l in lines[1:] if l.split(",", 1)[0] in held)
+            sites.append(d)
+
+def check_grid_errors(cal, d):
+    out = subprocess.run([CLI, "correct", cal, d + "/check.csv"], capture_output=True, text=True, check=True)
+    errs = []
+    for r in csv.DictReader(out.stdout.splitlines()):
+        errs.append(math.sqrt(sum((float(r[c]) - float(r["true_" + c])) ** 2 for c in "xyz")))
+    return max(errs), math.sqrt(sum(e * e for e in errs) / len(errs))
+
 spacing = {}
 for d in sites:
-    out = subprocess.run([CLI,"fit",d+"/snapshot.csv","-o",d+"/cal.json","--json","--kernel","r3"],capture_output=True,text=True,check=True)
+    out = subprocess.run([CLI, "fit", d + "/snapshot.csv", "-o", d + "/cal.json", "--json", "--kernel", "r3"],
+                         capture_output=True, text=True, check=True)
     spacing[d] = json.loads(out.stdout)["mean_node_spacing"]
 res = {}
 for name, args in configs.items():
     row = []
     for d in sites:
-        out = subprocess.run([CLI,"fit",d+"/snapshot.csv","-o",d+"/cal.json","--json"]+[resolve(a.replace("TRACKS", d+"/tracks.csv"), spacing[d]) for a in args],capture_output=True,text=True)
-        if out.returncode: row.append((float('nan'),float('nan'),float('nan'))); continue
+        cal = d + "/cal.json"
+        out = subprocess.run([CLI, "fit", d + "/snapshot.csv", "-o", cal, "--json"] +
+                             [resolve(a.replace("TRACKS", d + "/tracks.csv"), spacing[d]) for a in args],
+                             capture_output=True, text=True)
+        if out.returncode:
+            row.append(dict(track=float("nan"), loocv=float("nan"), grid_max=float("nan"), grid_rms=float("nan")))
+            continue
         fit = json.loads(out.stdout)
-        ev = json.loads(subprocess.run([CLI,"evaluate",d+"/cal.json",d+"/heldout.csv","--json"],capture_output=True,text=True,check=True).stdout)
-        row.append((ev["overall"]["after"]["max"], ev["overall"]["after"]["rms"], fit["loocv_rms"]))
-    res[name]=row
-print("%-30s "%"config" + " ".join("%9s"%os.path.basename(d) for d in sites) + "   mean")
-for name,row in res.items():
-    print("%-30s "%name + " ".join("%9.2f"%r[0] for r in row) + "  %6.2f"%(sum(r[0] for r in row)/len(row)))
-print("LOOCV rms:")
-for name,row in res.items():
-    print("%-30s "%name + " ".join("%9.2f"%r[2] for r in row))
+        ev = json.loads(subprocess.run([CLI, "evaluate", cal, d + "/heldout.csv", "--json"],
+                                       capture_output=True, text=True, check=True).stdout)
+        gmax, grms = check_grid_errors(cal, d)
+        row.append(dict(track=ev["overall"]["after"]["max"], loocv=fit["loocv_rms"], grid_max=gmax, grid_rms=grms))
+    res[name] = row
+
+def table(key, title):
+    print("\n" + title)
+    print("| configuration | " + " | ".join(os.path.basename(d) for d in sites) + " | mean |")
+    print("|---|" + "---|" * (len(sites) + 1))
+    for name, row in res.items():
+        vals = [r[key] for r in row]
+        print("| %s | " % name + " | ".join("%.2f" % v for v in vals) + " | **%.2f** |" % (sum(vals) / len(vals)))
+
+table("track", "Largest deviation on the held-out tracks (cm):")
+table("grid_rms", "RMS 3D error on the check grid inside the tracks' span (cm):")
+table("grid_max", "Largest 3D error on the check grid (cm):")
+table("loocv", "Leave-one-out RMS error at the nodes (cm):")

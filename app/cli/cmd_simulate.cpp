@@ -36,7 +36,10 @@ const char* kUsage =
     "                        at 1 m (default 0.00005)\n"
     "  --tracks N            straight lines per axis (default 3)\n"
     "  --track-points N      single readings per line (default 30)\n"
-    "  --no-metal            the same transmitter in an empty room (no distortion)\n";
+    "  --no-metal            the same transmitter in an empty room (no distortion)\n"
+    "  --room R              metal arrangement seed, integer >= 0: R > 0 moves every object\n"
+    "                        by up to 25 cm along its wall and 0-20 cm away, and scales its\n"
+    "                        strength by 0.5-2x; 0 is the documented cave (default)\n";
 
 std::array<int, 3> parseLattice(const std::string& text) {
   std::array<int, 3> n{{0, 0, 0}};
@@ -60,7 +63,9 @@ std::string canonicalCommand(const sim::SiteOptions& o) {
     << " --lattice " << o.lattice[0] << "x" << o.lattice[1] << "x" << o.lattice[2] << " --samples "
     << o.samples << " --placement-sd " << formatDouble(o.placementSd) << " --noise "
     << formatDouble(o.noise) << " --tracks " << o.tracksPerAxis << " --track-points "
-    << o.trackPoints << (o.metal ? "" : " --no-metal") << " -o DIR";
+    << o.trackPoints << (o.metal ? "" : " --no-metal");
+  if (o.arrangement > 0) c << " --room " << o.arrangement;
+  c << " -o DIR";
   return c.str();
 }
 }  // namespace
@@ -77,7 +82,8 @@ int cmdSimulate(int argc, char** argv) {
                {"noise", true, ""},
                {"tracks", true, ""},
                {"track-points", true, ""},
-               {"no-metal", false, ""}});
+               {"no-metal", false, ""},
+               {"room", true, ""}});
     if (printHelpIfAsked(args, kUsage)) return 0;
     if (!args.positionals().empty())
       throw UsageError("unexpected argument '" + args.positionals()[0] + "'");
@@ -107,6 +113,9 @@ int cmdSimulate(int argc, char** argv) {
       throw UsageError("--track-points must be between 2 and 100000");
     o.trackPoints = static_cast<int>(points);
     o.metal = !args.flag("no-metal");
+    const long room = args.integer("room").value_or(0);
+    if (room < 0) throw UsageError("--room must be >= 0");
+    o.arrangement = static_cast<std::uint64_t>(room);
 
     const sim::Site site = sim::simulateSite(o);
     const std::filesystem::path dir(*out);

@@ -37,4 +37,9 @@ done
 grep -q "^# transmitter: 250,120,250$" "$WORK/s1/snapshot.csv" || { echo "FAIL: transmitter comment"; fail=1; }
 check 0 "no metal" "$CLI" simulate --profile ac --no-metal --noise 0 --placement-sd 0 --lattice 2x2x2 --samples 1 --tracks 0 -o "$WORK/clean"
 grep -q "max 0 cm" "$WORK/clean/README.md" || { echo "FAIL: empty room should be exact"; cat "$WORK/clean/README.md"; fail=1; }
+check 2 "negative room" "$CLI" simulate --profile ac --room -1 -o "$WORK/a"
+check 0 "rearranged room" "$CLI" simulate --profile dc --seed 9 --room 4 --lattice 3x3x2 --samples 4 --tracks 1 --track-points 5 -o "$WORK/r4"
+grep -q "^# room_arrangement: 4$" "$WORK/r4/snapshot.csv" || { echo "FAIL: room arrangement recorded"; fail=1; }
+grep -q -- "--room 4 -o DIR" "$WORK/r4/README.md" || { echo "FAIL: README command has --room"; fail=1; }
+cmp -s "$WORK/s1/snapshot.csv" "$WORK/r4/snapshot.csv" && { echo "FAIL: --room 4 gave the same site"; fail=1; }
 exit $fail

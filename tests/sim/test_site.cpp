@@ -158,3 +158,45 @@ TEST(Site, RejectsBadOptions) {
   o.latticeMax = 300.0;
   EXPECT_THROW(simulateSite(o), std::invalid_argument);
 }
+
+TEST(Site, RoomArrangementMovesEachObjectAsAWholeNeverCloser) {
+  const Room base = makeCaveRoom(Profile::Ac, true);
+  Room moved = base;
+  rearrangeRoom(moved, 5);
+  ASSERT_EQ(moved.dipoles.size(), base.dipoles.size());
+  const Eigen::Vector3d centre(kCaveSize / 2, kCaveSize / 2, kCaveSize / 2);
+  for (const RoomObject& object : base.objects) {
+    SCOPED_TRACE(object.name);
+    Eigen::Vector3d shift = Eigen::Vector3d::Constant(std::nan(""));
+    double scale = std::nan("");
+    for (std::size_t i = 0; i < base.dipoles.size(); ++i) {
+      if (base.dipoles[i].object != object.name) continue;
+      const Eigen::Vector3d d = moved.dipoles[i].position - base.dipoles[i].position;
+      if (std::isnan(shift.x())) shift = d;
+      EXPECT_LT((d - shift).norm(), 1e-12);  // rigid: every dipole moves the same way
+      const double norm = base.dipoles[i].polarisability.norm();
+      if (norm == 0) continue;
+      const double s = moved.dipoles[i].polarisability.norm() / norm;
+      if (std::isnan(scale)) scale = s;
+      EXPECT_NEAR(s, scale, 1e-12);
+      EXPECT_GE(s, 0.5 - 1e-12);
+      EXPECT_LE(s, 2.0 + 1e-12);
+    }
+    EXPECT_LE(shift.cwiseAbs().maxCoeff(), 0.25 * std::sqrt(3.0) + 0.2 + 1e-12);
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    int n = 0;
+    for (const InducedDipole& d : base.dipoles)
+      if (d.object == object.name) centroid += d.position, ++n;
+    centroid /= double(n);
+    EXPECT_GE(shift.dot((centroid - centre).normalized()), -1e-12) << "moved towards the cave";
+  }
+  EXPECT_NE(moved.name, base.name);
+  // Arrangement 0 is the documented cave; a seed always gives the same room.
+  Room same = base;
+  rearrangeRoom(same, 0);
+  EXPECT_EQ(same.dipoles[0].position, base.dipoles[0].position);
+  Room again = base;
+  rearrangeRoom(again, 5);
+  for (std::size_t i = 0; i < moved.dipoles.size(); ++i)
+    EXPECT_EQ(again.dipoles[i].position, moved.dipoles[i].position);
+}

@@ -2,7 +2,11 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
+
+#include "fieldcal/sim/random.h"
 
 namespace fieldcal::sim {
 
@@ -133,6 +137,31 @@ Room makeCaveRoom(Profile profile, bool metal) {
            9, 7.0 * eddySphere(0.21), 7.0 * eddySphere(0.15));
   }
   return room;
+}
+
+void rearrangeRoom(Room& room, std::uint64_t arrangement) {
+  if (arrangement == 0) return;
+  NormalRng rng(deriveSeed(arrangement, 11));
+  const Eigen::Vector3d centre(kCaveSize / 2, kCaveSize / 2, kCaveSize / 2);
+  for (const RoomObject& object : room.objects) {
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    int count = 0;
+    for (const InducedDipole& d : room.dipoles)
+      if (d.object == object.name) centroid += d.position, ++count;
+    if (count == 0) continue;
+    centroid /= double(count);
+    const Eigen::Vector3d away = (centroid - centre).normalized();
+    Eigen::Vector3d along(rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5);
+    along = 0.5 * (along - along.dot(away) * away);  // up to 25 cm per axis, along the wall
+    const Eigen::Vector3d shift = along + 0.2 * rng.uniform() * away;
+    const double strength = std::clamp(std::exp(0.35 * rng.normal()), 0.5, 2.0);
+    for (InducedDipole& d : room.dipoles) {
+      if (d.object != object.name) continue;
+      d.position += shift;
+      d.polarisability *= strength;
+    }
+  }
+  room.name += " (arrangement " + std::to_string(arrangement) + ")";
 }
 
 TrackerModel makeTrackerModel(const Room& room) {

@@ -128,6 +128,7 @@ Site simulateSite(const SiteOptions& options) {
   Site site;
   site.options = options;
   site.room = makeCaveRoom(options.profile, options.metal);
+  rearrangeRoom(site.room, options.arrangement);
   const TrackerModel model = makeTrackerModel(site.room);
   // Noise relative to the equatorial field of one coil at 1 m, (mu0/4pi) m / (1 m)^3.
   const double noiseSd = options.noise * kMu0Over4Pi * site.room.transmitter.moment;
@@ -224,6 +225,7 @@ Snapshot toSnapshot(const Site& site) {
       {"placement_sd_cm", formatDouble(o.placementSd)},
       {"true_position", "nominal lattice node (the sensor was at nominal + placement error)"},
   };
+  if (o.arrangement > 0) snap.metadata.push_back({"room_arrangement", std::to_string(o.arrangement)});
   for (const SiteNode& n : site.nodes) {
     SnapshotNode s;
     s.ijk = n.ijk;

@@ -3,6 +3,7 @@
 // steel desk, the cave's own frame). See docs/SIMULATOR.md for the numbers.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "fieldcal/sim/room.h"
@@ -27,6 +28,14 @@ constexpr double kCaveSize = 2.4;
 // for that profile (eddy-current terms only for AC). `metal = false` gives the same
 // transmitter in an empty room.
 Room makeCaveRoom(Profile profile, bool metal = true);
+
+// Another room of the same kind: every object of `room` moved and resized at random, the
+// same way for every profile (seed `arrangement` > 0; 0 leaves the room as it is). Each
+// object keeps its shape and moves as a whole, by up to 25 cm along the wall it stands
+// by and 0-20 cm further away from the cave (never closer), and its strength is scaled by
+// a log-normal factor (sd 0.35, clamped to 0.5-2). Gives rooms whose distortion differs
+// in pattern, not only in noise, for judging the automatic model choice.
+void rearrangeRoom(Room& room, std::uint64_t arrangement);
 
 // The tracker set up for that room: the transmitter's true pose (the site's alignment
 // procedure made the reported frame the room frame) and the hemisphere towards the cave.

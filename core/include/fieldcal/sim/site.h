@@ -29,6 +29,7 @@ struct SiteOptions {
   int tracksPerAxis = 3;     // straight lines along each of x, y, z
   int trackPoints = 30;      // single readings per line
   bool metal = true;         // false: the same transmitter in an empty room
+  std::uint64_t arrangement = 0;  // > 0: the metal moved and resized (rearrangeRoom)
 };
 
 // One lattice node, lengths in cm, rotations sensor -> room.
