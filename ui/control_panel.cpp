@@ -114,7 +114,7 @@ ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent
   modelLabel_ = new QLabel(modelBox);
   modelLabel_->setObjectName(QStringLiteral("modelLabel"));
   modelLabel_->setWordWrap(true);
-  models_ = new QTableWidget(0, 4, modelBox);
+  models_ = new QTableWidget(0, 6, modelBox);
   models_->setObjectName(QStringLiteral("modelTable"));
   models_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   models_->setSelectionMode(QAbstractItemView::NoSelection);
@@ -256,9 +256,13 @@ void ControlPanel::showModelSelection() {
   const auto& ms = doc_->modelSelection();
   const QString unit = doc_->unitName();
   // Short headers so the model names fit the dock; the units are in the tooltips.
-  models_->setHorizontalHeaderLabels({tr("Model"), tr("R²"), tr("LOOCV"), tr("Error")});
+  models_->setHorizontalHeaderLabels({tr("Model"), tr("R²"), tr("λ"), tr("LOOCV"), tr("Interior"), tr("Error")});
   models_->horizontalHeaderItem(1)->setToolTip(tr("R² tuned by leave-one-out, %1²").arg(unit));
-  models_->horizontalHeaderItem(2)->setToolTip(tr("leave-one-out RMS error, %1").arg(unit));
+  models_->horizontalHeaderItem(2)->setToolTip(tr("smoothing λ (a multiple of the kernel at the node spacing)"));
+  models_->horizontalHeaderItem(3)->setToolTip(tr("leave-one-out RMS error over all nodes, %1").arg(unit));
+  models_->horizontalHeaderItem(4)->setToolTip(
+      tr("leave-one-out RMS error over the interior nodes (not on the lattice's hull), %1: "
+         "what the choice ranks by when there are enough interior nodes").arg(unit));
   models_->setVisible(ms.has_value());  // no empty table before the first selection
   if (!ms) {
     models_->setRowCount(0);
@@ -274,14 +278,17 @@ void ControlPanel::showModelSelection() {
   bold.setBold(true);
   for (std::size_t i = 0; i < ms->candidates.size(); ++i) {
     const ModelCandidate& c = ms->candidates[i];
-    // The chosen row: the selection's best (same model and R²).
-    const bool isBest = c.name == chosen && c.options.r2 == ms->best.r2;
+    // The chosen row: the selection's best (same model, R² and smoothing).
+    const bool isBest = c.name == chosen && c.options.r2 == ms->best.r2 &&
+                        c.options.smoothing == ms->best.smoothing;
     const bool failed = !std::isfinite(c.loocvRms);
     anyFailed = anyFailed || failed;
     // The chosen candidate is marked with a check and bold.
     const QStringList cells = {(isBest ? QStringLiteral("✔ ") : QString()) + QString::fromStdString(c.name),
                                c.options.kernel.usesR2() ? num(c.options.r2, 4) : tr("—"),
+                               c.options.smoothing > 0 ? num(c.options.smoothing, 3) : tr("0"),
                                failed ? tr("not fitted") : num(c.loocvRms, 4),
+                               failed ? QString() : num(c.loocvInteriorRms, 4),
                                failed ? QString::fromStdString(c.error) : QString()};
     for (int col = 0; col < cells.size(); ++col) {
       auto* item = models_->item(static_cast<int>(i), col);
@@ -290,19 +297,23 @@ void ControlPanel::showModelSelection() {
         models_->setItem(static_cast<int>(i), col, item);
       }
       item->setText(cells[col]);
-      item->setToolTip(failed ? QString::fromStdString(c.error) : (isBest ? tr("chosen: smallest leave-one-out RMS") : QString()));
+      item->setToolTip(failed ? QString::fromStdString(c.error)
+                              : (isBest ? tr("chosen: smallest %1").arg(QString::fromStdString(ms->criterion)) : QString()));
       item->setFont(isBest ? bold : models_->font());
       item->setData(Qt::UserRole, isBest);
-      if (col == 1 || col == 2) item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
+      if (col >= 1 && col <= 4) item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
       item->setForeground(stale ? palette().color(QPalette::Disabled, QPalette::Text)
                                 : (failed ? QColor(0xb0, 0, 0) : palette().color(QPalette::Text)));
     }
   }
-  models_->setColumnHidden(3, !anyFailed);  // the error column only when a candidate failed
-  const QString best = tr("%1%2, leave-one-out RMS %3 %4")
+  models_->setColumnHidden(5, !anyFailed);  // the error column only when a candidate failed
+  const bool byInterior = ms->criterion == "loocv_interior_rms";
+  const QString best = tr("%1%2%3, %4 %5 %6")
                            .arg(QString::fromStdString(chosen),
                                 ms->best.kernel.usesR2() ? tr(", R² = %1 %2²").arg(num(ms->best.r2, 4), unit) : QString(),
-                                num(ms->loocvRms, 4), unit);
+                                ms->best.smoothing > 0 ? tr(", λ = %1").arg(num(ms->best.smoothing, 3)) : QString(),
+                                byInterior ? tr("interior leave-one-out RMS") : tr("leave-one-out RMS"),
+                                num(ms->score, 4), unit);
   modelLabel_->setText(stale ? tr("<span style='color:#a60'>Stale: the model was changed since the selection "
                                   "chose %1.</span>").arg(best.toHtmlEscaped())
                              : tr("Chosen: <b>%1</b>").arg(best.toHtmlEscaped()));

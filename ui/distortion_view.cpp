@@ -396,7 +396,11 @@ void DistortionView::updateTrustMap() {
   if (trust && trust->ok()) {
     auto slice = makeTrustSlicePolyData(*trust->slice);
     setInput(trustSurface_, slice);
-    double range[2] = {0.0, std::max(trust->errors->max(), 1e-12)};
+    // Colours span this slice's own values: the nodes' largest leave-one-out error is
+    // usually a corner's, far above anything inside, and would leave the slice one colour.
+    const auto& est = trust->slice->estimatedError;
+    const double top = est.empty() ? 0.0 : *std::max_element(est.begin(), est.end());
+    double range[2] = {0.0, std::max(top, 1e-12)};
     trustLut_->SetTableRange(range);
     trustSurface_->GetMapper()->SetScalarRange(range);
     const double h = document_->nodeSpacing();

@@ -234,7 +234,7 @@ class TestDocument : public QObject {
     doc.selectModel();
     QVERIFY(doc.waitForIdle(30000));
     QCOMPARE(done.count(), 1);
-    const ModelSelection expected = fieldcal::selectModel(*doc.problem(), defaultModelCandidates(0.0));
+    const ModelSelection expected = fieldcal::selectModel(*doc.problem(), defaultModelCandidates(*doc.problem(), 0.0));
     const FitOptions o = doc.options();
     QCOMPARE(modelName(o), modelName(expected.best));
     QCOMPARE(o.r2, expected.best.r2);
@@ -378,7 +378,7 @@ class TestDocument : public QObject {
     QVERIFY(doc.modelSelection().has_value());
     QVERIFY(!doc.modelSelectionStale());
     QVERIFY(!doc.isModified());  // an automatic choice, not the user's
-    const ModelSelection expected = fieldcal::selectModel(*doc.problem(), defaultModelCandidates(0.0));
+    const ModelSelection expected = fieldcal::selectModel(*doc.problem(), defaultModelCandidates(*doc.problem(), 0.0));
     const ModelSelection& got = *doc.modelSelection();
     QCOMPARE(modelName(doc.options()), modelName(expected.best));
     QCOMPARE(doc.options().r2, expected.best.r2);

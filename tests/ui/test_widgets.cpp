@@ -137,7 +137,7 @@ class TestWidgets : public QObject {
     QTest::mouseClick(panel.methodButton(QStringLiteral("model")), Qt::LeftButton);
     QVERIFY(sel.wait(20000) || sel.count() == 1);
     QVERIFY(doc.waitForIdle(20000));
-    const FitOptions best = selectModel(*doc.problem(), defaultModelCandidates(0.0)).best;
+    const FitOptions best = selectModel(*doc.problem(), defaultModelCandidates(*doc.problem(), 0.0)).best;
     QCOMPARE(modelName(doc.options()), modelName(best));
     QCOMPARE(panel.r2Slider()->isEnabled(), best.kernel.usesR2());
     QCOMPARE(panel.methodButton(QStringLiteral("loocv"))->isEnabled(), best.kernel.usesR2());
@@ -166,18 +166,21 @@ class TestWidgets : public QObject {
     const ModelSelection& ms = *doc.modelSelection();
     QTableWidget* table = panel.modelTable();
     QCOMPARE(table->rowCount(), int(ms.candidates.size()));
-    // Exactly one row is marked, and it is the candidate with the smallest LOOCV RMS.
+    // Exactly one row is marked, and it is the candidate with the smallest score (the
+    // leave-one-out RMS over the interior nodes, or over all when few are interior).
+    QVERIFY(ms.criterion == "loocv_interior_rms" || ms.criterion == "loocv_rms");
     int marked = -1, smallest = 0;
     for (int r = 0; r < table->rowCount(); ++r) {
       QCOMPARE(table->item(r, 0)->text().trimmed().endsWith(QString::fromStdString(ms.candidates[std::size_t(r)].name)), true);
-      QCOMPARE(table->item(r, 2)->text(), QString::number(ms.candidates[std::size_t(r)].loocvRms, 'g', 4));
+      QCOMPARE(table->item(r, 3)->text(), QString::number(ms.candidates[std::size_t(r)].loocvRms, 'g', 4));
+      QCOMPARE(table->item(r, 4)->text(), QString::number(ms.candidates[std::size_t(r)].loocvInteriorRms, 'g', 4));
       if (table->item(r, 0)->data(Qt::UserRole).toBool()) {
         QCOMPARE(marked, -1);
         marked = r;
         QVERIFY(table->item(r, 0)->text().startsWith(QStringLiteral("✔")));
         QVERIFY(table->item(r, 0)->font().bold());
       }
-      if (ms.candidates[std::size_t(r)].loocvRms < ms.candidates[std::size_t(smallest)].loocvRms) smallest = r;
+      if (ms.candidates[std::size_t(r)].score < ms.candidates[std::size_t(smallest)].score) smallest = r;
     }
     QCOMPARE(marked, smallest);
     QVERIFY(panel.modelLabel()->text().contains(QString::fromStdString(modelName(ms.best))));
