@@ -2,6 +2,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <cstdio>
 #include <ctime>
 
@@ -131,6 +132,7 @@ int cmdFit(int argc, char** argv) {
     }
     SelectionInfo info;
     R2Selection sel;
+    std::optional<double> selectedLoocv;  // known already when the model was selected
     std::string heldOut;
     if (method == R2Method::Auto && !modelGiven) {
       ModelSelection ms;
@@ -149,6 +151,7 @@ int cmdFit(int argc, char** argv) {
       sel.objective = ms.score;
       opt = ms.best;
       sel.r2 = opt.r2;
+      selectedLoocv = ms.loocvRms;
       info.criterion = ms.criterion;
       for (const auto& c : ms.candidates)
         info.candidates.push_back({c.name, c.options.r2, c.options.smoothing, c.loocvRms,
@@ -159,7 +162,7 @@ int cmdFit(int argc, char** argv) {
     }
     opt.r2 = sel.r2;
     FitResult fit = problem.fit(opt);
-    double loocv = loocvObjective(problem, opt);
+    double loocv = selectedLoocv ? *selectedLoocv : loocvObjective(problem, opt);
     double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
     info.method = r2MethodName(method);

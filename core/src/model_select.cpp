@@ -61,30 +61,20 @@ ModelSelection selectModel(const FitProblem& problem, const std::vector<FitOptio
     ModelCandidate c;
     c.name = modelName(base);
     c.options = base;
+    c.loocvRms = c.loocvInteriorRms = std::numeric_limits<double>::infinity();
     try {
-      R2Selection r2 = selectR2(problem, base, R2Method::Loocv);
-      c.options.r2 = base.kernel.usesR2() ? r2.r2 : 0.0;
-      c.loocvRms = base.kernel.usesR2() ? r2.objective : loocvObjective(problem, c.options);
-    } catch (const FitError& e) {
-      c.loocvRms = std::numeric_limits<double>::infinity();
-      c.error = e.what();
-    }
-    if (!(c.loocvRms < std::numeric_limits<double>::infinity()) && c.error.empty()) {
-      try {  // the objective swallowed the reason: ask the fit for it
-        (void)problem.leaveOneOut(c.options);
+      // R^2 by leave-one-out for the multiquadrics, then one leave-one-out at the chosen
+      // options gives both figures (polyharmonic kernels: that one is all it costs).
+      c.options.r2 = base.kernel.usesR2() ? selectR2(problem, base, R2Method::Loocv).r2 : 0.0;
+      const LeaveOneOut loo = problem.leaveOneOut(c.options);
+      if (loo.rcond >= kSelectionMinRcond) {
+        c.loocvRms = loo.rms;
+        c.loocvInteriorRms = loo.interiorRms;
+      } else {
         c.error = "no usable R^2 (the system is too ill-conditioned)";
-      } catch (const FitError& e) {
-        c.error = e.what();
       }
-    }
-    c.loocvInteriorRms = std::numeric_limits<double>::infinity();
-    if (std::isfinite(c.loocvRms)) {
-      try {
-        c.loocvInteriorRms = problem.leaveOneOut(c.options).interiorRms;
-      } catch (const FitError& e) {
-        c.loocvRms = c.loocvInteriorRms;  // infinite: not usable
-        c.error = e.what();
-      }
+    } catch (const FitError& e) {
+      c.error = e.what();
     }
     c.score = byInterior ? c.loocvInteriorRms : c.loocvRms;
     if (c.score < sel.score) {

@@ -11,7 +11,6 @@ namespace fieldcal {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kSelectionMinRcond = 1e-15;
 
 template <class Objective>
 R2Curve scan(double lo, double hi, int n, Objective&& f) {

@@ -14,6 +14,10 @@
 namespace fieldcal {
 
 enum class R2Method { Fixed, Franke, Loocv, Tracks, Auto };
+
+// Automatic choices refuse fits whose rcond is below this (a margin above the fit's own
+// refusal threshold, so the chosen options refit reliably on any machine).
+inline constexpr double kSelectionMinRcond = 1e-15;
 const char* r2MethodName(R2Method m);
 std::optional<R2Method> parseR2Method(std::string_view s);  // not "Fixed": that is a number
 
