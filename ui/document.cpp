@@ -412,11 +412,13 @@ void Document::onSelectionDone() {
     setOptions(ms.best, false);
     selection_ = SelectionInfo{};
     selection_.method = "auto";
-    selection_.objective = "loocv_rms";
-    selection_.objectiveValue = ms.loocvRms;
+    selection_.objective = ms.criterion;
+    selection_.objectiveValue = ms.score;
+    selection_.criterion = ms.criterion;
     selection_.loocvRms = kNaN;
-    for (const ModelCandidate& c : ms.candidates)
-      selection_.candidates.push_back({c.name, c.options.r2, c.loocvRms});
+    for (const ModelCandidate& c : ms.candidates)  // as `fieldcal-cli fit` records them
+      selection_.candidates.push_back({c.name, c.options.r2, c.options.smoothing, c.loocvRms,
+                                       c.loocvInteriorRms, kNaN});
     modelSelection_ = ms;
     lastModelStale_ = modelSelectionStale();
     emit modelSelectionChanged();

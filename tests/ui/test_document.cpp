@@ -240,6 +240,18 @@ class TestDocument : public QObject {
     QCOMPARE(o.r2, expected.best.r2);
     QCOMPARE(QString::fromStdString(doc.selectionInfo().method), QStringLiteral("auto"));
     QCOMPARE(doc.selectionInfo().candidates.size(), expected.candidates.size());
+    QCOMPARE(o.smoothing, expected.best.smoothing);
+    // The exported calibration records the selection as the CLI does: the criterion and
+    // each candidate's smoothing and both leave-one-out figures.
+    QString error;
+    const auto cal = doc.makeCurrentCalibration(&error);
+    QVERIFY2(cal, qPrintable(error));
+    QCOMPARE(cal->selection.criterion, expected.criterion);
+    QCOMPARE(cal->selection.objective, expected.criterion);
+    for (std::size_t i = 0; i < expected.candidates.size(); ++i) {
+      QCOMPARE(cal->selection.candidates[i].smoothing, expected.candidates[i].options.smoothing);
+      QCOMPARE(cal->selection.candidates[i].loocvInteriorRms, expected.candidates[i].loocvInteriorRms);
+    }
     QVERIFY(doc.fitState()->ok());
     QVERIFY(doc.isModified());
   }
