@@ -224,8 +224,12 @@ ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent
     if (m.startsWith(QLatin1String("model "))) {
       QString text = tr("Best model: %1").arg(m.mid(6));
       if (doc_->options().kernel.usesR2()) text += tr(", R² = %1 %2").arg(num(r2, 4), doc_->unitName() + QStringLiteral("²"));
+      if (doc_->options().smoothing > 0) text += tr(", λ = %1").arg(num(doc_->options().smoothing, 3));
       const double rms = doc_->selectionInfo().objectiveValue;
-      if (std::isfinite(rms)) text += tr(" (leave-one-out RMS %1 %2)").arg(num(rms, 3), doc_->unitName());
+      const bool interior = doc_->selectionInfo().criterion == "loocv_interior_rms";
+      if (std::isfinite(rms))
+        text += (interior ? tr(" (interior leave-one-out RMS %1 %2)") : tr(" (leave-one-out RMS %1 %2)"))
+                    .arg(num(rms, 3), doc_->unitName());
       selection_->setText(text);
       return;
     }
