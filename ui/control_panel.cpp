@@ -92,7 +92,7 @@ ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent
     b->setObjectName(QStringLiteral("method_") + b->text().toLower());
     buttons->addWidget(b, 0, col++);
   }
-  model_ = new QPushButton(tr("Best model (kernel, target, polynomial and R²)"), fitBox);
+  model_ = new QPushButton(tr("Best model (kernel, target, polynomial, λ and R²)"), fitBox);
   model_->setObjectName(QStringLiteral("method_model"));
   model_->setToolTip(tr("Try HMQ, RMQ, r and r³ on the displacement with a linear tail and the paper's "
                         "HMQ on the true points, each with R² by leave-one-out, and keep the best — "

@@ -95,7 +95,7 @@ class Document : public QObject {
   // Runs core selectR2 off-thread, then applies the chosen R^2 and refits. A result
   // that arrives after the user changed the options again is dropped.
   void selectR2(R2Method method, bool userChoice = true);
-  // Runs core selectModel off-thread (kernel, target, polynomial and R^2 together, the
+  // Runs core selectModel off-thread (kernel, target, polynomial, smoothing and R^2, the
   // choice `fieldcal-cli fit` makes by default), then applies the best candidate.
   void selectModel(bool userChoice = true);
   // What opening a snapshot chooses automatically: the whole model (selectModel, the
