@@ -69,9 +69,13 @@ ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent
   poly_->addItem(tr("linear"), QStringLiteral("linear"));
   smoothing_ = new QDoubleSpinBox(fitBox);
   smoothing_->setDecimals(6);
-  smoothing_->setRange(0.0, 1e6);
+  // λ has the kernel's units: the automatic choice gives up to 10 h^3 for r^3, which is
+  // 10^6 cm^3 at 48 cm spacing and 10^9 in mm; a lower limit would silently clamp it.
+  smoothing_->setRange(0.0, 1e15);
   smoothing_->setKeyboardTracking(false);
-  smoothing_->setToolTip(tr("λ ≥ 0: solves (A + λI) for noisy snapshots; 0 interpolates exactly"));
+  smoothing_->setToolTip(tr("λ ≥ 0: solves (A + sλI), s the kernel's definiteness sign, trading exactness at the "
+                            "nodes for a smoother correction; 0 interpolates exactly. In the kernel's units "
+                            "(about h³ for r³, h for r)"));
   form->addRow(tr("Kernel"), kernel_);
   form->addRow(tr("Target"), target_);
   form->addRow(tr("Polynomial"), poly_);

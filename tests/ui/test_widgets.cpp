@@ -155,6 +155,26 @@ class TestWidgets : public QObject {
     QVERIFY(panel.r2Slider()->isEnabled());
   }
 
+  void largeSmoothingSurvivesTheControls() {
+    // r^3's automatic smoothing reaches 10 h^3: 10^9 for a site in mm. Editing another
+    // control must not clamp it.
+    Document doc;
+    ControlPanel panel(&doc);
+    QString error;
+    QVERIFY(doc.openSnapshot(test::dataFile("snapshot.csv"), &error));
+    QVERIFY(doc.waitForIdle(20000));
+    FitOptions o = doc.options();
+    o.kernel = Kernel::polyharmonic(3);
+    o.poly = PolyTail::Linear;
+    o.smoothing = 2.5e9;
+    doc.setOptions(o);
+    QVERIFY(doc.waitForIdle());
+    auto* target = panel.findChildren<QComboBox*>().at(1);
+    target->setCurrentIndex(target->currentIndex() == 0 ? 1 : 0);
+    QVERIFY(doc.waitForIdle());
+    QCOMPARE(doc.options().smoothing, 2.5e9);
+  }
+
   void modelTableListsTheCandidates() {
     Document doc;
     ControlPanel panel(&doc);
