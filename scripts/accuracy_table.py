@@ -1,8 +1,8 @@
 """Straight-line accuracy of several fit configurations on simulated rooms (docs/ACCURACY.md).
 
-usage: python3 scripts/accuracy_table.py [path/to/fieldcal-cli] [workdir]
-Simulates AC and DC sites with seeds 1-6, in the documented cave and in six rearranged
-rooms (24 sites), fits each configuration, and prints Markdown tables per site and their
+usage: python3 scripts/accuracy_table.py [path/to/fieldcal-cli] [workdir] [FIRST-LAST]
+Simulates AC and DC sites with seeds FIRST..LAST (default 1-6), in the documented cave and
+in as many rearranged rooms (24 sites for six seeds), fits each configuration, and prints Markdown tables per site and their
 means: the largest corrected deviation on the site's held-out tracks (the 2nd, 4th, ...
 track of its file: the ones that `fit --tracks` does not use to choose), the RMS and
 largest 3D error on a dense check grid of single readings inside the tracks' span, and
@@ -11,8 +11,10 @@ the leave-one-out RMS at the nodes.
 import csv, json, math, os, subprocess, sys, tempfile
 CLI = sys.argv[1] if len(sys.argv) > 1 else "build/app/cli/fieldcal-cli"
 WORK = sys.argv[2] if len(sys.argv) > 2 else tempfile.mkdtemp(prefix="fieldcal-accuracy-")
+FIRST, LAST = map(int, (sys.argv[3] if len(sys.argv) > 3 else "1-6").split("-"))
 configs = {
  "auto (default)": [],
+ "auto, minimum rule (before 2026-12-15)": ["--selection-rule", "minimum"],
  "auto + tracks (paper's proposal)": ["--tracks", "TRACKS"],
  "paper (hmq,pos,none,R2=100)": ["--kernel","hmq","--target","position","--poly","none","--r2","100"],
  "hmq pos none loocv": ["--kernel","hmq","--target","position","--poly","none","--r2","loocv"],
@@ -23,7 +25,9 @@ configs = {
  "r disp linear": ["--kernel","r","--target","displacement","--poly","linear"],
  "r3 disp linear": ["--kernel","r3","--target","displacement","--poly","linear"],
  "r3 disp linear, lambda=1 h^3": ["--kernel","r3","--target","displacement","--poly","linear","--smoothing","H3*1"],
+ "r3 disp linear, lambda=2 h^3": ["--kernel","r3","--target","displacement","--poly","linear","--smoothing","H3*2"],
  "r3 disp linear, lambda=3 h^3": ["--kernel","r3","--target","displacement","--poly","linear","--smoothing","H3*3"],
+ "r3 disp linear, lambda=5 h^3": ["--kernel","r3","--target","displacement","--poly","linear","--smoothing","H3*5"],
  "r3 disp linear, lambda=10 h^3": ["--kernel","r3","--target","displacement","--poly","linear","--smoothing","H3*10"],
  "r3 disp linear, lambda=30 h^3": ["--kernel","r3","--target","displacement","--poly","linear","--smoothing","H3*30"],
  "r disp linear, lambda=1 h": ["--kernel","r","--target","displacement","--poly","linear","--smoothing","H1*1"],
@@ -36,11 +40,11 @@ def resolve(arg, h):
     if arg.startswith("H1*"): return repr(float(arg[3:]) * h)
     return arg
 sites = []
-# Two profiles x six seeds in the documented cave (room 0: the seed varies only noise and
+# Two profiles x the seeds in the documented cave (room 0: the seed varies only noise and
 # placement) and in six rearranged rooms (room = seed: the metal moved and resized).
 for room in [0, 1]:
     for prof in ["ac", "dc"]:
-        for seed in [1, 2, 3, 4, 5, 6]:
+        for seed in range(FIRST, LAST + 1):
             arrangement = seed * room
             name = f"{prof}{seed}" + (f"r{arrangement}" if arrangement else "")
             d = os.path.join(WORK, name)

@@ -118,7 +118,7 @@ ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent
   modelLabel_ = new QLabel(modelBox);
   modelLabel_->setObjectName(QStringLiteral("modelLabel"));
   modelLabel_->setWordWrap(true);
-  models_ = new QTableWidget(0, 6, modelBox);
+  models_ = new QTableWidget(0, 7, modelBox);
   models_->setObjectName(QStringLiteral("modelTable"));
   models_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   models_->setSelectionMode(QAbstractItemView::NoSelection);
@@ -264,13 +264,18 @@ void ControlPanel::showModelSelection() {
   const auto& ms = doc_->modelSelection();
   const QString unit = doc_->unitName();
   // Short headers so the model names fit the dock; the units are in the tooltips.
-  models_->setHorizontalHeaderLabels({tr("Model"), tr("R²"), tr("λ"), tr("LOOCV"), tr("Interior"), tr("Error")});
+  models_->setHorizontalHeaderLabels(
+      {tr("Model"), tr("R²"), tr("λ"), tr("LOOCV"), tr("Interior"), tr("DoF"), tr("Error")});
   models_->horizontalHeaderItem(1)->setToolTip(tr("R² tuned by leave-one-out, %1²").arg(unit));
   models_->horizontalHeaderItem(2)->setToolTip(tr("smoothing λ (a multiple of the kernel at the node spacing)"));
   models_->horizontalHeaderItem(3)->setToolTip(tr("leave-one-out RMS error over all nodes, %1").arg(unit));
   models_->horizontalHeaderItem(4)->setToolTip(
       tr("leave-one-out RMS error over the interior nodes (not on the lattice's hull), %1: "
          "what the choice ranks by when there are enough interior nodes").arg(unit));
+  models_->horizontalHeaderItem(5)->setToolTip(
+      tr("effective degrees of freedom (the number of nodes for an interpolant, fewer the "
+         "more it smooths): of the candidates within one standard error of the best score, "
+         "the choice takes the fewest"));
   models_->setVisible(ms.has_value());  // no empty table before the first selection
   if (!ms) {
     models_->setRowCount(0);
@@ -284,11 +289,15 @@ void ControlPanel::showModelSelection() {
   const std::string chosen = modelName(ms->best);
   QFont bold = models_->font();
   bold.setBold(true);
+  const QString criterion = QString::fromStdString(ms->criterion);
+  const QString chosenTip =
+      ms->rule == "one_standard_error"
+          ? tr("chosen: the fewest degrees of freedom with %1 within one standard error of the "
+               "smallest (%2 ≤ %3 %4)").arg(criterion, num(ms->score, 4), num(ms->threshold, 4), unit)
+          : tr("chosen: smallest %1").arg(criterion);
   for (std::size_t i = 0; i < ms->candidates.size(); ++i) {
     const ModelCandidate& c = ms->candidates[i];
-    // The chosen row: the selection's best (same model, R² and smoothing).
-    const bool isBest = c.name == chosen && c.options.r2 == ms->best.r2 &&
-                        c.options.smoothing == ms->best.smoothing;
+    const bool isBest = i == ms->chosen;
     const bool failed = !std::isfinite(c.loocvRms);
     anyFailed = anyFailed || failed;
     // The chosen candidate is marked with a check and bold.
@@ -297,6 +306,7 @@ void ControlPanel::showModelSelection() {
                                c.options.smoothing > 0 ? num(c.options.smoothing, 3) : tr("0"),
                                failed ? tr("not fitted") : num(c.loocvRms, 4),
                                failed ? QString() : num(c.loocvInteriorRms, 4),
+                               failed ? QString() : num(c.effectiveDof, 3),
                                failed ? QString::fromStdString(c.error) : QString()};
     for (int col = 0; col < cells.size(); ++col) {
       auto* item = models_->item(static_cast<int>(i), col);
@@ -305,23 +315,26 @@ void ControlPanel::showModelSelection() {
         models_->setItem(static_cast<int>(i), col, item);
       }
       item->setText(cells[col]);
-      item->setToolTip(failed ? QString::fromStdString(c.error)
-                              : (isBest ? tr("chosen: smallest %1").arg(QString::fromStdString(ms->criterion)) : QString()));
+      item->setToolTip(failed ? QString::fromStdString(c.error) : (isBest ? chosenTip : QString()));
       item->setFont(isBest ? bold : models_->font());
       item->setData(Qt::UserRole, isBest);
-      if (col >= 1 && col <= 4) item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
+      if (col >= 1 && col <= 5) item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
       item->setForeground(stale ? palette().color(QPalette::Disabled, QPalette::Text)
                                 : (failed ? QColor(0xb0, 0, 0) : palette().color(QPalette::Text)));
     }
   }
-  models_->setColumnHidden(5, !anyFailed);  // the error column only when a candidate failed
+  models_->setColumnHidden(6, !anyFailed);  // the error column only when a candidate failed
   const bool byInterior = ms->criterion == "loocv_interior_rms";
   const QString best = tr("%1%2%3, %4 %5 %6")
                            .arg(QString::fromStdString(chosen),
                                 ms->best.kernel.usesR2() ? tr(", R² = %1 %2²").arg(num(ms->best.r2, 4), unit) : QString(),
                                 ms->best.smoothing > 0 ? tr(", λ = %1").arg(num(ms->best.smoothing, 3)) : QString(),
                                 byInterior ? tr("interior leave-one-out RMS") : tr("leave-one-out RMS"),
-                                num(ms->score, 4), unit);
+                                num(ms->score, 4), unit) +
+                       (ms->score > ms->bestScore
+                            ? tr(", the smoothest within one standard error of the best (%1 %2)")
+                                  .arg(num(ms->bestScore, 4), unit)
+                            : QString());
   modelLabel_->setText(stale ? tr("<span style='color:#a60'>Stale: the model was changed since the selection "
                                   "chose %1.</span>").arg(best.toHtmlEscaped())
                              : tr("Chosen: <b>%1</b>").arg(best.toHtmlEscaped()));

@@ -410,15 +410,8 @@ void Document::onSelectionDone() {
   } else if (out.model) {
     const ModelSelection& ms = *out.model;
     setOptions(ms.best, false);
-    selection_ = SelectionInfo{};
-    selection_.method = "auto";
-    selection_.objective = ms.criterion;
-    selection_.objectiveValue = ms.score;
-    selection_.criterion = ms.criterion;
-    selection_.loocvRms = kNaN;
-    for (const ModelCandidate& c : ms.candidates)  // as `fieldcal-cli fit` records them
-      selection_.candidates.push_back({c.name, c.options.r2, c.options.smoothing, c.loocvRms,
-                                       c.loocvInteriorRms, kNaN});
+    selection_ = selectionRecord(ms, false);  // as `fieldcal-cli fit` records it
+    selection_.loocvRms = kNaN;  // recomputed for the fit that is exported
     modelSelection_ = ms;
     lastModelStale_ = modelSelectionStale();
     emit modelSelectionChanged();

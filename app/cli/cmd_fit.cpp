@@ -28,10 +28,12 @@ const char* kUsage =
     "Fits the distortion correction to a snapshot and writes a calibration file.\n"
     "With no options it uses the recommended automatic fit (--r2 auto): it tries the\n"
     "kernels hmq, r3, r, rmq on the displacement with a linear tail, r3 and r smoothed\n"
-    "(lambda = 1, 3, 10 x phi(h) for r3, 1 x phi(h) for r; h the node spacing), and the\n"
-    "paper's hmq on the true points, tunes R^2 by leave-one-out cross-validation, and keeps\n"
-    "the model with the smallest leave-one-out error over the interior nodes (those not on\n"
-    "the nodes' hull). Naming --kernel, --mu, --target or --poly fixes that\n"
+    "(lambda = 1, 2, 3, 5, 10 x phi(h) for r3, 1 x phi(h) for r; h the node spacing), and\n"
+    "the paper's hmq on the true points, tunes R^2 by leave-one-out cross-validation, scores\n"
+    "each by its leave-one-out error over the interior nodes (those not on the nodes'\n"
+    "hull), and keeps the smoothest (fewest effective degrees of freedom) within one\n"
+    "standard error of the best score (--selection-rule minimum: the best score itself).\n"
+    "Naming --kernel, --mu, --target or --poly fixes that\n"
     "part of the model (defaults hmq, displacement, linear) and auto then only tunes R^2.\n"
     "With --tracks and auto, the candidates are ranked instead by the largest straight-line\n"
     "deviation on the 1st, 3rd, 5th... track of the file (the paper's proposal); the\n"
@@ -49,6 +51,8 @@ const char* kUsage =
     "  --poly none|constant|linear\n"
     "                            polynomial tail (default linear)\n"
     "  --smoothing L             lambda >= 0: fit (A + lambda I) for noisy snapshots (default 0)\n"
+    "  --selection-rule 1se|minimum\n"
+    "                            how auto chooses among the scored models (default 1se)\n"
     "  --json                    print the fit summary as JSON on stdout\n";
 }  // namespace
 
@@ -66,7 +70,7 @@ int cmdFit(int argc, char** argv) {
     Args args(argc, argv, kFirstOption,
               {{"output", true, "o"}, {"kernel", true, ""}, {"mu", true, ""}, {"r2", true, ""},
                {"tracks", true, ""}, {"target", true, ""}, {"poly", true, ""},
-               {"smoothing", true, ""}, {"json", false, ""}});
+               {"smoothing", true, ""}, {"selection-rule", true, ""}, {"json", false, ""}});
     if (printHelpIfAsked(args, kUsage)) return 0;
     if (args.positionals().size() != 1) throw UsageError("expected one SNAPSHOT.csv");
     auto output = args.value("output");
@@ -98,6 +102,12 @@ int cmdFit(int argc, char** argv) {
       if (*s < 0) throw UsageError("--smoothing must be >= 0");
       opt.smoothing = *s;
     }
+    SelectionRule rule = SelectionRule::OneStandardError;
+    if (auto r = args.value("selection-rule")) {
+      auto p = parseSelectionRule(*r);
+      if (!p) throw UsageError("invalid --selection-rule '" + *r + "' (expected 1se or minimum)");
+      rule = *p;
+    }
     R2Method method = R2Method::Auto;
     std::string r2Text = args.valueOr("r2", "auto");
     if (auto m = parseR2Method(r2Text)) {
@@ -118,6 +128,9 @@ int cmdFit(int argc, char** argv) {
       convertUnits(*tracks, snap.unit);
     }
     if (method == R2Method::Tracks && !tracks) throw UsageError("--r2 tracks needs --tracks TRACKS.csv");
+    if (args.has("selection-rule") && tracks)
+      throw UsageError("--selection-rule applies to the leave-one-out choice; with --tracks the "
+                       "smallest track deviation chooses");
 
     const bool modelGiven = args.has("kernel") || args.has("mu") || args.has("target") || args.has("poly");
     auto t0 = std::chrono::steady_clock::now();
@@ -133,6 +146,7 @@ int cmdFit(int argc, char** argv) {
     SelectionInfo info;
     R2Selection sel;
     std::optional<double> selectedLoocv;  // known already when the model was selected
+    std::optional<std::size_t> chosenCandidate;
     std::string heldOut;
     if (method == R2Method::Auto && !modelGiven) {
       ModelSelection ms;
@@ -145,18 +159,15 @@ int cmdFit(int argc, char** argv) {
         std::fprintf(stderr, "fieldcal-cli fit: model chosen on tracks %s; held out for evaluation: %s\n",
                      used.c_str(), heldOut.empty() ? "(none)" : heldOut.c_str());
       } else {
-        ms = selectModel(problem, defaultModelCandidates(problem, opt.smoothing));
+        ms = selectModel(problem, defaultModelCandidates(problem, opt.smoothing), rule);
       }
       sel.objectiveName = ms.criterion;
       sel.objective = ms.score;
       opt = ms.best;
       sel.r2 = opt.r2;
       selectedLoocv = ms.loocvRms;
-      info.criterion = ms.criterion;
-      for (const auto& c : ms.candidates)
-        info.candidates.push_back({c.name, c.options.r2, c.options.smoothing, c.loocvRms,
-                                   c.loocvInteriorRms,
-                                   tracks ? c.trackDeviation : std::numeric_limits<double>::quiet_NaN()});
+      chosenCandidate = ms.chosen;
+      info = selectionRecord(ms, tracks.has_value());
     } else {
       sel = selectR2(problem, opt, method, tracks ? &*tracks : nullptr);
     }
@@ -197,9 +208,15 @@ int cmdFit(int argc, char** argv) {
       for (const auto& c : info.candidates)
         cands.push_back({{"model", c.model}, {"r2", c.r2}, {"smoothing", c.smoothing},
                          {"loocv_rms", num(c.loocvRms)}, {"loocv_interior_rms", num(c.loocvInteriorRms)},
-                         {"track_deviation", num(c.trackDeviation)}});
+                         {"track_deviation", num(c.trackDeviation)},
+                         {"effective_dof", num(c.effectiveDof)}});
       j["candidates"] = cands;
-      if (!info.criterion.empty()) j["criterion"] = info.criterion;
+      if (!info.criterion.empty()) {
+        j["criterion"] = info.criterion;
+        j["selection_rule"] = info.rule;
+        j["threshold"] = num(info.threshold);
+        j["chosen_candidate"] = *chosenCandidate;
+      }
       std::printf("%s\n", j.dump(2).c_str());
     } else {
       std::printf("fit %s: %zu nodes, units %s, mean node spacing h = %.4g %s\n", path.c_str(),
@@ -211,16 +228,16 @@ int cmdFit(int argc, char** argv) {
         std::printf("  R^2 = %.6g %s^2 (R/h = %.3g), chosen by %s\n", opt.r2, u,
                     std::sqrt(opt.r2) / h, info.method.c_str());
       if (!info.candidates.empty()) {
-        std::printf("  model selection by %s (%s):\n", info.criterion.c_str(), u);
-        std::printf("    %-24s %-10s %-10s %-9s %-9s%s\n", "model", "R^2", "smoothing", "loocv",
-                    "interior", tracks ? " tracks" : "");
-        for (const auto& c : info.candidates) {
-          const bool chosen = c.model == modelName(opt) && c.smoothing == opt.smoothing &&
-                              (c.r2 == opt.r2 || !opt.kernel.usesR2());
-          std::printf("    %-24s %-10.4g %-10.4g %-9.4g %-9.4g", c.model.c_str(), c.r2, c.smoothing,
-                      c.loocvRms, c.loocvInteriorRms);
+        std::printf("  model selection by %s, rule %s (threshold %.4g %s):\n", info.criterion.c_str(),
+                    info.rule.c_str(), info.threshold, u);
+        std::printf("    %-24s %-10s %-10s %-9s %-9s %-6s%s\n", "model", "R^2", "smoothing", "loocv",
+                    "interior", "dof", tracks ? " tracks" : "");
+        for (std::size_t i = 0; i < info.candidates.size(); ++i) {
+          const auto& c = info.candidates[i];
+          std::printf("    %-24s %-10.4g %-10.4g %-9.4g %-9.4g %-6.1f", c.model.c_str(), c.r2, c.smoothing,
+                      c.loocvRms, c.loocvInteriorRms, c.effectiveDof);
           if (tracks) std::printf(" %-7.4g", c.trackDeviation);
-          std::printf("%s\n", chosen ? "  <- chosen" : "");
+          std::printf("%s\n", i == *chosenCandidate ? "  <- chosen" : "");
         }
       }
       std::printf("  leave-one-out RMS error %.4g %s; node residual %.3g; rcond %.3g\n", loocv, u,

@@ -133,7 +133,8 @@ json candidatesJson(const SelectionInfo& s) {
                  {"smoothing", num(c.smoothing)},
                  {"loocv_rms", num(c.loocvRms)},
                  {"loocv_interior_rms", num(c.loocvInteriorRms)},
-                 {"track_deviation", num(c.trackDeviation)}});
+                 {"track_deviation", num(c.trackDeviation)},
+                 {"effective_dof", num(c.effectiveDof)}});
   return a;
 }
 
@@ -202,6 +203,8 @@ std::string calibrationToJson(const Calibration& c) {
         {"objective_value", num(c.selection.objectiveValue)},
         {"loocv_rms", num(c.selection.loocvRms)},
         {"criterion", c.selection.criterion},
+        {"rule", c.selection.rule},
+        {"threshold", num(c.selection.threshold)},
         {"candidates", candidatesJson(c.selection)}}},
       {"diagnostics",
        {{"max_node_residual", num(c.diagnostics.maxNodeResidual)},
@@ -364,6 +367,8 @@ Calibration parseCalibration(std::string_view text, const std::string& source) {
     c.selection.objectiveValue = optNumber(*s, "objective_value");
     c.selection.loocvRms = optNumber(*s, "loocv_rms");
     c.selection.criterion = optString(*s, "criterion");
+    c.selection.rule = optString(*s, "rule");
+    c.selection.threshold = optNumber(*s, "threshold");
     if (auto cand = s->find("candidates"); cand != s->end() && cand->is_array()) {
       if (cand->size() > 64) rd.fail("'selection.candidates' has too many entries");
       for (const auto& e : *cand) {
@@ -375,6 +380,7 @@ Calibration parseCalibration(std::string_view text, const std::string& source) {
         k.smoothing = e.contains("smoothing") ? optNumber(e, "smoothing") : 0.0;
         k.loocvInteriorRms = optNumber(e, "loocv_interior_rms");
         k.trackDeviation = optNumber(e, "track_deviation");
+        k.effectiveDof = optNumber(e, "effective_dof");
         c.selection.candidates.push_back(k);
       }
     }

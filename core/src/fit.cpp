@@ -346,6 +346,8 @@ LeaveOneOut FitProblem::leaveOneOut(const FitOptions& o) const {
   out.rms = std::sqrt(sumSq / double(n));
   out.mean = sum / double(n);
   if (out.interiorCount > 0) out.interiorRms = std::sqrt(interiorSq / double(out.interiorCount));
+  out.effectiveDof = double(n) - o.kernel.definitenessSign() * o.smoothing *
+                                     Minv.topLeftCorner(n, n).diagonal().sum();
   if (!std::isfinite(out.rms)) throw FitError("leave-one-out errors are not finite");
   return out;
 }

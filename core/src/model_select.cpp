@@ -44,54 +44,126 @@ std::vector<FitOptions> defaultModelCandidates(const FitProblem& problem, double
     o.smoothing = s * o.kernel(h * h, 0.0);
     out.push_back(o);
   };
-  for (double s : {1.0, 3.0, 10.0}) addSmoothed(3, s);
+  for (double s : {1.0, 2.0, 3.0, 5.0, 10.0}) addSmoothed(3, s);
   addSmoothed(1, 1.0);
   return out;
 }
 
-ModelSelection selectModel(const FitProblem& problem, const std::vector<FitOptions>& candidates) {
+const char* selectionRuleName(SelectionRule rule) {
+  return rule == SelectionRule::Minimum ? "minimum" : "one_standard_error";
+}
+
+std::optional<SelectionRule> parseSelectionRule(std::string_view text) {
+  if (text == "minimum" || text == "min") return SelectionRule::Minimum;
+  if (text == "one_standard_error" || text == "1se") return SelectionRule::OneStandardError;
+  return std::nullopt;
+}
+
+namespace {
+
+// Standard error of the mean of the squared leave-one-out errors over the scored nodes.
+double meanSquaredErrorSe(const LeaveOneOut& loo, const std::vector<bool>& interior, bool byInterior) {
+  std::vector<double> sq;
+  for (std::size_t k = 0; k < loo.errors.size(); ++k)
+    if (!byInterior || interior[k]) sq.push_back(loo.errors[k].squaredNorm());
+  if (sq.size() < 2) return 0.0;
+  double mean = 0;
+  for (double v : sq) mean += v;
+  mean /= double(sq.size());
+  double var = 0;
+  for (double v : sq) var += (v - mean) * (v - mean);
+  var /= double(sq.size() - 1);
+  return std::sqrt(var / double(sq.size()));
+}
+
+}  // namespace
+
+ModelSelection selectModel(const FitProblem& problem, const std::vector<FitOptions>& candidates,
+                           SelectionRule rule) {
   ModelSelection sel;
   const std::size_t interiorNodes =
       std::size_t(std::count(problem.interior().begin(), problem.interior().end(), true));
   const bool byInterior = interiorNodes >= kMinInteriorNodes;
   sel.criterion = byInterior ? "loocv_interior_rms" : "loocv_rms";
-  sel.loocvRms = std::numeric_limits<double>::infinity();
-  sel.score = std::numeric_limits<double>::infinity();
+  sel.rule = selectionRuleName(rule);
+  sel.bestScore = std::numeric_limits<double>::infinity();
+  double bestSe = 0;
   for (const FitOptions& base : candidates) {
     ModelCandidate c;
     c.name = modelName(base);
     c.options = base;
     c.loocvRms = c.loocvInteriorRms = std::numeric_limits<double>::infinity();
+    c.effectiveDof = std::numeric_limits<double>::quiet_NaN();
     try {
       // R^2 by leave-one-out for the multiquadrics, then one leave-one-out at the chosen
-      // options gives both figures (polyharmonic kernels: that one is all it costs).
+      // options gives every figure (polyharmonic kernels: that one is all it costs).
       c.options.r2 = base.kernel.usesR2() ? selectR2(problem, base, R2Method::Loocv).r2 : 0.0;
       const LeaveOneOut loo = problem.leaveOneOut(c.options);
       if (loo.rcond >= kSelectionMinRcond) {
         c.loocvRms = loo.rms;
         c.loocvInteriorRms = loo.interiorRms;
+        c.effectiveDof = loo.effectiveDof;
       } else {
         c.error = "no usable R^2 (the system is too ill-conditioned)";
       }
+      c.score = byInterior ? c.loocvInteriorRms : c.loocvRms;
+      if (c.score < sel.bestScore) {
+        sel.bestScore = c.score;
+        bestSe = meanSquaredErrorSe(loo, problem.interior(), byInterior);
+      }
     } catch (const FitError& e) {
       c.error = e.what();
-    }
-    c.score = byInterior ? c.loocvInteriorRms : c.loocvRms;
-    if (c.score < sel.score) {
-      sel.score = c.score;
-      sel.loocvRms = c.loocvRms;
-      sel.best = c.options;
+      c.score = std::numeric_limits<double>::infinity();
     }
     sel.candidates.push_back(std::move(c));
   }
-  if (!(sel.score < std::numeric_limits<double>::infinity()))
+  if (!(sel.bestScore < std::numeric_limits<double>::infinity()))
     throw FitError("no candidate model could be fitted to this snapshot");
+  sel.threshold = rule == SelectionRule::Minimum
+                      ? sel.bestScore
+                      : std::sqrt(sel.bestScore * sel.bestScore + bestSe);
+  // Of the accepted candidates, the fewest degrees of freedom (Minimum accepts only the
+  // best score, so this is the smallest score; ties of either kind: the smaller score,
+  // then the earlier candidate).
+  bool found = false;
+  for (std::size_t i = 0; i < sel.candidates.size(); ++i) {
+    const ModelCandidate& c = sel.candidates[i];
+    if (!(c.score <= sel.threshold)) continue;
+    const ModelCandidate& b = sel.candidates[sel.chosen];
+    const bool simpler = found && c.effectiveDof < b.effectiveDof - 1e-9 * b.effectiveDof;
+    const bool sameDof = found && !simpler && !(b.effectiveDof < c.effectiveDof - 1e-9 * c.effectiveDof);
+    if (!found || simpler || (sameDof && c.score < b.score)) {
+      sel.chosen = i;
+      found = true;
+    }
+  }
+  const ModelCandidate& c = sel.candidates[sel.chosen];
+  sel.best = c.options;
+  sel.score = c.score;
+  sel.loocvRms = c.loocvRms;
   return sel;
 }
 
 }  // namespace fieldcal
 
 namespace fieldcal {
+
+SelectionInfo selectionRecord(const ModelSelection& selection, bool byTracks) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  SelectionInfo info;
+  info.method = "auto";
+  info.objective = selection.criterion;
+  info.objectiveValue = selection.score;
+  info.loocvRms = selection.loocvRms;
+  info.criterion = selection.criterion;
+  info.rule = selection.rule;
+  info.threshold = selection.threshold;
+  for (const ModelCandidate& c : selection.candidates)
+    info.candidates.push_back({c.name, c.options.r2, c.options.smoothing, c.loocvRms,
+                               c.loocvInteriorRms, byTracks ? c.trackDeviation : nan,
+                               c.effectiveDof});
+  return info;
+}
 
 std::pair<TrackSet, TrackSet> splitTracks(const TrackSet& tracks) {
   TrackSet choose, report;
@@ -105,22 +177,26 @@ std::pair<TrackSet, TrackSet> splitTracks(const TrackSet& tracks) {
 ModelSelection selectModelByTracks(const FitProblem& problem, const TrackSet& tracks,
                                    const std::vector<FitOptions>& candidates) {
   if (tracks.tracks.empty()) throw FitError("model selection by tracks needs at least one track");
-  ModelSelection sel = selectModel(problem, candidates);  // tunes each candidate's R^2
+  // Tunes each candidate's R^2 and computes its leave-one-out figures.
+  ModelSelection sel = selectModel(problem, candidates, SelectionRule::Minimum);
   sel.criterion = "track_max_deviation";
   sel.trackDeviation = std::numeric_limits<double>::infinity();
-  for (auto& c : sel.candidates) {
+  for (std::size_t i = 0; i < sel.candidates.size(); ++i) {
+    ModelCandidate& c = sel.candidates[i];
     c.trackDeviation = std::isfinite(c.loocvRms) ? tracksObjective(problem, c.options, tracks)
                                                  : std::numeric_limits<double>::infinity();
     c.score = c.trackDeviation;
     if (c.trackDeviation < sel.trackDeviation) {
       sel.trackDeviation = c.trackDeviation;
-      sel.score = c.trackDeviation;
-      sel.best = c.options;
-      sel.loocvRms = c.loocvRms;
+      sel.chosen = i;
     }
   }
   if (!(sel.trackDeviation < std::numeric_limits<double>::infinity()))
     throw FitError("no candidate model gives a usable correction of the tracks");
+  const ModelCandidate& c = sel.candidates[sel.chosen];
+  sel.best = c.options;
+  sel.score = sel.bestScore = sel.threshold = c.trackDeviation;
+  sel.loocvRms = c.loocvRms;
   return sel;
 }
 

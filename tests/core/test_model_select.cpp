@@ -1,6 +1,8 @@
-// Model selection: the chosen candidate is the one with the smallest leave-one-out error,
-// checked against brute-force leave-one-out refits (independent of Rippa's formula), and
-// on constructed data whose best model is known.
+// Model selection: the scores are checked against brute-force leave-one-out refits
+// (independent of Rippa's formula); rule Minimum takes the smallest, the one-standard-error
+// rule the fewest degrees of freedom within one standard error of it (checked against
+// brute-force degrees of freedom and a direct implementation of the rule); and constructed
+// data whose best model is known.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -28,7 +30,8 @@ double bruteForceLoocv(const std::vector<Eigen::Vector3d>& P, const std::vector<
 TEST(ModelSelect, ChoosesTheSmallestBruteForceLeaveOneOutError) {
   auto s = fieldcal::testing::latticeSnapshot(4, 4, 3, 0.6, 13);
   auto P = s.measuredPoints(), Q = s.truePoints();
-  ModelSelection sel = selectModel(FitProblem(P, Q));
+  ModelSelection sel = selectModel(FitProblem(P, Q), defaultModelCandidates(), SelectionRule::Minimum);
+  EXPECT_EQ(sel.rule, "minimum");
   ASSERT_EQ(sel.candidates.size(), defaultModelCandidates().size());
   std::string bestName;
   double best = 1e300;
@@ -54,9 +57,9 @@ TEST(ModelSelect, RanksByBruteForceLeaveOneOutOverTheInteriorNodes) {
   auto P = s.measuredPoints(), Q = s.truePoints();
   FitProblem problem(P, Q);
   ASSERT_EQ(std::count(problem.interior().begin(), problem.interior().end(), true), 32);
-  ModelSelection sel = selectModel(problem, defaultModelCandidates(problem, 0.0));
+  ModelSelection sel = selectModel(problem, defaultModelCandidates(problem, 0.0), SelectionRule::Minimum);
   EXPECT_EQ(sel.criterion, "loocv_interior_rms");
-  EXPECT_EQ(sel.candidates.size(), defaultModelCandidates().size() + 4);  // + smoothed r3, r
+  EXPECT_EQ(sel.candidates.size(), defaultModelCandidates().size() + 6);  // + smoothed r3, r
   double best = 1e300;
   FitOptions bestOptions;
   for (const auto& c : sel.candidates) {
@@ -70,6 +73,83 @@ TEST(ModelSelect, RanksByBruteForceLeaveOneOutOverTheInteriorNodes) {
   EXPECT_EQ(modelName(sel.best), modelName(bestOptions));
   EXPECT_EQ(sel.best.smoothing, bestOptions.smoothing);
   EXPECT_NEAR(sel.score, best, 1e-7 * best);
+}
+
+namespace {
+// tr H by n refits: the fitted value at node j when the targets are the unit vector e_x
+// at node j and zero elsewhere (displacement target: Q = P + e_x at node j).
+double bruteForceDof(const std::vector<Eigen::Vector3d>& P, const FitOptions& o) {
+  double trace = 0;
+  for (std::size_t j = 0; j < P.size(); ++j) {
+    std::vector<Eigen::Vector3d> Q = P;
+    Q[j].x() += 1.0;
+    const FitResult fit = FitProblem(P, Q).fit(o);
+    trace += fit.model.evaluate(P[j]).x() - P[j].x();
+  }
+  return trace;
+}
+}  // namespace
+
+TEST(ModelSelect, EffectiveDegreesOfFreedomMatchTheTraceOfTheBruteForceHatMatrix) {
+  auto s = fieldcal::testing::latticeSnapshot(5, 5, 3, 0.8, 5);
+  auto P = s.measuredPoints(), Q = s.truePoints();
+  FitProblem problem(P, Q);
+  for (const FitOptions& o : defaultModelCandidates(problem, 0.0)) {
+    if (o.kernel.usesR2()) continue;  // the multiquadrics: their R^2 is tuned first
+    const double dof = problem.leaveOneOut(o).effectiveDof;
+    EXPECT_NEAR(dof, bruteForceDof(P, o), 1e-6 * double(P.size())) << modelName(o) << " " << o.smoothing;
+    if (o.smoothing == 0) EXPECT_NEAR(dof, double(P.size()), 1e-6);  // an interpolant
+    else EXPECT_LT(dof, double(P.size()) - 1);
+    EXPECT_GE(dof, 4.0 - 1e-6);  // the linear tail is never smoothed away
+  }
+}
+
+TEST(ModelSelect, OneStandardErrorRuleTakesTheFewestDegreesOfFreedomNearTheBest) {
+  // Noisy nodes (1.5 cm) on a smooth warp: several candidates score within one standard
+  // error of each other. The rule is re-implemented here from brute-force leave-one-out
+  // errors over the interior nodes and brute-force degrees of freedom.
+  auto s = fieldcal::testing::latticeSnapshot(6, 6, 4, 1.5, 8);
+  auto P = s.measuredPoints(), Q = s.truePoints();
+  FitProblem problem(P, Q);
+  const auto candidates = defaultModelCandidates(problem, 0.0);
+  ModelSelection sel = selectModel(problem, candidates);
+  ModelSelection minimum = selectModel(problem, candidates, SelectionRule::Minimum);
+  EXPECT_EQ(sel.rule, "one_standard_error");
+  ASSERT_EQ(sel.candidates.size(), candidates.size());
+  std::vector<std::vector<double>> sq(candidates.size());
+  std::vector<double> mse(candidates.size()), dof(candidates.size());
+  std::size_t best = 0;
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    const FitOptions& o = sel.candidates[i].options;
+    for (std::size_t k = 0; k < P.size(); ++k)
+      if (problem.interior()[k]) sq[i].push_back(fieldcal::testing::bruteForceLooError(P, Q, k, o).squaredNorm());
+    for (double v : sq[i]) mse[i] += v / double(sq[i].size());
+    dof[i] = o.kernel.usesR2() ? double(P.size()) : bruteForceDof(P, o);
+    if (mse[i] < mse[best]) best = i;
+  }
+  double var = 0;
+  for (double v : sq[best]) var += (v - mse[best]) * (v - mse[best]) / double(sq[best].size() - 1);
+  const double threshold = mse[best] + std::sqrt(var / double(sq[best].size()));
+  std::size_t expected = best;
+  for (std::size_t i = 0; i < candidates.size(); ++i)
+    if (mse[i] <= threshold && dof[i] < dof[expected] - 1e-6) expected = i;
+  EXPECT_EQ(minimum.chosen, best);
+  EXPECT_EQ(sel.chosen, expected) << "chose " << sel.candidates[sel.chosen].name << " "
+                                  << sel.candidates[sel.chosen].options.smoothing;
+  EXPECT_NEAR(sel.threshold * sel.threshold, threshold, 1e-6 * threshold);
+  EXPECT_NEAR(sel.bestScore, std::sqrt(mse[best]), 1e-7 * sel.bestScore);
+  EXPECT_EQ(sel.best.smoothing, sel.candidates[sel.chosen].options.smoothing);
+  // On this noisy site the rule does move: a smoother candidate than the minimum's.
+  EXPECT_LT(sel.candidates[sel.chosen].effectiveDof, minimum.candidates[minimum.chosen].effectiveDof);
+  EXPECT_GT(sel.score, sel.bestScore);
+}
+
+TEST(ModelSelect, SelectionRuleNamesRoundTrip) {
+  for (SelectionRule r : {SelectionRule::Minimum, SelectionRule::OneStandardError})
+    EXPECT_EQ(parseSelectionRule(selectionRuleName(r)), r);
+  EXPECT_EQ(parseSelectionRule("1se"), SelectionRule::OneStandardError);
+  EXPECT_EQ(parseSelectionRule("min"), SelectionRule::Minimum);
+  EXPECT_FALSE(parseSelectionRule("best"));
 }
 
 TEST(ModelSelect, SmoothedCandidatesFollowTheNodeSpacing) {
@@ -116,7 +196,8 @@ TEST(ModelSelect, FailuresAreRecordedNotChosen) {
   bad.poly = PolyTail::None;  // ill-posed: must be recorded, not chosen
   cands.push_back(bad);
   ModelSelection sel = selectModel(p, cands);
-  for (const auto& c : sel.candidates) EXPECT_GE(c.score, sel.score);
+  for (const auto& c : sel.candidates) EXPECT_GE(c.score, sel.bestScore);
+  EXPECT_LE(sel.score, sel.threshold);
   EXPECT_TRUE(std::isinf(sel.candidates.back().loocvRms));
   EXPECT_NE(sel.candidates.back().error.find("linear polynomial tail"), std::string::npos)
       << sel.candidates.back().error;

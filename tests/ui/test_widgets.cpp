@@ -1,6 +1,7 @@
 // Widgets under Xvfb: the R^2 slider drives a refit and the deviation readout follows;
 // the main window refuses bad input without losing the session; compare mode shows the
 // repeatability plot; picking a node reports it; the app's --screenshot works headless.
+#include <cmath>
 #include <QtTest>
 
 #include <QAction>
@@ -186,10 +187,12 @@ class TestWidgets : public QObject {
     const ModelSelection& ms = *doc.modelSelection();
     QTableWidget* table = panel.modelTable();
     QCOMPARE(table->rowCount(), int(ms.candidates.size()));
-    // Exactly one row is marked, and it is the candidate with the smallest score (the
-    // leave-one-out RMS over the interior nodes, or over all when few are interior).
+    // Exactly one row is marked, and it is the one the rule chose: of the candidates whose
+    // score (the leave-one-out RMS over the interior nodes, or over all when few are
+    // interior) is within the threshold, the one with the fewest degrees of freedom.
     QVERIFY(ms.criterion == "loocv_interior_rms" || ms.criterion == "loocv_rms");
-    int marked = -1, smallest = 0;
+    QCOMPARE(QString::fromStdString(ms.rule), QStringLiteral("one_standard_error"));
+    int marked = -1, simplest = -1;
     for (int r = 0; r < table->rowCount(); ++r) {
       QCOMPARE(table->item(r, 0)->text().trimmed().endsWith(QString::fromStdString(ms.candidates[std::size_t(r)].name)), true);
       QCOMPARE(table->item(r, 3)->text(), QString::number(ms.candidates[std::size_t(r)].loocvRms, 'g', 4));
@@ -200,9 +203,16 @@ class TestWidgets : public QObject {
         QVERIFY(table->item(r, 0)->text().startsWith(QStringLiteral("✔")));
         QVERIFY(table->item(r, 0)->font().bold());
       }
-      if (ms.candidates[std::size_t(r)].score < ms.candidates[std::size_t(smallest)].score) smallest = r;
+      QCOMPARE(table->item(r, 5)->text(), QString::number(ms.candidates[std::size_t(r)].effectiveDof, 'g', 3));
+      const auto& c = ms.candidates[std::size_t(r)];
+      if (c.score <= ms.threshold) {
+        const auto& s = ms.candidates[std::size_t(simplest < 0 ? r : simplest)];
+        if (simplest < 0 || c.effectiveDof < s.effectiveDof - 1e-6 ||
+            (std::abs(c.effectiveDof - s.effectiveDof) <= 1e-6 && c.score < s.score))
+          simplest = r;
+      }
     }
-    QCOMPARE(marked, smallest);
+    QCOMPARE(marked, simplest);
     QVERIFY(panel.modelLabel()->text().contains(QString::fromStdString(modelName(ms.best))));
     QVERIFY(!panel.modelLabel()->text().contains(QStringLiteral("Stale")));
     // Changing the model by hand keeps the table but marks it stale.

@@ -37,7 +37,9 @@ struct SelectionInfo {
   double loocvRms = 0.0;         // leave-one-out RMS error of the final fit (NaN if unknown)
   // Model selection (auto): each candidate "kernel/target/poly" with its smoothing, tuned
   // R^2, leave-one-out RMS over all and over the interior nodes (inf when it could not be
-  // fitted) and, with tracks, its track deviation; `criterion` names what was ranked by.
+  // fitted), effective degrees of freedom and, with tracks, its track deviation;
+  // `criterion` names what was scored by, `rule` how the scores became a choice and
+  // `threshold` the largest score it accepted (see model_select.h).
   struct Candidate {
     std::string model;
     double r2 = 0.0;
@@ -45,8 +47,11 @@ struct SelectionInfo {
     double loocvRms = 0.0;
     double loocvInteriorRms = 0.0;     // NaN if unknown (older files)
     double trackDeviation = 0.0;       // NaN unless chosen by tracks
+    double effectiveDof = 0.0;         // NaN if unknown (older files)
   };
   std::string criterion;  // "" when no model selection ran
+  std::string rule;       // "minimum" or "one_standard_error"; "" in older files
+  double threshold = 0.0;  // NaN if unknown
   std::vector<Candidate> candidates;
 };
 

@@ -88,6 +88,10 @@ struct LeaveOneOut {
   // correction inside the lattice where it is used. 0 when there are none.
   double interiorRms = 0.0;
   std::size_t interiorCount = 0;
+  // Effective degrees of freedom, the trace of the influence matrix H (fitted values =
+  // H * targets): n for an interpolant, fewer the more the smoothing. With residuals
+  // y - f = s lambda c and c = G y (G the kernel block of M^-1), tr H = n - s lambda tr G.
+  double effectiveDof = 0.0;
 };
 
 // The nodes of a fit, validated once, with their pairwise squared distances cached so
