@@ -44,6 +44,29 @@ for m in franke loocv 250; do expect_ok "fit --r2 $m" "$CLI" fit snap.csv -o cal
 expect_ok "fit --r2 tracks" "$CLI" fit snap.csv -o cal_tracks.json --r2 tracks --tracks tracks.csv
 expect_ok "fit json" "$CLI" fit snap.csv -o cal2.json --json --kernel rmq --target position --poly none --smoothing 0.01
 checks=$((checks + 1)); "$CLI" fit snap.csv -o cal3.json --json | python3 -c 'import json,sys; d=json.load(sys.stdin); assert d["r2_method"]=="auto" and d["nodes"]==144' || fail "fit --json fields"
+# The selection rule: recorded in the file; the one-standard-error choice scores within the
+# threshold, never below the best score, and takes no more degrees of freedom than minimum's.
+checks=$((checks + 1)); python3 - cal.json <<'PY' || fail "default selection rule recorded"
+import json, sys
+s = json.load(open(sys.argv[1]))["selection"]
+assert s["rule"] == "one_standard_error", s["rule"]
+scores = [c["loocv_interior_rms"] for c in s["candidates"] if c["loocv_interior_rms"] is not None]
+assert min(scores) <= s["objective_value"] <= s["threshold"], (min(scores), s["objective_value"], s["threshold"])
+assert all(c["effective_dof"] is None or 4 <= c["effective_dof"] <= 144 + 1e-6 for c in s["candidates"])
+PY
+expect_ok "fit --selection-rule minimum" "$CLI" fit snap.csv -o cal_min.json --selection-rule minimum
+checks=$((checks + 1)); python3 - cal.json cal_min.json <<'PY' || fail "minimum rule takes the smallest score"
+import json, sys
+d, m = (json.load(open(f))["selection"] for f in sys.argv[1:])
+assert m["rule"] == "minimum"
+scores = [c["loocv_interior_rms"] for c in m["candidates"] if c["loocv_interior_rms"] is not None]
+assert abs(m["objective_value"] - min(scores)) <= 1e-12 * min(scores)
+dof = lambda s: next(c["effective_dof"] for c in s["candidates"] if c["loocv_interior_rms"] == s["objective_value"])
+assert dof(d) <= dof(m) + 1e-9, (dof(d), dof(m))
+PY
+expect_error "fit --selection-rule bogus" "invalid --selection-rule 'best'" "$CLI" fit snap.csv -o cal_bad.json --selection-rule best
+checks=$((checks + 1)); [ ! -e cal_bad.json ] || fail "no file written on a usage error"
+expect_error "fit --selection-rule with --tracks" "--selection-rule applies" "$CLI" fit snap.csv -o cal_bad.json --selection-rule minimum --tracks tracks.csv
 
 expect_ok "correct file" "$CLI" correct cal.json readings.csv -o corrected.csv
 checks=$((checks + 1)); [ "$(head -1 corrected.csv)" = "t,x,y,z,quality" ] || fail "header passes through"
