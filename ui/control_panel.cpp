@@ -12,6 +12,7 @@
 #include <QSignalBlocker>
 #include <QSlider>
 #include <QTableWidget>
+#include <QTimer>
 #include <QVBoxLayout>
 
 #include <algorithm>
@@ -24,6 +25,18 @@ namespace fieldcal::ui {
 
 namespace {
 QString num(double v, int digits = 3) { return QString::number(v, 'g', digits); }
+
+// "hmq/displacement/linear" -> "hmq disp lin": the model column is the narrowest part of
+// the dock; the full name is the cell's tooltip.
+QString shortModelName(const std::string& name) {
+  QString s = QString::fromStdString(name);
+  s.replace(QLatin1String("displacement"), QLatin1String("disp"));
+  s.replace(QLatin1String("position"), QLatin1String("pos"));
+  s.replace(QLatin1String("linear"), QLatin1String("lin"));
+  s.replace(QLatin1String("constant"), QLatin1String("const"));
+  s.replace(QLatin1Char('/'), QLatin1Char(' '));
+  return s;
+}
 QString fixed(double v, int decimals = 2) { return QString::number(v, 'f', decimals); }
 }  // namespace
 
@@ -267,7 +280,8 @@ void ControlPanel::showModelSelection() {
   models_->setHorizontalHeaderLabels(
       {tr("Model"), tr("R²"), tr("λ"), tr("LOOCV"), tr("Interior"), tr("DoF"), tr("Error")});
   models_->horizontalHeaderItem(1)->setToolTip(tr("R² tuned by leave-one-out, %1²").arg(unit));
-  models_->horizontalHeaderItem(2)->setToolTip(tr("smoothing λ (a multiple of the kernel at the node spacing)"));
+  models_->horizontalHeaderItem(2)->setToolTip(
+      tr("smoothing λ, as a multiple of the kernel at the node spacing h (h³ for r³, h for r)"));
   models_->horizontalHeaderItem(3)->setToolTip(tr("leave-one-out RMS error over all nodes, %1").arg(unit));
   models_->horizontalHeaderItem(4)->setToolTip(
       tr("leave-one-out RMS error over the interior nodes (not on the lattice's hull), %1: "
@@ -289,6 +303,16 @@ void ControlPanel::showModelSelection() {
   const std::string chosen = modelName(ms->best);
   QFont bold = models_->font();
   bold.setBold(true);
+  // λ as a multiple of the kernel at the node spacing h, as the candidates are built
+  // ("3h³" for r³, "1h" for r): short, and comparable across rooms and units.
+  const double h = doc_->problem() ? doc_->problem()->meanNearestNeighbour() : 0.0;
+  auto smoothingText = [h](const FitOptions& o) {
+    if (!(o.smoothing > 0)) return QStringLiteral("0");
+    if (h > 0 && o.kernel.family == KernelFamily::Polyharmonic)
+      return num(o.smoothing / o.kernel(h * h, 0.0), 2) +
+             (o.kernel.exponent == 1 ? QStringLiteral("h") : QStringLiteral("h") + QChar(0x00B3));
+    return num(o.smoothing, 3);
+  };
   const QString criterion = QString::fromStdString(ms->criterion);
   const QString chosenTip =
       ms->rule == "one_standard_error"
@@ -301,9 +325,9 @@ void ControlPanel::showModelSelection() {
     const bool failed = !std::isfinite(c.loocvRms);
     anyFailed = anyFailed || failed;
     // The chosen candidate is marked with a check and bold.
-    const QStringList cells = {(isBest ? QStringLiteral("✔ ") : QString()) + QString::fromStdString(c.name),
+    const QStringList cells = {(isBest ? QStringLiteral("✔ ") : QString()) + shortModelName(c.name),
                                c.options.kernel.usesR2() ? num(c.options.r2, 4) : tr("—"),
-                               c.options.smoothing > 0 ? num(c.options.smoothing, 3) : tr("0"),
+                               smoothingText(c.options),
                                failed ? tr("not fitted") : num(c.loocvRms, 4),
                                failed ? QString() : num(c.loocvInteriorRms, 4),
                                failed ? QString() : num(c.effectiveDof, 3),
@@ -315,7 +339,10 @@ void ControlPanel::showModelSelection() {
         models_->setItem(static_cast<int>(i), col, item);
       }
       item->setText(cells[col]);
-      item->setToolTip(failed ? QString::fromStdString(c.error) : (isBest ? chosenTip : QString()));
+      QString tip = failed ? QString::fromStdString(c.error) : (isBest ? chosenTip : QString());
+      if (col == 0) tip = QString::fromStdString(c.name) + (tip.isEmpty() ? QString() : QStringLiteral("\n") + tip);
+      item->setToolTip(tip);
+      item->setData(Qt::UserRole + 1, QString::fromStdString(c.name));
       item->setFont(isBest ? bold : models_->font());
       item->setData(Qt::UserRole, isBest);
       if (col >= 1 && col <= 5) item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
@@ -324,6 +351,14 @@ void ControlPanel::showModelSelection() {
     }
   }
   models_->setColumnHidden(6, !anyFailed);  // the error column only when a candidate failed
+  // The chosen row is often a smoothed candidate below the first five: keep it in view.
+  // Deferred: the table is laid out (and its scroll range known) only after this returns.
+  if (ms->chosen < ms->candidates.size()) {
+    const int row = static_cast<int>(ms->chosen);
+    QTimer::singleShot(0, models_, [this, row] {
+      if (row < models_->rowCount()) models_->scrollToItem(models_->item(row, 0), QAbstractItemView::PositionAtCenter);
+    });
+  }
   const bool byInterior = ms->criterion == "loocv_interior_rms";
   const QString best = tr("%1%2%3, %4 %5 %6")
                            .arg(QString::fromStdString(chosen),

@@ -194,7 +194,8 @@ class TestWidgets : public QObject {
     QCOMPARE(QString::fromStdString(ms.rule), QStringLiteral("one_standard_error"));
     int marked = -1, simplest = -1;
     for (int r = 0; r < table->rowCount(); ++r) {
-      QCOMPARE(table->item(r, 0)->text().trimmed().endsWith(QString::fromStdString(ms.candidates[std::size_t(r)].name)), true);
+      QCOMPARE(table->item(r, 0)->data(Qt::UserRole + 1).toString(), QString::fromStdString(ms.candidates[std::size_t(r)].name));
+      QVERIFY(table->item(r, 0)->toolTip().startsWith(QString::fromStdString(ms.candidates[std::size_t(r)].name)));
       QCOMPARE(table->item(r, 3)->text(), QString::number(ms.candidates[std::size_t(r)].loocvRms, 'g', 4));
       QCOMPARE(table->item(r, 4)->text(), QString::number(ms.candidates[std::size_t(r)].loocvInteriorRms, 'g', 4));
       if (table->item(r, 0)->data(Qt::UserRole).toBool()) {
