@@ -77,6 +77,11 @@ for room in [0, 1]:
             with open(d + "/heldout.csv", "w") as f:
                 f.write(lines[0])
                 f.writelines(l for l in lines[1:] if l.split(",", 1)[0] in held)
+            # The other half (the tracks `fit --tracks` chooses on), to show how much the
+            # verdict depends on which lines judge.
+            with open(d + "/choosing.csv", "w") as f:
+                f.write(lines[0])
+                f.writelines(l for l in lines[1:] if l.split(",", 1)[0] not in held)
             sites.append(d)
 
 def check_grid_errors(cal, d):
@@ -100,13 +105,17 @@ for name, args in configs.items():
                              [resolve(a.replace("TRACKS", d + "/tracks.csv"), spacing[d]) for a in args],
                              capture_output=True, text=True)
         if out.returncode:
-            row.append(dict(track=float("nan"), loocv=float("nan"), grid_max=float("nan"), grid_rms=float("nan")))
+            row.append(dict(track=float("nan"), choosing=float("nan"), loocv=float("nan"),
+                            grid_max=float("nan"), grid_rms=float("nan")))
             continue
         fit = json.loads(out.stdout)
         ev = json.loads(subprocess.run([CLI, "evaluate", cal, d + "/heldout.csv", "--json"],
                                        capture_output=True, text=True, check=True).stdout)
+        ev_choose = json.loads(subprocess.run([CLI, "evaluate", cal, d + "/choosing.csv", "--json"],
+                                              capture_output=True, text=True, check=True).stdout)
         gmax, grms = check_grid_errors(cal, d)
-        row.append(dict(track=ev["overall"]["after"]["max"], loocv=fit["loocv_rms"], grid_max=gmax, grid_rms=grms))
+        row.append(dict(track=ev["overall"]["after"]["max"], choosing=ev_choose["overall"]["after"]["max"],
+                        loocv=fit["loocv_rms"], grid_max=gmax, grid_rms=grms))
     res[name] = row
 
 def table(key, title):
@@ -121,3 +130,4 @@ table("track", "Largest deviation on the held-out tracks (cm):")
 table("grid_rms", "RMS 3D error on the check grid inside the tracks' span (cm):")
 table("grid_max", "Largest 3D error on the check grid (cm):")
 table("loocv", "Leave-one-out RMS error at the nodes (cm):")
+table("choosing", "Largest deviation on the other tracks, the 1st, 3rd, ... (cm; `auto + tracks` chose on them):")
