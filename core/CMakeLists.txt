@@ -13,6 +13,7 @@ add_library(fieldcal_core SHARED
   src/sha256.cpp
   src/csv_table.cpp
   src/snapshot.cpp
+  src/snapshot_problem.cpp
   src/tracks.cpp
   src/kernel.cpp
   src/rotation.cpp

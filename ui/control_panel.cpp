@@ -28,6 +28,13 @@ QString num(double v, int digits = 3) { return QString::number(v, 'g', digits); 
 
 // "hmq/displacement/linear" -> "hmq disp lin": the model column is the narrowest part of
 // the dock; the full name is the cell's tooltip.
+// What a selection criterion measures, for the labels.
+QString criterionText(const std::string& criterion) {
+  if (criterion == "plane_out_interior_rms") return QObject::tr("leave-a-plane-out RMS");
+  if (criterion == "loocv_interior_rms") return QObject::tr("interior leave-one-out RMS");
+  return QObject::tr("leave-one-out RMS");
+}
+
 QString shortModelName(const std::string& name) {
   QString s = QString::fromStdString(name);
   s.replace(QLatin1String("displacement"), QLatin1String("disp"));
@@ -144,8 +151,9 @@ ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent
   models_->verticalHeader()->setDefaultSectionSize(models_->fontMetrics().height() + 6);
   models_->setMinimumHeight(6 * (models_->fontMetrics().height() + 6) + 4);  // header + 5 candidates
   models_->setMaximumHeight(models_->minimumHeight());
-  models_->setToolTip(tr("Each candidate's R² is tuned by leave-one-out cross-validation (Rippa); the "
-                         "candidate with the smallest leave-one-out RMS error is kept, as fieldcal-cli fit does"));
+  models_->setToolTip(tr("Each candidate's R² is tuned by leave-one-out cross-validation (Rippa); of the "
+                         "candidates within one standard error of the best score, the smoothest is kept, "
+                         "as fieldcal-cli fit does"));
   modelLayout->addWidget(modelLabel_);
   modelLayout->addWidget(models_);
   layout->addWidget(modelBox);
@@ -243,10 +251,8 @@ ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent
       if (doc_->options().kernel.usesR2()) text += tr(", R² = %1 %2").arg(num(r2, 4), doc_->unitName() + QStringLiteral("²"));
       if (doc_->options().smoothing > 0) text += tr(", λ = %1").arg(num(doc_->options().smoothing, 3));
       const double rms = doc_->selectionInfo().objectiveValue;
-      const bool interior = doc_->selectionInfo().criterion == "loocv_interior_rms";
       if (std::isfinite(rms))
-        text += (interior ? tr(" (interior leave-one-out RMS %1 %2)") : tr(" (leave-one-out RMS %1 %2)"))
-                    .arg(num(rms, 3), doc_->unitName());
+        text += tr(" (%1 %2 %3)").arg(criterionText(doc_->selectionInfo().criterion), num(rms, 3), doc_->unitName());
       selection_->setText(text);
       return;
     }
@@ -278,14 +284,17 @@ void ControlPanel::showModelSelection() {
   const QString unit = doc_->unitName();
   // Short headers so the model names fit the dock; the units are in the tooltips.
   models_->setHorizontalHeaderLabels(
-      {tr("Model"), tr("R²"), tr("λ"), tr("LOOCV"), tr("Interior"), tr("DoF"), tr("Error")});
+      {tr("Model"), tr("R²"), tr("λ"), tr("LOOCV"), tr("Planes"), tr("DoF"), tr("Error")});
   models_->horizontalHeaderItem(1)->setToolTip(tr("R² tuned by leave-one-out, %1²").arg(unit));
   models_->horizontalHeaderItem(2)->setToolTip(
       tr("smoothing λ, as a multiple of the kernel at the node spacing h (h³ for r³, h for r)"));
-  models_->horizontalHeaderItem(3)->setToolTip(tr("leave-one-out RMS error over all nodes, %1").arg(unit));
+  models_->horizontalHeaderItem(3)->setToolTip(
+      tr("leave-one-out RMS error over the interior nodes (not on the lattice's hull), %1; the "
+         "cell's tooltip has it over all nodes").arg(unit));
   models_->horizontalHeaderItem(4)->setToolTip(
-      tr("leave-one-out RMS error over the interior nodes (not on the lattice's hull), %1: "
-         "what the choice ranks by when there are enough interior nodes").arg(unit));
+      tr("RMS error at the interior nodes of fits that leave out one inner lattice plane at a "
+         "time, %1: it tests the middle of the cells, and is what the choice ranks by when the "
+         "snapshot has lattice indices (else the interior leave-one-out)").arg(unit));
   models_->horizontalHeaderItem(5)->setToolTip(
       tr("effective degrees of freedom (the number of nodes for an interpolant, fewer the "
          "more it smooths): of the candidates within one standard error of the best score, "
@@ -328,8 +337,8 @@ void ControlPanel::showModelSelection() {
     const QStringList cells = {(isBest ? QStringLiteral("✔ ") : QString()) + shortModelName(c.name),
                                c.options.kernel.usesR2() ? num(c.options.r2, 4) : tr("—"),
                                smoothingText(c.options),
-                               failed ? tr("not fitted") : num(c.loocvRms, 4),
-                               failed ? QString() : num(c.loocvInteriorRms, 4),
+                               failed ? tr("not fitted") : num(c.loocvInteriorRms, 4),
+                               failed || !std::isfinite(c.planeOutRms) ? tr("—") : num(c.planeOutRms, 4),
                                failed ? QString() : num(c.effectiveDof, 3),
                                failed ? QString::fromStdString(c.error) : QString()};
     for (int col = 0; col < cells.size(); ++col) {
@@ -341,6 +350,9 @@ void ControlPanel::showModelSelection() {
       item->setText(cells[col]);
       QString tip = failed ? QString::fromStdString(c.error) : (isBest ? chosenTip : QString());
       if (col == 0) tip = QString::fromStdString(c.name) + (tip.isEmpty() ? QString() : QStringLiteral("\n") + tip);
+      if (col == 3 && !failed)
+        tip = tr("leave-one-out RMS over all nodes %1 %2").arg(num(c.loocvRms, 4), unit) +
+              (tip.isEmpty() ? QString() : QStringLiteral("\n") + tip);
       item->setToolTip(tip);
       item->setData(Qt::UserRole + 1, QString::fromStdString(c.name));
       item->setFont(isBest ? bold : models_->font());
@@ -359,12 +371,11 @@ void ControlPanel::showModelSelection() {
       if (row < models_->rowCount()) models_->scrollToItem(models_->item(row, 0), QAbstractItemView::PositionAtCenter);
     });
   }
-  const bool byInterior = ms->criterion == "loocv_interior_rms";
   const QString best = tr("%1%2%3, %4 %5 %6")
                            .arg(QString::fromStdString(chosen),
                                 ms->best.kernel.usesR2() ? tr(", R² = %1 %2²").arg(num(ms->best.r2, 4), unit) : QString(),
                                 ms->best.smoothing > 0 ? tr(", λ = %1").arg(num(ms->best.smoothing, 3)) : QString(),
-                                byInterior ? tr("interior leave-one-out RMS") : tr("leave-one-out RMS"),
+                                criterionText(ms->criterion),
                                 num(ms->score, 4), unit) +
                        (ms->score > ms->bestScore
                             ? tr(", the smoothest within one standard error of the best (%1 %2)")

@@ -16,6 +16,7 @@
 #include "fieldcal/corrector.h"
 #include "fieldcal/errors.h"
 #include "fieldcal/evaluate.h"
+#include "fieldcal/snapshot_problem.h"
 #include "fieldcal/version.h"
 
 namespace fieldcal::ui {
@@ -159,15 +160,8 @@ std::pair<double, double> Document::r2Range() const {
 bool Document::openSnapshot(const QString& path, QString* error) {
   try {
     auto snap = std::make_shared<Snapshot>(readSnapshotFile(toLocal(path)));
-    auto problem = std::make_shared<FitProblem>(snap->measuredPoints(), snap->truePoints());
-    if (snap->hasOrientation()) {  // also interpolate the orientation error, as the CLI does
-      std::vector<Eigen::Quaterniond> measured, truth;
-      for (const SnapshotNode& n : snap->nodes) {
-        measured.push_back(*n.measQuat);
-        truth.push_back(*n.trueQuat);
-      }
-      problem->setOrientations(measured, truth);
-    }
+    // As the CLI builds it: orientations and lattice planes when the snapshot has them.
+    auto problem = std::make_shared<FitProblem>(makeFitProblem(*snap));
     // Swap in only now that everything validated.
     snapshot_ = std::move(snap);
     problem_ = std::move(problem);

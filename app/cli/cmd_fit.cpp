@@ -16,6 +16,7 @@
 #include "fieldcal/model_select.h"
 #include "fieldcal/r2_select.h"
 #include "fieldcal/snapshot.h"
+#include "fieldcal/snapshot_problem.h"
 #include "fieldcal/tracks.h"
 #include "fieldcal/version.h"
 
@@ -30,9 +31,11 @@ const char* kUsage =
     "kernels hmq, r3, r, rmq on the displacement with a linear tail, r3 and r smoothed\n"
     "(lambda = 1, 2, 3, 5, 10 x phi(h) for r3, 1 x phi(h) for r; h the node spacing), and\n"
     "the paper's hmq on the true points, tunes R^2 by leave-one-out cross-validation, scores\n"
-    "each by its leave-one-out error over the interior nodes (those not on the nodes'\n"
-    "hull), and keeps the smoothest (fewest effective degrees of freedom) within one\n"
-    "standard error of the best score (--selection-rule minimum: the best score itself).\n"
+    "each by the error at the interior nodes of fits that leave out one interior lattice\n"
+    "plane at a time (snapshots with i,j,k; else by the leave-one-out error over the\n"
+    "interior nodes, those not on the nodes' hull), and keeps the smoothest (fewest\n"
+    "effective degrees of freedom) within one standard error of the best score\n"
+    "(--selection-rule minimum: the best score itself).\n"
     "Naming --kernel, --mu, --target or --poly fixes that\n"
     "part of the model (defaults hmq, displacement, linear) and auto then only tunes R^2.\n"
     "With --tracks and auto, the candidates are ranked instead by the largest straight-line\n"
@@ -134,15 +137,9 @@ int cmdFit(int argc, char** argv) {
 
     const bool modelGiven = args.has("kernel") || args.has("mu") || args.has("target") || args.has("poly");
     auto t0 = std::chrono::steady_clock::now();
-    FitProblem problem(snap.measuredPoints(), snap.truePoints());
-    if (snap.hasOrientation()) {  // also interpolate the orientation error (DESIGN §2)
-      std::vector<Eigen::Quaterniond> mq, tq;
-      for (const auto& node : snap.nodes) {
-        mq.push_back(*node.measQuat);
-        tq.push_back(*node.trueQuat);
-      }
-      problem.setOrientations(mq, tq);
-    }
+    // With orientations the orientation error is fitted too (DESIGN §2); with i,j,k the
+    // model selection leaves out whole lattice planes.
+    FitProblem problem = makeFitProblem(snap);
     SelectionInfo info;
     R2Selection sel;
     std::optional<double> selectedLoocv;  // known already when the model was selected
@@ -209,7 +206,8 @@ int cmdFit(int argc, char** argv) {
         cands.push_back({{"model", c.model}, {"r2", c.r2}, {"smoothing", c.smoothing},
                          {"loocv_rms", num(c.loocvRms)}, {"loocv_interior_rms", num(c.loocvInteriorRms)},
                          {"track_deviation", num(c.trackDeviation)},
-                         {"effective_dof", num(c.effectiveDof)}});
+                         {"effective_dof", num(c.effectiveDof)},
+                         {"plane_out_rms", num(c.planeOutRms)}});
       j["candidates"] = cands;
       if (!info.criterion.empty()) {
         j["criterion"] = info.criterion;
@@ -230,12 +228,12 @@ int cmdFit(int argc, char** argv) {
       if (!info.candidates.empty()) {
         std::printf("  model selection by %s, rule %s (threshold %.4g %s):\n", info.criterion.c_str(),
                     info.rule.c_str(), info.threshold, u);
-        std::printf("    %-24s %-10s %-10s %-9s %-9s %-6s%s\n", "model", "R^2", "smoothing", "loocv",
-                    "interior", "dof", tracks ? " tracks" : "");
+        std::printf("    %-24s %-10s %-10s %-9s %-9s %-9s %-6s%s\n", "model", "R^2", "smoothing", "loocv",
+                    "interior", "planes", "dof", tracks ? " tracks" : "");
         for (std::size_t i = 0; i < info.candidates.size(); ++i) {
           const auto& c = info.candidates[i];
-          std::printf("    %-24s %-10.4g %-10.4g %-9.4g %-9.4g %-6.1f", c.model.c_str(), c.r2, c.smoothing,
-                      c.loocvRms, c.loocvInteriorRms, c.effectiveDof);
+          std::printf("    %-24s %-10.4g %-10.4g %-9.4g %-9.4g %-9.4g %-6.1f", c.model.c_str(), c.r2,
+                      c.smoothing, c.loocvRms, c.loocvInteriorRms, c.planeOutRms, c.effectiveDof);
           if (tracks) std::printf(" %-7.4g", c.trackDeviation);
           std::printf("%s\n", i == *chosenCandidate ? "  <- chosen" : "");
         }

@@ -134,7 +134,8 @@ json candidatesJson(const SelectionInfo& s) {
                  {"loocv_rms", num(c.loocvRms)},
                  {"loocv_interior_rms", num(c.loocvInteriorRms)},
                  {"track_deviation", num(c.trackDeviation)},
-                 {"effective_dof", num(c.effectiveDof)}});
+                 {"effective_dof", num(c.effectiveDof)},
+                 {"plane_out_rms", num(c.planeOutRms)}});
   return a;
 }
 
@@ -381,6 +382,7 @@ Calibration parseCalibration(std::string_view text, const std::string& source) {
         k.loocvInteriorRms = optNumber(e, "loocv_interior_rms");
         k.trackDeviation = optNumber(e, "track_deviation");
         k.effectiveDof = optNumber(e, "effective_dof");
+        k.planeOutRms = optNumber(e, "plane_out_rms");
         c.selection.candidates.push_back(k);
       }
     }

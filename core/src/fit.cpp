@@ -238,6 +238,21 @@ void FitProblem::setOrientations(const std::vector<Eigen::Quaterniond>& measured
   for (const auto& g : errors) rotationTargets_.push_back(rotationLog(rotationReference_.conjugate() * g));
 }
 
+void FitProblem::setLatticeIndices(const std::vector<std::array<int, 3>>& ijk) {
+  if (ijk.size() != size()) throw FitError("lattice indices must be given for every node");
+  planes_.clear();
+  for (int axis = 0; axis < 3; ++axis) {
+    int lo = std::numeric_limits<int>::max(), hi = std::numeric_limits<int>::min();
+    for (const auto& v : ijk) lo = std::min(lo, v[size_t(axis)]), hi = std::max(hi, v[size_t(axis)]);
+    for (int plane = lo + 1; plane < hi; ++plane) {  // the outer planes would extrapolate
+      std::vector<std::size_t> group;
+      for (std::size_t i = 0; i < ijk.size(); ++i)
+        if (ijk[i][size_t(axis)] == plane) group.push_back(i);
+      if (!group.empty() && group.size() < size()) planes_.push_back(std::move(group));
+    }
+  }
+}
+
 FitProblem::~FitProblem() = default;
 FitProblem::FitProblem(FitProblem&&) noexcept = default;
 FitProblem& FitProblem::operator=(FitProblem&&) noexcept = default;
@@ -310,6 +325,49 @@ FitResult FitProblem::fit(const FitOptions& o) const {
     model.orientation = std::move(om);
   }
   return r;
+}
+
+GroupsOut FitProblem::leaveGroupsOut(const FitOptions& o,
+                                     const std::vector<std::vector<std::size_t>>& groups) const {
+  detail::validateFitOptions(o, size(), measured_);
+  const int m = polyTermCount(o.poly);
+  detail::ScaledSystem sys;
+  detail::assembleSystem(dist2_, measured_, o, sys);
+  Eigen::MatrixXd Y = detail::assembleTargets(measured_, truth_, o.target, m);
+  detail::DenseLU lu(std::move(sys.matrix));
+  if (!(lu.rcond() >= detail::kMinRcond))
+    throw FitError("the interpolation system is singular or too ill-conditioned");
+  Eigen::MatrixXd X = lu.solve(Y);
+  Eigen::MatrixXd Minv = lu.takeInverse();
+  GroupsOut out;
+  double interiorSq = 0;
+  for (const auto& g : groups) {
+    if (g.empty() || g.size() >= size()) throw FitError("a left-out group must be non-empty and not all nodes");
+    const long k = long(g.size());
+    Eigen::MatrixXd B(k, k), C(k, 3);
+    for (long a = 0; a < k; ++a) {
+      if (g[size_t(a)] >= size()) throw FitError("a left-out group names a node that does not exist");
+      C.row(a) = X.row(long(g[size_t(a)]));
+      for (long b = 0; b < k; ++b) B(a, b) = Minv(long(g[size_t(a)]), long(g[size_t(b)]));
+    }
+    // Block Rippa: the kernel rows of the scaled system are unscaled (D = 1 there).
+    Eigen::FullPivLU<Eigen::MatrixXd> blu(B);
+    if (!blu.isInvertible() || !(blu.rcond() >= detail::kMinRcond))
+      throw FitError("leaving out a group of " + std::to_string(k) + " nodes leaves a singular system");
+    const Eigen::MatrixXd E = -blu.solve(C);
+    for (long a = 0; a < k; ++a) {
+      const std::size_t node = g[size_t(a)];
+      out.errors.push_back(E.row(a).transpose());
+      out.nodes.push_back(node);
+      if (interior_[node]) {
+        interiorSq += E.row(a).squaredNorm();
+        ++out.interiorCount;
+      }
+    }
+  }
+  if (out.interiorCount > 0) out.interiorRms = std::sqrt(interiorSq / double(out.interiorCount));
+  if (!std::isfinite(out.interiorRms)) throw FitError("leave-a-group-out errors are not finite");
+  return out;
 }
 
 LeaveOneOut FitProblem::leaveOneOut(const FitOptions& o) const {

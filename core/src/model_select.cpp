@@ -61,11 +61,8 @@ std::optional<SelectionRule> parseSelectionRule(std::string_view text) {
 
 namespace {
 
-// Standard error of the mean of the squared leave-one-out errors over the scored nodes.
-double meanSquaredErrorSe(const LeaveOneOut& loo, const std::vector<bool>& interior, bool byInterior) {
-  std::vector<double> sq;
-  for (std::size_t k = 0; k < loo.errors.size(); ++k)
-    if (!byInterior || interior[k]) sq.push_back(loo.errors[k].squaredNorm());
+// Standard error of the mean of the given squared errors.
+double meanSquaredErrorSe(const std::vector<double>& sq) {
   if (sq.size() < 2) return 0.0;
   double mean = 0;
   for (double v : sq) mean += v;
@@ -81,10 +78,16 @@ double meanSquaredErrorSe(const LeaveOneOut& loo, const std::vector<bool>& inter
 ModelSelection selectModel(const FitProblem& problem, const std::vector<FitOptions>& candidates,
                            SelectionRule rule) {
   ModelSelection sel;
-  const std::size_t interiorNodes =
-      std::size_t(std::count(problem.interior().begin(), problem.interior().end(), true));
+  const auto& interior = problem.interior();
+  const std::size_t interiorNodes = std::size_t(std::count(interior.begin(), interior.end(), true));
+  // With lattice indices, the score leaves out whole interior lattice planes: that tests
+  // the fit in the middle of the cells, which leaving out single nodes cannot (ACCURACY.md).
+  std::size_t planeEntries = 0;
+  for (const auto& g : problem.latticePlanes())
+    for (std::size_t i : g) planeEntries += interior[i] ? 1 : 0;
+  const bool byPlanes = planeEntries >= kMinInteriorNodes;
   const bool byInterior = interiorNodes >= kMinInteriorNodes;
-  sel.criterion = byInterior ? "loocv_interior_rms" : "loocv_rms";
+  sel.criterion = byPlanes ? "plane_out_interior_rms" : byInterior ? "loocv_interior_rms" : "loocv_rms";
   sel.rule = selectionRuleName(rule);
   sel.bestScore = std::numeric_limits<double>::infinity();
   double bestSe = 0;
@@ -93,7 +96,8 @@ ModelSelection selectModel(const FitProblem& problem, const std::vector<FitOptio
     c.name = modelName(base);
     c.options = base;
     c.loocvRms = c.loocvInteriorRms = std::numeric_limits<double>::infinity();
-    c.effectiveDof = std::numeric_limits<double>::quiet_NaN();
+    c.effectiveDof = c.planeOutRms = std::numeric_limits<double>::quiet_NaN();
+    std::vector<double> sq;  // the squared errors the score is the root mean of
     try {
       // R^2 by leave-one-out for the multiquadrics, then one leave-one-out at the chosen
       // options gives every figure (polyharmonic kernels: that one is all it costs).
@@ -103,17 +107,29 @@ ModelSelection selectModel(const FitProblem& problem, const std::vector<FitOptio
         c.loocvRms = loo.rms;
         c.loocvInteriorRms = loo.interiorRms;
         c.effectiveDof = loo.effectiveDof;
+        if (byPlanes) {
+          const GroupsOut go = problem.leaveGroupsOut(c.options, problem.latticePlanes());
+          c.planeOutRms = go.interiorRms;
+          for (std::size_t e = 0; e < go.errors.size(); ++e)
+            if (interior[go.nodes[e]]) sq.push_back(go.errors[e].squaredNorm());
+        } else {
+          for (std::size_t k = 0; k < loo.errors.size(); ++k)
+            if (!byInterior || interior[k]) sq.push_back(loo.errors[k].squaredNorm());
+        }
       } else {
         c.error = "no usable R^2 (the system is too ill-conditioned)";
       }
-      c.score = byInterior ? c.loocvInteriorRms : c.loocvRms;
-      if (c.score < sel.bestScore) {
-        sel.bestScore = c.score;
-        bestSe = meanSquaredErrorSe(loo, problem.interior(), byInterior);
-      }
     } catch (const FitError& e) {
       c.error = e.what();
-      c.score = std::numeric_limits<double>::infinity();
+      c.loocvRms = c.loocvInteriorRms = std::numeric_limits<double>::infinity();
+    }
+    c.score = !std::isfinite(c.loocvRms) ? std::numeric_limits<double>::infinity()
+              : byPlanes                  ? c.planeOutRms
+              : byInterior                ? c.loocvInteriorRms
+                                          : c.loocvRms;
+    if (c.score < sel.bestScore) {
+      sel.bestScore = c.score;
+      bestSe = meanSquaredErrorSe(sq);
     }
     sel.candidates.push_back(std::move(c));
   }
@@ -161,7 +177,7 @@ SelectionInfo selectionRecord(const ModelSelection& selection, bool byTracks) {
   for (const ModelCandidate& c : selection.candidates)
     info.candidates.push_back({c.name, c.options.r2, c.options.smoothing, c.loocvRms,
                                c.loocvInteriorRms, byTracks ? c.trackDeviation : nan,
-                               c.effectiveDof});
+                               c.effectiveDof, c.planeOutRms});
   return info;
 }
 

@@ -50,7 +50,8 @@ checks=$((checks + 1)); python3 - cal.json <<'PY' || fail "default selection rul
 import json, sys
 s = json.load(open(sys.argv[1]))["selection"]
 assert s["rule"] == "one_standard_error", s["rule"]
-scores = [c["loocv_interior_rms"] for c in s["candidates"] if c["loocv_interior_rms"] is not None]
+assert s["criterion"] == "plane_out_interior_rms", s["criterion"]  # the snapshot has i,j,k
+scores = [c["plane_out_rms"] for c in s["candidates"] if c["plane_out_rms"] is not None]
 assert min(scores) <= s["objective_value"] <= s["threshold"], (min(scores), s["objective_value"], s["threshold"])
 assert all(c["effective_dof"] is None or 4 <= c["effective_dof"] <= 144 + 1e-6 for c in s["candidates"])
 PY
@@ -59,10 +60,19 @@ checks=$((checks + 1)); python3 - cal.json cal_min.json <<'PY' || fail "minimum 
 import json, sys
 d, m = (json.load(open(f))["selection"] for f in sys.argv[1:])
 assert m["rule"] == "minimum"
-scores = [c["loocv_interior_rms"] for c in m["candidates"] if c["loocv_interior_rms"] is not None]
+scores = [c["plane_out_rms"] for c in m["candidates"] if c["plane_out_rms"] is not None]
 assert abs(m["objective_value"] - min(scores)) <= 1e-12 * min(scores)
-dof = lambda s: next(c["effective_dof"] for c in s["candidates"] if c["loocv_interior_rms"] == s["objective_value"])
+dof = lambda s: next(c["effective_dof"] for c in s["candidates"] if c["plane_out_rms"] == s["objective_value"])
 assert dof(d) <= dof(m) + 1e-9, (dof(d), dof(m))
+PY
+# Without i,j,k there are no lattice planes: the interior leave-one-out scores instead.
+checks=$((checks + 1)); cut -d, -f4- snap.csv > snap_noijk.csv
+expect_ok "fit without lattice indices" "$CLI" fit snap_noijk.csv -o cal_noijk.json
+checks=$((checks + 1)); python3 - cal_noijk.json <<'PY' || fail "no lattice: scored by interior LOOCV"
+import json, sys
+s = json.load(open(sys.argv[1]))["selection"]
+assert s["criterion"] == "loocv_interior_rms", s["criterion"]
+assert all(c["plane_out_rms"] is None for c in s["candidates"])
 PY
 expect_error "fit --selection-rule bogus" "invalid --selection-rule 'best'" "$CLI" fit snap.csv -o cal_bad.json --selection-rule best
 checks=$((checks + 1)); [ ! -e cal_bad.json ] || fail "no file written on a usage error"

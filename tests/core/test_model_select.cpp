@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "brute_force.h"
 #include "fieldcal/errors.h"
@@ -142,6 +143,76 @@ TEST(ModelSelect, OneStandardErrorRuleTakesTheFewestDegreesOfFreedomNearTheBest)
   // On this noisy site the rule does move: a smoother candidate than the minimum's.
   EXPECT_LT(sel.candidates[sel.chosen].effectiveDof, minimum.candidates[minimum.chosen].effectiveDof);
   EXPECT_GT(sel.score, sel.bestScore);
+}
+
+namespace {
+FitProblem latticeProblem(const Snapshot& s) {
+  FitProblem p(s.measuredPoints(), s.truePoints());
+  std::vector<std::array<int, 3>> ijk;
+  for (const auto& n : s.nodes) ijk.push_back(*n.ijk);
+  p.setLatticeIndices(ijk);
+  return p;
+}
+}  // namespace
+
+TEST(ModelSelect, WithLatticeIndicesScoresByLeavingOutPlanes) {
+  // The score is the RMS over interior nodes of refits without each interior lattice
+  // plane (checked by brute force); without indices the same snapshot is scored by LOOCV.
+  auto s = fieldcal::testing::latticeSnapshot(6, 6, 4, 0.6, 21);
+  auto P = s.measuredPoints(), Q = s.truePoints();
+  FitProblem problem = latticeProblem(s);
+  ASSERT_EQ(problem.latticePlanes().size(), 4u + 4u + 2u);
+  const auto candidates = defaultModelCandidates(problem, 0.0);
+  ModelSelection sel = selectModel(problem, candidates, SelectionRule::Minimum);
+  EXPECT_EQ(sel.criterion, "plane_out_interior_rms");
+  double best = 1e300;
+  std::size_t bestIndex = 0;
+  for (std::size_t i = 0; i < sel.candidates.size(); ++i) {
+    const auto& c = sel.candidates[i];
+    double sq = 0;
+    std::size_t n = 0;
+    for (const auto& g : problem.latticePlanes()) {
+      const auto e = fieldcal::testing::bruteForceGroupErrors(P, Q, g, c.options);
+      for (std::size_t a = 0; a < g.size(); ++a)
+        if (problem.interior()[g[a]]) sq += e[a].squaredNorm(), ++n;
+    }
+    const double brute = std::sqrt(sq / double(n));
+    EXPECT_NEAR(c.planeOutRms, brute, 1e-7 * brute) << c.name << " " << c.options.smoothing;
+    EXPECT_DOUBLE_EQ(c.score, c.planeOutRms);
+    if (brute < best) best = brute, bestIndex = i;
+  }
+  EXPECT_EQ(sel.chosen, bestIndex);
+  EXPECT_EQ(selectModel(FitProblem(P, Q), candidates).criterion, "loocv_interior_rms");
+}
+
+TEST(ModelSelect, LeavingOutPlanesChoosesWellBetweenTheNodes) {
+  // Exact nodes on the analytic warp: the ground truth is the error at 500 random points
+  // strictly inside the lattice (not at nodes), where the correction is used. The model
+  // chosen by leaving out planes must be close to the best candidate there.
+  auto s = fieldcal::testing::latticeSnapshot(6, 6, 4, 0.0, 1);
+  FitProblem problem = latticeProblem(s);
+  const ModelSelection sel = selectModel(problem, defaultModelCandidates(problem, 0.0));
+  ASSERT_EQ(sel.criterion, "plane_out_interior_rms");
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Eigen::Vector3d> truth;
+  for (int i = 0; i < 500; ++i) truth.push_back({20 + 200 * u(rng), 20 + 200 * u(rng), 45 + 150 * u(rng)});
+  auto betweenNodesRms = [&](const FitOptions& o) {
+    const Model m = problem.fit(o).model;
+    double sq = 0;
+    for (const auto& q : truth) sq += (m.evaluate(fieldcal::testing::analyticWarp(q)) - q).squaredNorm();
+    return std::sqrt(sq / double(truth.size()));
+  };
+  double best = 1e300;
+  double worst = 0;
+  for (const auto& c : sel.candidates) {
+    best = std::min(best, betweenNodesRms(c.options));
+    worst = std::max(worst, betweenNodesRms(c.options));
+  }
+  // Measured: the choice (hmq) 0.050 cm, the best (rmq) 0.038, the worst (r, lambda = h)
+  // 0.38; hmq and rmq score within 4 % of each other with the planes left out.
+  ASSERT_GT(worst, 5 * best);  // the candidates differ enough for the choice to matter
+  EXPECT_LE(betweenNodesRms(sel.best), 1.5 * best) << "chose " << modelName(sel.best) << " " << sel.best.smoothing;
 }
 
 TEST(ModelSelect, SelectionRuleNamesRoundTrip) {

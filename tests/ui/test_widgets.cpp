@@ -190,14 +190,16 @@ class TestWidgets : public QObject {
     // Exactly one row is marked, and it is the one the rule chose: of the candidates whose
     // score (the leave-one-out RMS over the interior nodes, or over all when few are
     // interior) is within the threshold, the one with the fewest degrees of freedom.
-    QVERIFY(ms.criterion == "loocv_interior_rms" || ms.criterion == "loocv_rms");
+    QVERIFY(ms.criterion == "plane_out_interior_rms" || ms.criterion == "loocv_interior_rms" ||
+            ms.criterion == "loocv_rms");
     QCOMPARE(QString::fromStdString(ms.rule), QStringLiteral("one_standard_error"));
     int marked = -1, simplest = -1;
     for (int r = 0; r < table->rowCount(); ++r) {
       QCOMPARE(table->item(r, 0)->data(Qt::UserRole + 1).toString(), QString::fromStdString(ms.candidates[std::size_t(r)].name));
       QVERIFY(table->item(r, 0)->toolTip().startsWith(QString::fromStdString(ms.candidates[std::size_t(r)].name)));
-      QCOMPARE(table->item(r, 3)->text(), QString::number(ms.candidates[std::size_t(r)].loocvRms, 'g', 4));
-      QCOMPARE(table->item(r, 4)->text(), QString::number(ms.candidates[std::size_t(r)].loocvInteriorRms, 'g', 4));
+      QCOMPARE(table->item(r, 3)->text(), QString::number(ms.candidates[std::size_t(r)].loocvInteriorRms, 'g', 4));
+      QVERIFY(table->item(r, 3)->toolTip().contains(QString::number(ms.candidates[std::size_t(r)].loocvRms, 'g', 4)));
+      QCOMPARE(table->item(r, 4)->text(), QString::number(ms.candidates[std::size_t(r)].planeOutRms, 'g', 4));
       if (table->item(r, 0)->data(Qt::UserRole).toBool()) {
         QCOMPARE(marked, -1);
         marked = r;

@@ -48,6 +48,7 @@ struct SelectionInfo {
     double loocvInteriorRms = 0.0;     // NaN if unknown (older files)
     double trackDeviation = 0.0;       // NaN unless chosen by tracks
     double effectiveDof = 0.0;         // NaN if unknown (older files)
+    double planeOutRms = 0.0;          // NaN unless scored by lattice planes
   };
   std::string criterion;  // "" when no model selection ran
   std::string rule;       // "minimum" or "one_standard_error"; "" in older files

@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 
 #include <memory>
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -94,6 +95,17 @@ struct LeaveOneOut {
   double effectiveDof = 0.0;
 };
 
+// Errors of fits that leave out a whole group of nodes at a time, at the left-out nodes:
+// the block form of Rippa's formula, e_S = -[(M^-1)_SS]^-1 c_S for the full system
+// M c = y (one inverse, then one |S| x |S| solve per group instead of a refit).
+struct GroupsOut {
+  std::vector<Eigen::Vector3d> errors;  // predicted minus target, per (group, member)
+  std::vector<std::size_t> nodes;       // the node of each entry
+  // RMS over the entries whose node is interior (FitProblem::interior); 0 if none.
+  double interiorRms = 0.0;
+  std::size_t interiorCount = 0;
+};
+
 // The nodes of a fit, validated once, with their pairwise squared distances cached so
 // that scans over R^2 do not recompute them.
 class FitProblem {
@@ -120,9 +132,20 @@ class FitProblem {
   // by at least a quarter of their spacing (false on the hull's faces, edges, corners).
   const std::vector<bool>& interior() const { return interior_; }
 
+  // Lattice indices i, j, k of the nodes (a snapshot's i,j,k columns). They define the
+  // lattice planes: every plane i = const (j, k) strictly between the first and the last.
+  // Throws FitError on a size mismatch.
+  void setLatticeIndices(const std::vector<std::array<int, 3>>& ijk);
+  // The interior lattice planes, as groups of node indices (empty without indices).
+  const std::vector<std::vector<std::size_t>>& latticePlanes() const { return planes_; }
+
   // Throws FitError when the options are invalid or the system is singular.
   FitResult fit(const FitOptions& options) const;
   LeaveOneOut leaveOneOut(const FitOptions& options) const;
+  // Leave-a-group-out errors for each group of node indices (each group non-empty, fewer
+  // than all nodes). Throws FitError when a reduced system is singular.
+  GroupsOut leaveGroupsOut(const FitOptions& options,
+                           const std::vector<std::vector<std::size_t>>& groups) const;
 
  private:
   std::vector<Eigen::Vector3d> measured_, truth_;
@@ -132,6 +155,7 @@ class FitProblem {
   double meanNN_ = 0.0;
   double diameter_ = 0.0;
   std::vector<bool> interior_;
+  std::vector<std::vector<std::size_t>> planes_;
 };
 
 // Indices of two measured points closer than `tolerance`, if any.

@@ -1,10 +1,11 @@
 // The recommended automatic fit (`--r2 auto` with no model options): choose kernel,
 // target, polynomial tail and smoothing together, each candidate's R^2 tuned by
-// leave-one-out cross-validation, scored by the leave-one-out RMS error over the interior
-// nodes (Rippa's closed form for every candidate; all nodes when fewer than
-// kMinInteriorNodes are interior), and keep the simplest candidate whose score is within
-// one standard error of the smallest (the one-standard-error rule). See docs/ACCURACY.md
-// for the measurements that chose this criterion and rule.
+// leave-one-out cross-validation, scored by the error at the interior nodes of fits that
+// leave out one interior lattice plane at a time (block Rippa; when the snapshot has
+// lattice indices) or else by the leave-one-out RMS over the interior nodes (all nodes
+// when fewer than kMinInteriorNodes are interior), and keep the simplest candidate whose
+// score is within one standard error of the smallest (the one-standard-error rule). See
+// docs/ACCURACY.md for the measurements that chose this criterion and rule.
 #pragma once
 
 #include <cstddef>
@@ -27,6 +28,9 @@ struct ModelCandidate {
   double score = 0;      // what selectModel ranks by (see ModelSelection::criterion)
   double trackDeviation = 0;  // selectModelByTracks only: max deviation on the choosing tracks
   double effectiveDof = 0;    // trace of the influence matrix (LeaveOneOut::effectiveDof)
+  // Leave-a-lattice-plane-out RMS over the interior nodes (NaN when not computed: the
+  // problem has no lattice indices, or too few interior nodes lie on interior planes).
+  double planeOutRms = 0;
   std::string error;     // why not, when loocvRms is +inf
 };
 
@@ -48,7 +52,8 @@ std::optional<SelectionRule> parseSelectionRule(std::string_view text);
 struct ModelSelection {
   FitOptions best;
   std::size_t chosen = 0;  // index of `best` in candidates
-  std::string criterion;  // "loocv_interior_rms", "loocv_rms" or "track_max_deviation"
+  // "plane_out_interior_rms", "loocv_interior_rms", "loocv_rms" or "track_max_deviation"
+  std::string criterion;
   std::string rule;       // selectionRuleName of the rule that chose
   double score = 0;       // the chosen candidate's value of the criterion
   double bestScore = 0;   // the smallest value of the criterion
@@ -60,7 +65,8 @@ struct ModelSelection {
   std::vector<ModelCandidate> candidates;  // in evaluation order
 };
 
-// Fewer interior nodes than this and selectModel ranks by the LOOCV over all nodes.
+// Fewer interior nodes than this and selectModel ranks by the LOOCV over all nodes (and
+// fewer interior nodes on the interior lattice planes: by the LOOCV, not by planes).
 inline constexpr std::size_t kMinInteriorNodes = 8;
 
 // The base candidate set: HMQ and RMQ (R^2 by LOOCV) and the polyharmonic r and r^3,
