@@ -14,7 +14,9 @@ WORK = sys.argv[2] if len(sys.argv) > 2 else tempfile.mkdtemp(prefix="fieldcal-a
 FIRST, LAST = map(int, (sys.argv[3] if len(sys.argv) > 3 else "1-6").split("-"))
 configs = {
  "auto (default)": [],
- "auto, minimum rule (before 2026-12-15)": ["--selection-rule", "minimum"],
+ "auto, minimum rule": ["--selection-rule", "minimum"],
+ "auto, snapshot without i,j,k (leave-one-out score)": ["NOIJK"],
+ "auto, without i,j,k, minimum rule": ["NOIJK", "--selection-rule", "minimum"],
  "auto + tracks (paper's proposal)": ["--tracks", "TRACKS"],
  "paper (hmq,pos,none,R2=100)": ["--kernel","hmq","--target","position","--poly","none","--r2","100"],
  "hmq pos none loocv": ["--kernel","hmq","--target","position","--poly","none","--r2","loocv"],
@@ -82,6 +84,11 @@ for room in [0, 1]:
             with open(d + "/choosing.csv", "w") as f:
                 f.write(lines[0])
                 f.writelines(l for l in lines[1:] if l.split(",", 1)[0] not in held)
+            # The same snapshot without its lattice indices: auto then scores by the
+            # leave-one-out error instead of leaving out lattice planes.
+            with open(d + "/snapshot.csv") as src, open(d + "/snapshot_noijk.csv", "w") as f:
+                for l in src:
+                    f.write(l if l.startswith("#") else l.split(",", 3)[3])
             sites.append(d)
 
 def check_grid_errors(cal, d):
@@ -101,8 +108,9 @@ for name, args in configs.items():
     row = []
     for d in sites:
         cal = d + "/cal.json"
-        out = subprocess.run([CLI, "fit", d + "/snapshot.csv", "-o", cal, "--json"] +
-                             [resolve(a.replace("TRACKS", d + "/tracks.csv"), spacing[d]) for a in args],
+        snapshot = d + ("/snapshot_noijk.csv" if "NOIJK" in args else "/snapshot.csv")
+        out = subprocess.run([CLI, "fit", snapshot, "-o", cal, "--json"] +
+                             [resolve(a.replace("TRACKS", d + "/tracks.csv"), spacing[d]) for a in args if a != "NOIJK"],
                              capture_output=True, text=True)
         if out.returncode:
             row.append(dict(track=float("nan"), choosing=float("nan"), loocv=float("nan"),

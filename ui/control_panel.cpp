@@ -133,7 +133,7 @@ ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent
   layout->addWidget(fitBox);
 
   // --- the model selection's candidates (what "Best model" and opening a snapshot chose)
-  auto* modelBox = new QGroupBox(tr("Model choice (leave-one-out cross-validation)"), this);
+  auto* modelBox = new QGroupBox(tr("Model choice (cross-validation)"), this);
   auto* modelLayout = new QVBoxLayout(modelBox);
   modelLabel_ = new QLabel(modelBox);
   modelLabel_->setObjectName(QStringLiteral("modelLabel"));
