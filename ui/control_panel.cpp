@@ -6,6 +6,7 @@
 #include <QFormLayout>
 #include <QGridLayout>
 #include <QGroupBox>
+#include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
 #include <QPushButton>
@@ -118,8 +119,9 @@ ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent
   }
   model_ = new QPushButton(tr("Best model (kernel, target, polynomial, λ and R²)"), fitBox);
   model_->setObjectName(QStringLiteral("method_model"));
-  model_->setToolTip(tr("Try HMQ, RMQ, r and r³ on the displacement with a linear tail and the paper's "
-                        "HMQ on the true points, each with R² by leave-one-out, and keep the best — "
+  model_->setToolTip(tr("Try HMQ, RMQ, r and r³ (also smoothed) on the displacement with a linear tail "
+                        "and the paper's HMQ on the true points, each with R² by leave-one-out, score "
+                        "them by leaving out lattice planes, and keep the choice of the rule below — "
                         "what fieldcal-cli fit does by default"));
   buttons->addWidget(model_, 1, 0, 1, 4);
   grid->addLayout(buttons, 3, 0, 1, 3);
@@ -154,6 +156,18 @@ ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent
   models_->setToolTip(tr("Each candidate's R² is tuned by leave-one-out cross-validation (Rippa); of the "
                          "candidates within one standard error of the best score, the smoothest is kept, "
                          "as fieldcal-cli fit does"));
+  auto* ruleRow = new QHBoxLayout;
+  ruleRow->addWidget(new QLabel(tr("Rule"), modelBox));
+  rule_ = new QComboBox(modelBox);
+  rule_->setObjectName(QStringLiteral("selectionRule"));
+  // Item data: the core rule, in the order of SelectionRule.
+  rule_->addItem(tr("smoothest within one standard error"), int(SelectionRule::OneStandardError));
+  rule_->addItem(tr("best score"), int(SelectionRule::Minimum));
+  rule_->setToolTip(tr("How the scores become a choice (fieldcal-cli fit --selection-rule): the smoothest "
+                       "candidate within one standard error of the best score (default; best on the "
+                       "tracks), or the best score itself (a little better on a dense grid)"));
+  ruleRow->addWidget(rule_, 1);
+  modelLayout->addLayout(ruleRow);
   modelLayout->addWidget(modelLabel_);
   modelLayout->addWidget(models_);
   layout->addWidget(modelBox);
@@ -233,6 +247,10 @@ ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent
   connect(tracks_, &QPushButton::clicked, this, [this] { doc_->selectR2(R2Method::Tracks); });
   connect(auto_, &QPushButton::clicked, this, [this] { doc_->selectR2(R2Method::Auto); });
   connect(model_, &QPushButton::clicked, this, [this] { doc_->selectModel(); });
+  connect(rule_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this](int index) {
+    doc_->setSelectionRule(static_cast<SelectionRule>(rule_->itemData(index).toInt()));
+    if (doc_->hasSnapshot()) doc_->selectModel();  // show what the other rule chooses
+  });
 
   connect(doc_, &Document::snapshotChanged, this, [this] {
     rangeFor_ = nullptr;  // new snapshot: new slider range

@@ -45,6 +45,7 @@ class ControlPanel : public QWidget {
   // Trust map: show it, the slice's axis and position, and its figures.
   QCheckBox* trustCheckBox() const { return trustCheck_; }
   QComboBox* trustAxisBox() const { return trustAxis_; }
+  QComboBox* selectionRuleBox() const { return rule_; }
   QSlider* trustSlider() const { return trustPos_; }
   QLabel* trustMapLabel() const { return trustInfo_; }
   static constexpr int kTrustSliderSteps = 100;
@@ -68,6 +69,7 @@ class ControlPanel : public QWidget {
   QDoubleSpinBox* spin_;
   QLabel* unitLabel_;
   QLabel* ratio_;
+  QComboBox* rule_;  // how Best model turns the scores into a choice
   QComboBox* kernel_;
   QComboBox* target_;
   QComboBox* poly_;

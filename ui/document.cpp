@@ -377,13 +377,14 @@ void Document::selectModel(bool userChoice) {
   selectionRunning_ = true;
   const quint64 revision = modelRevision_;
   auto problem = problem_;
+  const SelectionRule rule = selectionRule_;
   selectionWatcher_.setFuture(QtConcurrent::run([=]() {
     SelectionOutcome out;
     out.revision = revision;
     try {
       // What `fieldcal-cli fit` does with no options: smoothing is chosen too, so the
       // current smoothing (perhaps chosen by an earlier selection) is not imposed.
-      out.model = fieldcal::selectModel(*problem, defaultModelCandidates(*problem, 0.0));
+      out.model = fieldcal::selectModel(*problem, defaultModelCandidates(*problem, 0.0), rule);
     } catch (const std::exception& e) {
       out.error = QString::fromUtf8(e.what());
     }

@@ -102,6 +102,9 @@ class Document : public QObject {
   // CLI's default; on by default) or, when off, only R^2 (selectR2 auto) with the current
   // kernel, target and polynomial — for a restored session or options given on the
   // command line.
+  // How selectModel turns the candidates' scores into a choice (as fit --selection-rule).
+  void setSelectionRule(SelectionRule rule) { selectionRule_ = rule; }
+  SelectionRule selectionRule() const { return selectionRule_; }
   void setSelectModelOnOpen(bool on) { selectModelOnOpen_ = on; }
   bool selectModelOnOpen() const { return selectModelOnOpen_; }
   // The last model selection with every candidate's figures; stale once the current
@@ -200,6 +203,7 @@ class Document : public QObject {
   bool selectionRunning_ = false;
   bool curvesRunning_ = false;
 
+  SelectionRule selectionRule_ = SelectionRule::OneStandardError;
   bool selectModelOnOpen_ = true;
   bool openedWithModel_ = false;  // the open's automatic choice was the whole model
   quint64 modelRevision_ = 0;     // bumps on options and snapshot changes (not tracks)

@@ -227,6 +227,32 @@ class TestWidgets : public QObject {
     QVERIFY2(panel.modelLabel()->text().contains(QStringLiteral("Stale")), qPrintable(panel.modelLabel()->text()));
   }
 
+  void selectionRuleBoxRerunsTheChoiceWithThatRule() {
+    Document doc;
+    ControlPanel panel(&doc);
+    panel.show();
+    QString error;
+    QVERIFY(doc.openSnapshot(test::dataFile("snapshot.csv"), &error));
+    QVERIFY(doc.waitForIdle(20000));
+    QCOMPARE(QString::fromStdString(doc.modelSelection()->rule), QStringLiteral("one_standard_error"));
+    panel.selectionRuleBox()->setCurrentIndex(1);  // best score
+    QVERIFY(doc.waitForIdle(20000));
+    QCOMPARE(doc.selectionRule(), SelectionRule::Minimum);
+    const ModelSelection& ms = *doc.modelSelection();
+    QCOMPARE(QString::fromStdString(ms.rule), QStringLiteral("minimum"));
+    // The core's choice with that rule, and the candidate with the smallest score.
+    const ModelSelection expected =
+        fieldcal::selectModel(*doc.problem(), defaultModelCandidates(*doc.problem(), 0.0), SelectionRule::Minimum);
+    QCOMPARE(ms.chosen, expected.chosen);
+    for (const auto& c : ms.candidates) QVERIFY(c.score >= ms.candidates[ms.chosen].score);
+    QCOMPARE(modelName(doc.options()), modelName(expected.best));
+    QCOMPARE(doc.options().smoothing, expected.best.smoothing);
+    // The exported calibration records the rule.
+    const auto cal = doc.makeCurrentCalibration(&error);
+    QVERIFY2(cal, qPrintable(error));
+    QCOMPARE(QString::fromStdString(cal->selection.rule), QStringLiteral("minimum"));
+  }
+
   void trustMapControlsTheLayerAndShowsTheCoreSlice() {
     MainWindow w;
     w.setInteractive(false);
