@@ -327,66 +327,40 @@ FitResult FitProblem::fit(const FitOptions& o) const {
   return r;
 }
 
-GroupsOut FitProblem::leaveGroupsOut(const FitOptions& o,
-                                     const std::vector<std::vector<std::size_t>>& groups) const {
-  detail::validateFitOptions(o, size(), measured_);
-  const int m = polyTermCount(o.poly);
-  detail::ScaledSystem sys;
-  detail::assembleSystem(dist2_, measured_, o, sys);
-  Eigen::MatrixXd Y = detail::assembleTargets(measured_, truth_, o.target, m);
-  detail::DenseLU lu(std::move(sys.matrix));
-  if (!(lu.rcond() >= detail::kMinRcond))
-    throw FitError("the interpolation system is singular or too ill-conditioned");
-  Eigen::MatrixXd X = lu.solve(Y);
-  Eigen::MatrixXd Minv = lu.takeInverse();
-  GroupsOut out;
-  double interiorSq = 0;
-  for (const auto& g : groups) {
-    if (g.empty() || g.size() >= size()) throw FitError("a left-out group must be non-empty and not all nodes");
-    const long k = long(g.size());
-    Eigen::MatrixXd B(k, k), C(k, 3);
-    for (long a = 0; a < k; ++a) {
-      if (g[size_t(a)] >= size()) throw FitError("a left-out group names a node that does not exist");
-      C.row(a) = X.row(long(g[size_t(a)]));
-      for (long b = 0; b < k; ++b) B(a, b) = Minv(long(g[size_t(a)]), long(g[size_t(b)]));
-    }
-    // Block Rippa: the kernel rows of the scaled system are unscaled (D = 1 there).
-    Eigen::FullPivLU<Eigen::MatrixXd> blu(B);
-    if (!blu.isInvertible() || !(blu.rcond() >= detail::kMinRcond))
-      throw FitError("leaving out a group of " + std::to_string(k) + " nodes leaves a singular system");
-    const Eigen::MatrixXd E = -blu.solve(C);
-    for (long a = 0; a < k; ++a) {
-      const std::size_t node = g[size_t(a)];
-      out.errors.push_back(E.row(a).transpose());
-      out.nodes.push_back(node);
-      if (interior_[node]) {
-        interiorSq += E.row(a).squaredNorm();
-        ++out.interiorCount;
-      }
-    }
-  }
-  if (out.interiorCount > 0) out.interiorRms = std::sqrt(interiorSq / double(out.interiorCount));
-  if (!std::isfinite(out.interiorRms)) throw FitError("leave-a-group-out errors are not finite");
-  return out;
-}
+namespace {
 
-LeaveOneOut FitProblem::leaveOneOut(const FitOptions& o) const {
-  detail::validateFitOptions(o, size(), measured_);
-  const long n = long(size());
-  const int m = polyTermCount(o.poly);
+// The solved full system and its inverse: all that Rippa's formula needs, for single
+// nodes and for groups, so one factorisation serves both.
+struct InvertedSystem {
+  Eigen::MatrixXd X;     // coefficients (kernel rows need no unscaling: D = 1 there)
+  Eigen::MatrixXd Minv;  // of the scaled system; its kernel block is unscaled too
+  double rcond = 0.0;
+};
+
+InvertedSystem invertSystem(const Eigen::MatrixXd& dist2, const std::vector<Eigen::Vector3d>& measured,
+                            const std::vector<Eigen::Vector3d>& truth, const FitOptions& o) {
+  detail::validateFitOptions(o, measured.size(), measured);
   detail::ScaledSystem sys;
-  detail::assembleSystem(dist2_, measured_, o, sys);
-  Eigen::MatrixXd Y = detail::assembleTargets(measured_, truth_, o.target, m);
+  detail::assembleSystem(dist2, measured, o, sys);
+  Eigen::MatrixXd Y = detail::assembleTargets(measured, truth, o.target, polyTermCount(o.poly));
   detail::DenseLU lu(std::move(sys.matrix));  // in place: no second N x N matrix
   if (!(lu.rcond() >= detail::kMinRcond))
     throw FitError("the interpolation system is singular or too ill-conditioned");
-  Eigen::MatrixXd X = lu.solve(Y);  // kernel rows need no unscaling (D = 1 there)
-  const double rcond = lu.rcond();
-  Eigen::MatrixXd Minv = lu.takeInverse();
-  // Rippa (1999): the error of the interpolant built without node k, at node k, is
-  // c_k / (M^-1)_kk for the full (augmented) system M c = y.
+  InvertedSystem inv;
+  inv.X = lu.solve(Y);
+  inv.rcond = lu.rcond();
+  inv.Minv = lu.takeInverse();
+  return inv;
+}
+
+// Rippa (1999): the error of the interpolant built without node k, at node k, is
+// c_k / (M^-1)_kk for the full (augmented) system M c = y.
+LeaveOneOut leaveOneOutFrom(const InvertedSystem& inv, const FitOptions& o, const std::vector<bool>& interior) {
+  const long n = long(interior.size());
+  const Eigen::MatrixXd& X = inv.X;
+  const Eigen::MatrixXd& Minv = inv.Minv;
   LeaveOneOut out;
-  out.rcond = rcond;
+  out.rcond = inv.rcond;
   out.errors.resize(size_t(n));
   double sumSq = 0, sum = 0, interiorSq = 0;
   for (long k = 0; k < n; ++k) {
@@ -394,7 +368,7 @@ LeaveOneOut FitProblem::leaveOneOut(const FitOptions& o) const {
     out.errors[size_t(k)] = e;
     double len = e.norm();
     sumSq += len * len;
-    if (interior_[size_t(k)]) {
+    if (interior[size_t(k)]) {
       interiorSq += len * len;
       ++out.interiorCount;
     }
@@ -408,6 +382,60 @@ LeaveOneOut FitProblem::leaveOneOut(const FitOptions& o) const {
                                      Minv.topLeftCorner(n, n).diagonal().sum();
   if (!std::isfinite(out.rms)) throw FitError("leave-one-out errors are not finite");
   return out;
+}
+
+// The block form: e_S = -[(M^-1)_SS]^-1 c_S.
+GroupsOut leaveGroupsOutFrom(const InvertedSystem& inv, const std::vector<std::vector<std::size_t>>& groups,
+                             const std::vector<bool>& interior) {
+  const std::size_t n = interior.size();
+  GroupsOut out;
+  double interiorSq = 0;
+  for (const auto& g : groups) {
+    if (g.empty() || g.size() >= n) throw FitError("a left-out group must be non-empty and not all nodes");
+    const long k = long(g.size());
+    Eigen::MatrixXd B(k, k), C(k, 3);
+    for (long a = 0; a < k; ++a) {
+      if (g[size_t(a)] >= n) throw FitError("a left-out group names a node that does not exist");
+      C.row(a) = inv.X.row(long(g[size_t(a)]));
+      for (long b = 0; b < k; ++b) B(a, b) = inv.Minv(long(g[size_t(a)]), long(g[size_t(b)]));
+    }
+    Eigen::FullPivLU<Eigen::MatrixXd> blu(B);
+    if (!blu.isInvertible() || !(blu.rcond() >= detail::kMinRcond))
+      throw FitError("leaving out a group of " + std::to_string(k) + " nodes leaves a singular system");
+    const Eigen::MatrixXd E = -blu.solve(C);
+    for (long a = 0; a < k; ++a) {
+      const std::size_t node = g[size_t(a)];
+      out.errors.push_back(E.row(a).transpose());
+      out.nodes.push_back(node);
+      if (interior[node]) {
+        interiorSq += E.row(a).squaredNorm();
+        ++out.interiorCount;
+      }
+    }
+  }
+  if (out.interiorCount > 0) out.interiorRms = std::sqrt(interiorSq / double(out.interiorCount));
+  if (!std::isfinite(out.interiorRms)) throw FitError("leave-a-group-out errors are not finite");
+  return out;
+}
+
+}  // namespace
+
+LeaveOneOut FitProblem::leaveOneOut(const FitOptions& o) const {
+  return leaveOneOutFrom(invertSystem(dist2_, measured_, truth_, o), o, interior_);
+}
+
+GroupsOut FitProblem::leaveGroupsOut(const FitOptions& o,
+                                     const std::vector<std::vector<std::size_t>>& groups) const {
+  return leaveGroupsOutFrom(invertSystem(dist2_, measured_, truth_, o), groups, interior_);
+}
+
+CrossValidation FitProblem::crossValidate(const FitOptions& o,
+                                          const std::vector<std::vector<std::size_t>>& groups) const {
+  const InvertedSystem inv = invertSystem(dist2_, measured_, truth_, o);
+  CrossValidation cv;
+  cv.leaveOneOut = leaveOneOutFrom(inv, o, interior_);
+  if (!groups.empty()) cv.groups = leaveGroupsOutFrom(inv, groups, interior_);
+  return cv;
 }
 
 }  // namespace fieldcal

@@ -61,6 +61,8 @@ std::optional<SelectionRule> parseSelectionRule(std::string_view text) {
 
 namespace {
 
+const std::vector<std::vector<std::size_t>> kNoGroups;
+
 // Standard error of the mean of the given squared errors.
 double meanSquaredErrorSe(const std::vector<double>& sq) {
   if (sq.size() < 2) return 0.0;
@@ -102,13 +104,16 @@ ModelSelection selectModel(const FitProblem& problem, const std::vector<FitOptio
       // R^2 by leave-one-out for the multiquadrics, then one leave-one-out at the chosen
       // options gives every figure (polyharmonic kernels: that one is all it costs).
       c.options.r2 = base.kernel.usesR2() ? selectR2(problem, base, R2Method::Loocv).r2 : 0.0;
-      const LeaveOneOut loo = problem.leaveOneOut(c.options);
+      // One factorisation for both the leave-one-out and the left-out planes.
+      const CrossValidation cv =
+          problem.crossValidate(c.options, byPlanes ? problem.latticePlanes() : kNoGroups);
+      const LeaveOneOut& loo = cv.leaveOneOut;
       if (loo.rcond >= kSelectionMinRcond) {
         c.loocvRms = loo.rms;
         c.loocvInteriorRms = loo.interiorRms;
         c.effectiveDof = loo.effectiveDof;
         if (byPlanes) {
-          const GroupsOut go = problem.leaveGroupsOut(c.options, problem.latticePlanes());
+          const GroupsOut& go = cv.groups;
           c.planeOutRms = go.interiorRms;
           for (std::size_t e = 0; e < go.errors.size(); ++e)
             if (interior[go.nodes[e]]) sq.push_back(go.errors[e].squaredNorm());
@@ -139,19 +144,18 @@ ModelSelection selectModel(const FitProblem& problem, const std::vector<FitOptio
                       ? sel.bestScore
                       : std::sqrt(sel.bestScore * sel.bestScore + bestSe);
   // Of the accepted candidates, the fewest degrees of freedom (Minimum accepts only the
-  // best score, so this is the smallest score; ties of either kind: the smaller score,
-  // then the earlier candidate).
+  // best score, so this is the smallest score); equal degrees of freedom (all the
+  // interpolants have N): the smaller score, then the earlier candidate.
+  auto preferred = [](const ModelCandidate& a, const ModelCandidate& b) {
+    const double tol = 1e-9 * std::max(a.effectiveDof, b.effectiveDof);
+    if (std::abs(a.effectiveDof - b.effectiveDof) > tol) return a.effectiveDof < b.effectiveDof;
+    return a.score < b.score;
+  };
   bool found = false;
   for (std::size_t i = 0; i < sel.candidates.size(); ++i) {
-    const ModelCandidate& c = sel.candidates[i];
-    if (!(c.score <= sel.threshold)) continue;
-    const ModelCandidate& b = sel.candidates[sel.chosen];
-    const bool simpler = found && c.effectiveDof < b.effectiveDof - 1e-9 * b.effectiveDof;
-    const bool sameDof = found && !simpler && !(b.effectiveDof < c.effectiveDof - 1e-9 * c.effectiveDof);
-    if (!found || simpler || (sameDof && c.score < b.score)) {
-      sel.chosen = i;
-      found = true;
-    }
+    if (!(sel.candidates[i].score <= sel.threshold)) continue;
+    if (!found || preferred(sel.candidates[i], sel.candidates[sel.chosen])) sel.chosen = i;
+    found = true;
   }
   const ModelCandidate& c = sel.candidates[sel.chosen];
   sel.best = c.options;

@@ -106,6 +106,12 @@ struct GroupsOut {
   std::size_t interiorCount = 0;
 };
 
+// Both kinds from one factorisation of the full system.
+struct CrossValidation {
+  LeaveOneOut leaveOneOut;
+  GroupsOut groups;  // empty without groups
+};
+
 // The nodes of a fit, validated once, with their pairwise squared distances cached so
 // that scans over R^2 do not recompute them.
 class FitProblem {
@@ -146,6 +152,9 @@ class FitProblem {
   // than all nodes). Throws FitError when a reduced system is singular.
   GroupsOut leaveGroupsOut(const FitOptions& options,
                            const std::vector<std::vector<std::size_t>>& groups) const;
+  // leaveOneOut and leaveGroupsOut (when `groups` is not empty) from one factorisation.
+  CrossValidation crossValidate(const FitOptions& options,
+                                const std::vector<std::vector<std::size_t>>& groups) const;
 
  private:
   std::vector<Eigen::Vector3d> measured_, truth_;
