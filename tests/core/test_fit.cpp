@@ -98,6 +98,20 @@ TEST(Fit, ConstantTailReproducesConstantShift) {
     EXPECT_LT((r.model.evaluate(q) - (q + Eigen::Vector3d(5, -2, 1))).norm(), 1e-9);
 }
 
+namespace {
+// The options the cross-validation tests use for a combination (R^2 = 900 cm^2; with a
+// linear tail also smoothing, so the formulas are checked with lambda > 0 too).
+FitOptions crossValidationOptions(const Combo& c) {
+  FitOptions o;
+  o.kernel = c.kernel;
+  o.target = c.target;
+  o.poly = c.poly;
+  o.r2 = 900;
+  o.smoothing = c.poly == PolyTail::Linear ? 0.5 : 0.0;
+  return o;
+}
+}  // namespace
+
 TEST(Fit, RippaLeaveOneOutEqualsBruteForce) {
   Snapshot s = latticeSnapshot(4, 4, 3, 0.5, 11);
   auto P = s.measuredPoints();
@@ -105,12 +119,7 @@ TEST(Fit, RippaLeaveOneOutEqualsBruteForce) {
   FitProblem problem(P, Q);
   for (const Combo& c : allCombos()) {
     SCOPED_TRACE(c.kernel.name() + " " + targetName(c.target) + " " + polyName(c.poly));
-    FitOptions o;
-    o.kernel = c.kernel;
-    o.target = c.target;
-    o.poly = c.poly;
-    o.r2 = 900;
-    o.smoothing = c.poly == PolyTail::Linear ? 0.5 : 0.0;  // also covers smoothing
+    const FitOptions o = crossValidationOptions(c);
     LeaveOneOut loo = problem.leaveOneOut(o);
     for (std::size_t k = 0; k < P.size(); ++k) {
       Eigen::Vector3d brute = fieldcal::testing::bruteForceLooError(P, Q, k, o);
@@ -136,12 +145,7 @@ TEST(Fit, BlockRippaLeaveAGroupOutEqualsBruteForceRefits) {
   groups.push_back({0, 7, 21, 42, 63});
   for (const Combo& c : allCombos()) {
     SCOPED_TRACE(c.kernel.name() + " " + targetName(c.target) + " " + polyName(c.poly));
-    FitOptions o;
-    o.kernel = c.kernel;
-    o.target = c.target;
-    o.poly = c.poly;
-    o.r2 = 900;
-    o.smoothing = c.poly == PolyTail::Linear ? 0.5 : 0.0;  // also covers smoothing
+    const FitOptions o = crossValidationOptions(c);
     const GroupsOut go = problem.leaveGroupsOut(o, groups);
     std::size_t e = 0, interior = 0;
     double sq = 0;

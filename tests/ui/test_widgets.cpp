@@ -66,6 +66,11 @@ void answerNextMessageBox(QMessageBox::StandardButton button, QString* text, boo
   timer->start(30);
 }
 
+// Opens the test snapshot and waits for what opening starts (the model selection).
+bool openAndSettle(Document& doc, QString* error) {
+  return doc.openSnapshot(test::dataFile("snapshot.csv"), error) && doc.waitForIdle(20000);
+}
+
 class TestWidgets : public QObject {
   Q_OBJECT
 
@@ -132,8 +137,7 @@ class TestWidgets : public QObject {
     ControlPanel panel(&doc);
     panel.show();
     QString error;
-    QVERIFY(doc.openSnapshot(test::dataFile("snapshot.csv"), &error));
-    QVERIFY(doc.waitForIdle(20000));
+    QVERIFY(openAndSettle(doc, &error));  // chooses the model
     QSignalSpy sel(&doc, &Document::selectionFinished);
     QTest::mouseClick(panel.methodButton(QStringLiteral("model")), Qt::LeftButton);
     QVERIFY(sel.wait(20000) || sel.count() == 1);
@@ -162,8 +166,7 @@ class TestWidgets : public QObject {
     Document doc;
     ControlPanel panel(&doc);
     QString error;
-    QVERIFY(doc.openSnapshot(test::dataFile("snapshot.csv"), &error));
-    QVERIFY(doc.waitForIdle(20000));
+    QVERIFY(openAndSettle(doc, &error));  // chooses the model
     FitOptions o = doc.options();
     o.kernel = Kernel::polyharmonic(3);
     o.poly = PolyTail::Linear;
@@ -181,8 +184,7 @@ class TestWidgets : public QObject {
     ControlPanel panel(&doc);
     panel.show();
     QString error;
-    QVERIFY(doc.openSnapshot(test::dataFile("snapshot.csv"), &error));  // chooses the model
-    QVERIFY(doc.waitForIdle(20000));
+    QVERIFY(openAndSettle(doc, &error));  // chooses the model
     QVERIFY(doc.modelSelection());
     const ModelSelection& ms = *doc.modelSelection();
     QTableWidget* table = panel.modelTable();
@@ -232,8 +234,7 @@ class TestWidgets : public QObject {
     ControlPanel panel(&doc);
     panel.show();
     QString error;
-    QVERIFY(doc.openSnapshot(test::dataFile("snapshot.csv"), &error));
-    QVERIFY(doc.waitForIdle(20000));
+    QVERIFY(openAndSettle(doc, &error));  // chooses the model
     QCOMPARE(QString::fromStdString(doc.modelSelection()->rule), QStringLiteral("one_standard_error"));
     panel.selectionRuleBox()->setCurrentIndex(1);  // best score
     QVERIFY(doc.waitForIdle(20000));
