@@ -34,7 +34,9 @@ add_library(fieldcal_ui STATIC
   plot_widget.cpp
   plot_widget.h
   control_panel.cpp
+  control_panel_models.cpp
   control_panel.h
+  panel_text.h
   plot_panel.cpp
   plot_panel.h
   main_window.cpp
