@@ -22,7 +22,11 @@ add_library(fieldcal_core SHARED
   src/corrector.cpp
   src/calibration.cpp
   src/r2_select.cpp
+  src/model_spec.cpp
+  src/kfold.cpp
+  src/simple_models.cpp
   src/model_select.cpp
+  src/recommended_fit.cpp
   src/quality.cpp
   src/trust_map.cpp
   src/evaluate.cpp

@@ -9,6 +9,7 @@
 #include "fieldcal/errors.h"
 #include "fieldcal/io_util.h"
 #include "fieldcal/rotation.h"
+#include "model_spec_json.h"
 
 namespace fieldcal {
 
@@ -129,13 +130,18 @@ json candidatesJson(const SelectionInfo& s) {
   json a = json::array();
   for (const auto& c : s.candidates)
     a.push_back({{"model", c.model},
+                 {"form", c.form},
                  {"r2", num(c.r2)},
                  {"smoothing", num(c.smoothing)},
+                 {"held_out_mean", num(c.heldOutMean)},
+                 {"held_out_se", num(c.heldOutSe)},
+                 {"held_out_p95", num(c.heldOutP95)},
+                 {"held_out_max", num(c.heldOutMax)},
+                 {"paired_se", num(c.pairedSe)},
+                 {"loocv_mean", num(c.loocvMean)},
                  {"loocv_rms", num(c.loocvRms)},
-                 {"loocv_interior_rms", num(c.loocvInteriorRms)},
-                 {"track_deviation", num(c.trackDeviation)},
                  {"effective_dof", num(c.effectiveDof)},
-                 {"plane_out_rms", num(c.planeOutRms)}});
+                 {"track_deviation", num(c.trackDeviation)}});
   return a;
 }
 
@@ -185,6 +191,8 @@ std::string calibrationToJson(const Calibration& c) {
       {"format", kCalibrationFormat},
       {"version", kCalibrationVersion},
       {"units", unitName(c.unit)},
+      {"model_form", modelFormName(m.form)},
+      {"model_spec", detail::modelSpecJson(c.spec)},
       {"kernel", m.kernel.name()},
       {"kernel_family", m.kernel.family == KernelFamily::Multiquadric ? "multiquadric" : "polyharmonic"},
       {"mu", m.kernel.exponent},
@@ -206,6 +214,11 @@ std::string calibrationToJson(const Calibration& c) {
         {"criterion", c.selection.criterion},
         {"rule", c.selection.rule},
         {"threshold", num(c.selection.threshold)},
+        {"folds", c.selection.folds},
+        {"fold_seed", c.selection.foldSeed},
+        {"chosen", c.selection.chosen},
+        {"fell_back", c.selection.fellBack},
+        {"note", c.selection.note},
         {"candidates", candidatesJson(c.selection)}}},
       {"diagnostics",
        {{"max_node_residual", num(c.diagnostics.maxNodeResidual)},
@@ -370,21 +383,47 @@ Calibration parseCalibration(std::string_view text, const std::string& source) {
     c.selection.criterion = optString(*s, "criterion");
     c.selection.rule = optString(*s, "rule");
     c.selection.threshold = optNumber(*s, "threshold");
+    c.selection.note = optString(*s, "note");
+    if (auto f = s->find("folds"); f != s->end()) {
+      if (!f->is_number_integer() || f->get<long long>() < 0 || f->get<long long>() > 1000000)
+        rd.fail("'selection.folds' must be a small non-negative integer");
+      c.selection.folds = int(f->get<long long>());
+    }
+    if (auto f = s->find("fold_seed"); f != s->end()) {
+      if (!f->is_number_unsigned()) rd.fail("'selection.fold_seed' must be a non-negative integer");
+      c.selection.foldSeed = f->get<std::uint64_t>();
+    }
+    if (auto f = s->find("fell_back"); f != s->end()) {
+      if (!f->is_boolean()) rd.fail("'selection.fell_back' must be true or false");
+      c.selection.fellBack = f->get<bool>();
+    }
     if (auto cand = s->find("candidates"); cand != s->end() && cand->is_array()) {
       if (cand->size() > 64) rd.fail("'selection.candidates' has too many entries");
       for (const auto& e : *cand) {
         if (!e.is_object()) rd.fail("'selection.candidates' entries must be objects");
         SelectionInfo::Candidate k;
         k.model = optString(e, "model");
+        k.form = e.contains("form") ? optString(e, "form") : std::string("interpolant");
+        if (!parseModelForm(k.form)) rd.fail("'selection.candidates' has an unknown form '" + k.form + "'");
         k.r2 = optNumber(e, "r2");
-        k.loocvRms = optNumber(e, "loocv_rms");
         k.smoothing = e.contains("smoothing") ? optNumber(e, "smoothing") : 0.0;
-        k.loocvInteriorRms = optNumber(e, "loocv_interior_rms");
-        k.trackDeviation = optNumber(e, "track_deviation");
+        k.heldOutMean = optNumber(e, "held_out_mean");
+        k.heldOutSe = optNumber(e, "held_out_se");
+        k.heldOutP95 = optNumber(e, "held_out_p95");
+        k.heldOutMax = optNumber(e, "held_out_max");
+        k.pairedSe = optNumber(e, "paired_se");
+        k.loocvMean = optNumber(e, "loocv_mean");
+        k.loocvRms = optNumber(e, "loocv_rms");
         k.effectiveDof = optNumber(e, "effective_dof");
-        k.planeOutRms = optNumber(e, "plane_out_rms");
+        k.trackDeviation = optNumber(e, "track_deviation");
         c.selection.candidates.push_back(k);
       }
+    }
+    if (auto f = s->find("chosen"); f != s->end()) {
+      if (!f->is_number_integer() || f->get<long long>() < -1 ||
+          f->get<long long>() >= static_cast<long long>(c.selection.candidates.size()))
+        rd.fail("'selection.chosen' must index 'selection.candidates' (or be -1)");
+      c.selection.chosen = long(f->get<long long>());
     }
   }
   if (auto d = j.find("diagnostics"); d != j.end() && d->is_object()) {
@@ -420,6 +459,49 @@ Calibration parseCalibration(std::string_view text, const std::string& source) {
     if (!nv.is_array() || nv.size() != n) rd.fail("'orientation.node_values' must have node_count entries");
     for (size_t i = 0; i < n; ++i) c.nodeRotations.push_back(quat(nv[i], "orientation.node_values"));
     m.orientation = std::move(om);
+  }
+
+  // The form: a simple model (none, rigid, affine) holds its transform in the tail of the
+  // displacement alone; anything else in it was not written by fieldcal.
+  if (auto f = j.find("model_form"); f != j.end()) {
+    auto form = parseModelForm(rd.string(*f, "model_form"));
+    if (!form) rd.fail("'model_form' must be interpolant, none, rigid or affine");
+    m.form = *form;
+  }
+  if (m.form != ModelForm::Interpolant) {
+    const std::string name = modelFormName(m.form);
+    for (const auto& a : m.coefficients)
+      if (!a.isZero(0)) rd.fail("a '" + name + "' model must have zero kernel coefficients");
+    if (m.orientation) rd.fail("a '" + name + "' model carries no orientation model");
+    if (m.target != Target::Displacement) rd.fail("a '" + name + "' model must have target displacement");
+    if (m.form == ModelForm::None && !m.polyCoefficients.isZero(0))
+      rd.fail("a 'none' model must have a zero polynomial");
+    if (m.form == ModelForm::Rigid) {
+      const Eigen::Matrix3d R = m.polyCoefficients.bottomRows<3>().transpose() + Eigen::Matrix3d::Identity();
+      if (!((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() <= 1e-9) ||
+          !(R.determinant() > 0))
+        rd.fail("a 'rigid' model's linear part is not a rotation");
+    }
+  }
+  if (auto sp = j.find("model_spec"); sp != j.end() && !sp->is_null()) {
+    c.spec = detail::modelSpecFromJson(*sp, source);
+    const ModelSpec& s = c.spec;
+    const bool same = s.form.value == m.form && s.kernel.value == m.kernel && s.target.value == m.target &&
+                      s.tail.value == m.poly && (!m.kernel.usesR2() || s.r2.value == m.r2) &&
+                      (m.form != ModelForm::Interpolant || s.smoothing.value == m.smoothing);
+    if (!same) rd.fail("'model_spec' does not describe the model stored in the file");
+  } else {
+    // Files written before the specification was recorded: the model's parts, with no
+    // record of who set them.
+    ModelSpec& s = c.spec;
+    s.form = {m.form, PartOrigin::Default, ""};
+    s.kernel = {m.kernel, PartOrigin::Default, ""};
+    s.target = {m.target, PartOrigin::Default, ""};
+    s.tail = {m.poly, PartOrigin::Default, ""};
+    s.r2 = {m.r2, PartOrigin::Default, ""};
+    s.smoothing = {m.smoothing, PartOrigin::Default, ""};
+    if (auto method = parseR2Method(c.selection.method)) s.method = *method;
+    else s.method = R2Method::Fixed;
   }
 
   // The mapping must reproduce the values recorded at fit time: this catches altered

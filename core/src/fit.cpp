@@ -40,6 +40,22 @@ std::optional<PolyTail> parsePoly(std::string_view s) {
   return std::nullopt;
 }
 
+const char* modelFormName(ModelForm f) {
+  switch (f) {
+    case ModelForm::Interpolant: return "interpolant";
+    case ModelForm::None: return "none";
+    case ModelForm::Rigid: return "rigid";
+    case ModelForm::Affine: return "affine";
+  }
+  return "interpolant";
+}
+
+std::optional<ModelForm> parseModelForm(std::string_view s) {
+  for (ModelForm f : {ModelForm::Interpolant, ModelForm::None, ModelForm::Rigid, ModelForm::Affine})
+    if (s == modelFormName(f)) return f;
+  return std::nullopt;
+}
+
 int polyTermCount(PolyTail p) { return p == PolyTail::None ? 0 : p == PolyTail::Constant ? 1 : 4; }
 
 Eigen::Vector3d Model::evaluate(const Eigen::Vector3d& p) const {
@@ -80,8 +96,7 @@ std::optional<std::pair<std::size_t, std::size_t>> findCoincidentPoints(
 
 namespace detail {
 
-void validateFitOptions(const FitOptions& o, std::size_t nodes,
-                        const std::vector<Eigen::Vector3d>& measured) {
+void validateFitOptions(const FitOptions& o, std::size_t nodes, int tailTerms, bool coplanar) {
   if (o.kernel.usesR2() && !(std::isfinite(o.r2) && o.r2 > 0))
     throw FitError("R^2 must be a positive finite number (got " + formatDouble(o.r2) + ")");
   if (!(std::isfinite(o.smoothing) && o.smoothing >= 0))
@@ -92,30 +107,21 @@ void validateFitOptions(const FitOptions& o, std::size_t nodes,
   if (degree < o.kernel.minimumPolyDegree())
     throw FitError("kernel " + o.kernel.name() + " needs at least a " +
                    (o.kernel.minimumPolyDegree() == 0 ? "constant" : "linear") +
-                   " polynomial tail (--poly)");
-  std::size_t terms = std::size_t(polyTermCount(o.poly));
+                   " polynomial tail");
+  std::size_t terms = std::size_t(tailTerms);
   if (nodes < terms + 1)
     throw FitError("too few nodes (" + std::to_string(nodes) + ") for a " + polyName(o.poly) +
                    " polynomial tail: need at least " + std::to_string(terms + 1));
-  if (o.poly == PolyTail::Linear) {
-    // The side conditions are rank-deficient when the points do not span 3D.
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const auto& p : measured) mean += p;
-    mean /= double(measured.size());
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (const auto& p : measured) cov += (p - mean) * (p - mean).transpose();
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
-    auto ev = es.eigenvalues();
-    if (!(ev(0) > 1e-18 * ev(2)))
-      throw FitError("the measured points are (nearly) coplanar: a linear polynomial tail "
-                     "needs nodes that span all three dimensions (use --poly constant or none)");
-  }
+  if (o.poly == PolyTail::Linear && !o.tailInPlane && coplanar)
+    throw FitError("the measured points are coplanar: a linear tail across their plane is not "
+                   "determined (fit the linear tail in the plane: --poly plane)");
 }
 
 void assembleSystem(const Eigen::MatrixXd& dist2, const std::vector<Eigen::Vector3d>& measured,
-                    const FitOptions& o, ScaledSystem& sys) {
+                    const FitOptions& o, const Eigen::Matrix3Xd& tailAxes, ScaledSystem& sys) {
   const long n = dist2.rows();
-  const long m = polyTermCount(o.poly);
+  const long axes = o.poly == PolyTail::Linear ? tailAxes.cols() : 0;
+  const long m = o.poly == PolyTail::None ? 0 : 1 + axes;
   Eigen::MatrixXd& M = sys.matrix;
   M.setZero(n + m, n + m);
   double maxKernel = 0;
@@ -132,17 +138,15 @@ void assembleSystem(const Eigen::MatrixXd& dist2, const std::vector<Eigen::Vecto
   if (m == 0) return;
   if (!(maxKernel > 0)) maxKernel = 1;
   sys.scale(n) = maxKernel;  // the constant column's entries are 1
-  if (m == 4)
-    for (long k = 0; k < 3; ++k) {
-      double maxAbs = 0;
-      for (const auto& p : measured) maxAbs = std::max(maxAbs, std::abs(p[k]));
-      sys.scale(n + 1 + k) = maxAbs > 0 ? maxKernel / maxAbs : 1.0;
-    }
+  for (long k = 0; k < axes; ++k) {
+    double maxAbs = 0;
+    for (const auto& p : measured) maxAbs = std::max(maxAbs, std::abs(tailAxes.col(k).dot(p)));
+    sys.scale(n + 1 + k) = maxAbs > 0 ? maxKernel / maxAbs : 1.0;
+  }
   for (long i = 0; i < n; ++i) {
     M(i, n) = M(n, i) = sys.scale(n);
-    if (m == 4)
-      for (long k = 0; k < 3; ++k)
-        M(i, n + 1 + k) = M(n + 1 + k, i) = measured[size_t(i)][k] * sys.scale(n + 1 + k);
+    for (long k = 0; k < axes; ++k)
+      M(i, n + 1 + k) = M(n + 1 + k, i) = tailAxes.col(k).dot(measured[size_t(i)]) * sys.scale(n + 1 + k);
   }
 }
 
@@ -220,6 +224,28 @@ FitProblem::FitProblem(std::vector<Eigen::Vector3d> measured, std::vector<Eigen:
       interior_[i] = depth >= 0.25 * trueSpacing;
     }
   }
+  // Planar nodes (a board, a desk): the tail's normal term would be fitted to the noise of
+  // the readings across the plane, or be singular when they are exactly coplanar.
+  auto spread = [](const std::vector<Eigen::Vector3d>& pts) {
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& p : pts) mean += p;
+    mean /= double(pts.size());
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (const auto& p : pts) cov += (p - mean) * (p - mean).transpose();
+    return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov / double(pts.size()));
+  };
+  const auto measuredSpread = spread(measured_);
+  const auto trueSpread = spread(truth_);
+  const double trueThickness = std::sqrt(std::max(0.0, trueSpread.eigenvalues()(0)));
+  const Eigen::Vector3d mev = measuredSpread.eigenvalues();
+  measuredCoplanar_ = !(mev(0) > 1e-18 * mev(2));
+  planar_ = trueThickness < 0.1 * trueSpacing || measuredCoplanar_;
+  planeNormal_ = measuredSpread.eigenvectors().col(0).normalized();
+  planeAxes_ = measuredSpread.eigenvectors().rightCols<2>();
+}
+
+int FitProblem::tailTermCount(const FitOptions& o) const {
+  return o.poly == PolyTail::None ? 0 : o.poly == PolyTail::Constant ? 1 : 1 + int(tailAxes(o.tailInPlane).cols());
 }
 
 void FitProblem::setOrientations(const std::vector<Eigen::Quaterniond>& measured,
@@ -258,13 +284,14 @@ FitProblem::FitProblem(FitProblem&&) noexcept = default;
 FitProblem& FitProblem::operator=(FitProblem&&) noexcept = default;
 
 FitResult FitProblem::fit(const FitOptions& o) const {
-  detail::validateFitOptions(o, size(), measured_);
+  const int m = tailTermCount(o);
+  detail::validateFitOptions(o, size(), m, measuredCoplanar_);
+  const Eigen::Matrix3Xd& axes = tailAxes(o.tailInPlane);
   const long n = long(size());
-  const int m = polyTermCount(o.poly);
   const bool reuse = n + m < kWorkspaceReuseLimit;
   detail::ScaledSystem sys;
   if (reuse) sys.matrix = std::move(threadWorkspace());
-  detail::assembleSystem(dist2_, measured_, o, sys);
+  detail::assembleSystem(dist2_, measured_, o, axes, sys);
   // The targets' polynomial rows are zero, so D y = y.
   Eigen::MatrixXd Y = detail::assembleTargets(measured_, truth_, o.target, m);
   const bool rot = hasOrientations();
@@ -291,8 +318,7 @@ FitResult FitProblem::fit(const FitOptions& o) const {
     for (long j = 0; j < n; ++j) e += o.kernel(dist2_(i, j), o.r2) * X.block<1, 3>(j, 0);
     e += o.kernel.definitenessSign() * o.smoothing * X.block<1, 3>(i, 0);
     if (m >= 1) e += X.block<1, 3>(n, 0);
-    if (m == 4)
-      for (long k = 0; k < 3; ++k) e += measured_[size_t(i)][k] * X.block<1, 3>(n + 1 + k, 0);
+    for (long k = 0; k + 1 < m; ++k) e += axes.col(k).dot(measured_[size_t(i)]) * X.block<1, 3>(n + 1 + k, 0);
     double len = e.norm();
     maxRes = std::max(maxRes, len);
     sumSq += len * len;
@@ -313,15 +339,17 @@ FitResult FitProblem::fit(const FitOptions& o) const {
   model.centers = measured_;
   model.coefficients.resize(size_t(n));
   for (long i = 0; i < n; ++i) model.coefficients[size_t(i)] = X.block<1, 3>(i, 0).transpose();
+  // The tail in x, y, z: sum over axes a of (a . p) d_a, so row k of the linear terms is
+  // sum_a a_k d_a (the in-plane tail has no term along the normal).
   if (m >= 1) model.polyCoefficients.row(0) = X.block<1, 3>(n, 0);
-  if (m == 4) model.polyCoefficients.bottomRows<3>() = X.block<3, 3>(n + 1, 0);
+  if (m > 1) model.polyCoefficients.bottomRows<3>() = axes * X.block(n + 1, 0, m - 1, 3);
   if (rot) {
     OrientationModel om;
     om.reference = rotationReference_;
     om.coefficients.resize(size_t(n));
     for (long i = 0; i < n; ++i) om.coefficients[size_t(i)] = X.block<1, 3>(i, 3).transpose();
     if (m >= 1) om.polyCoefficients.row(0) = X.block<1, 3>(n, 3);
-    if (m == 4) om.polyCoefficients.bottomRows<3>() = X.block<3, 3>(n + 1, 3);
+    if (m > 1) om.polyCoefficients.bottomRows<3>() = axes * X.block(n + 1, 3, m - 1, 3);
     model.orientation = std::move(om);
   }
   return r;
@@ -329,36 +357,14 @@ FitResult FitProblem::fit(const FitOptions& o) const {
 
 namespace {
 
-// The solved full system and its inverse: all that Rippa's formula needs, for single
-// nodes and for groups, so one factorisation serves both.
-struct InvertedSystem {
-  Eigen::MatrixXd X;     // coefficients (kernel rows need no unscaling: D = 1 there)
-  Eigen::MatrixXd Minv;  // of the scaled system; its kernel block is unscaled too
-  double rcond = 0.0;
-};
-
-InvertedSystem invertSystem(const Eigen::MatrixXd& dist2, const std::vector<Eigen::Vector3d>& measured,
-                            const std::vector<Eigen::Vector3d>& truth, const FitOptions& o) {
-  detail::validateFitOptions(o, measured.size(), measured);
-  detail::ScaledSystem sys;
-  detail::assembleSystem(dist2, measured, o, sys);
-  Eigen::MatrixXd Y = detail::assembleTargets(measured, truth, o.target, polyTermCount(o.poly));
-  detail::DenseLU lu(std::move(sys.matrix));  // in place: no second N x N matrix
-  if (!(lu.rcond() >= detail::kMinRcond))
-    throw FitError("the interpolation system is singular or too ill-conditioned");
-  InvertedSystem inv;
-  inv.X = lu.solve(Y);
-  inv.rcond = lu.rcond();
-  inv.Minv = lu.takeInverse();
-  return inv;
-}
+using InvertedSystem = SystemInverse;
 
 // Rippa (1999): the error of the interpolant built without node k, at node k, is
 // c_k / (M^-1)_kk for the full (augmented) system M c = y.
 LeaveOneOut leaveOneOutFrom(const InvertedSystem& inv, const FitOptions& o, const std::vector<bool>& interior) {
   const long n = long(interior.size());
-  const Eigen::MatrixXd& X = inv.X;
-  const Eigen::MatrixXd& Minv = inv.Minv;
+  const Eigen::MatrixXd& X = inv.coefficients;
+  const Eigen::MatrixXd& Minv = inv.inverse;
   LeaveOneOut out;
   out.rcond = inv.rcond;
   out.errors.resize(size_t(n));
@@ -396,8 +402,8 @@ GroupsOut leaveGroupsOutFrom(const InvertedSystem& inv, const std::vector<std::v
     Eigen::MatrixXd B(k, k), C(k, 3);
     for (long a = 0; a < k; ++a) {
       if (g[size_t(a)] >= n) throw FitError("a left-out group names a node that does not exist");
-      C.row(a) = inv.X.row(long(g[size_t(a)]));
-      for (long b = 0; b < k; ++b) B(a, b) = inv.Minv(long(g[size_t(a)]), long(g[size_t(b)]));
+      C.row(a) = inv.coefficients.row(long(g[size_t(a)]));
+      for (long b = 0; b < k; ++b) B(a, b) = inv.inverse(long(g[size_t(a)]), long(g[size_t(b)]));
     }
     Eigen::FullPivLU<Eigen::MatrixXd> blu(B);
     if (!blu.isInvertible() || !(blu.rcond() >= detail::kMinRcond))
@@ -420,18 +426,34 @@ GroupsOut leaveGroupsOutFrom(const InvertedSystem& inv, const std::vector<std::v
 
 }  // namespace
 
+SystemInverse FitProblem::invert(const FitOptions& o) const {
+  const int m = tailTermCount(o);
+  detail::validateFitOptions(o, size(), m, measuredCoplanar_);
+  detail::ScaledSystem sys;
+  detail::assembleSystem(dist2_, measured_, o, tailAxes(o.tailInPlane), sys);
+  Eigen::MatrixXd Y = detail::assembleTargets(measured_, truth_, o.target, m);
+  detail::DenseLU lu(std::move(sys.matrix));  // in place: no second N x N matrix
+  if (!(lu.rcond() >= detail::kMinRcond))
+    throw FitError("the interpolation system is singular or too ill-conditioned");
+  SystemInverse inv;
+  inv.coefficients = lu.solve(Y);
+  inv.rcond = lu.rcond();
+  inv.inverse = lu.takeInverse();
+  return inv;
+}
+
 LeaveOneOut FitProblem::leaveOneOut(const FitOptions& o) const {
-  return leaveOneOutFrom(invertSystem(dist2_, measured_, truth_, o), o, interior_);
+  return leaveOneOutFrom(invert(o), o, interior_);
 }
 
 GroupsOut FitProblem::leaveGroupsOut(const FitOptions& o,
                                      const std::vector<std::vector<std::size_t>>& groups) const {
-  return leaveGroupsOutFrom(invertSystem(dist2_, measured_, truth_, o), groups, interior_);
+  return leaveGroupsOutFrom(invert(o), groups, interior_);
 }
 
 CrossValidation FitProblem::crossValidate(const FitOptions& o,
                                           const std::vector<std::vector<std::size_t>>& groups) const {
-  const InvertedSystem inv = invertSystem(dist2_, measured_, truth_, o);
+  const SystemInverse inv = invert(o);
   CrossValidation cv;
   cv.leaveOneOut = leaveOneOutFrom(inv, o, interior_);
   if (!groups.empty()) cv.groups = leaveGroupsOutFrom(inv, groups, interior_);

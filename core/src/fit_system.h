@@ -2,7 +2,8 @@
 // leave-one-out cross-validation.
 //
 //   [ A + lambda I   P ] [ c ]   [ y ]      A_ij = phi(|P_i - P_j|),
-//   [ P^T            0 ] [ d ] = [ 0 ]      P = [1 x y z] (the polynomial tail's columns)
+//   [ P^T            0 ] [ d ] = [ 0 ]      P = [1 x y z] (the polynomial tail's columns;
+//                                          [1 u v] in the plane of planar nodes)
 //
 // The side conditions P^T c = 0 make the augmented system well posed for conditionally
 // positive definite kernels and reproduce polynomials of the tail's degree exactly.
@@ -16,9 +17,9 @@
 
 namespace fieldcal::detail {
 
-// Validates options against the problem; throws FitError with a clear message.
-void validateFitOptions(const FitOptions& options, std::size_t nodes,
-                        const std::vector<Eigen::Vector3d>& measured);
+// Validates options against the problem (`tailTerms`: FitProblem::tailTermCount;
+// `coplanar`: FitProblem::measuredCoplanar); throws FitError with a clear message.
+void validateFitOptions(const FitOptions& options, std::size_t nodes, int tailTerms, bool coplanar);
 
 // The system is equilibrated symmetrically, M' = D M D with D = 1 on the kernel block and
 // D = s_j on the polynomial block, so that kernel values (r^3 reaches 1e7 cm^3) and
@@ -29,9 +30,10 @@ struct ScaledSystem {
   Eigen::VectorXd scale;   // diagonal of D
 };
 
-// Fills `sys` (reusing its matrix's storage when the size matches).
+// Fills `sys` (reusing its matrix's storage when the size matches). The linear tail's
+// columns are the coordinates along `tailAxes` (3 axes, or the 2 in-plane axes).
 void assembleSystem(const Eigen::MatrixXd& dist2, const std::vector<Eigen::Vector3d>& measured,
-                    const FitOptions& options, ScaledSystem& sys);
+                    const FitOptions& options, const Eigen::Matrix3Xd& tailAxes, ScaledSystem& sys);
 
 // Right-hand sides (N + m) x 3: the targets, then zeros for the side conditions.
 Eigen::MatrixXd assembleTargets(const std::vector<Eigen::Vector3d>& measured,

@@ -27,6 +27,49 @@ Face makeFace(const std::vector<Eigen::Vector3d>& p, int a, int b, int c) {
   f.d = f.n.dot(p[size_t(a)]);
   return f;
 }
+
+// The hull of coplanar points as a flat slab: the in-plane edges of their 2D convex hull
+// (Andrew's monotone chain) and the plane itself from both sides, so that a reading off
+// the plane is outside by its distance from the plane.
+void planarHullPlanes(const std::vector<Eigen::Vector3d>& p, const Eigen::Vector3d& normal,
+                      std::vector<Eigen::Vector3d>& normals, std::vector<double>& offsets) {
+  Eigen::Vector3d u = normal.unitOrthogonal(), v = normal.cross(u);
+  std::vector<Eigen::Vector2d> q;
+  q.reserve(p.size());
+  for (const auto& x : p) q.emplace_back(u.dot(x), v.dot(x));
+  std::sort(q.begin(), q.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+  };
+  std::vector<Eigen::Vector2d> hull(2 * q.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < q.size(); ++i) {  // lower chain
+    while (k >= 2 && cross(hull[k - 2], hull[k - 1], q[i]) <= 0) --k;
+    hull[k++] = q[i];
+  }
+  for (std::size_t i = q.size() - 1, t = k + 1; i-- > 0;) {  // upper chain
+    while (k >= t && cross(hull[k - 2], hull[k - 1], q[i]) <= 0) --k;
+    hull[k++] = q[i];
+  }
+  hull.resize(k - 1);  // counter-clockwise; the last point repeats the first
+  if (hull.size() < 3) return;
+  const double d = normal.dot(p.front());
+  normals.push_back(normal);
+  offsets.push_back(d);
+  normals.push_back(-normal);
+  offsets.push_back(-d);
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const Eigen::Vector2d a = hull[i], b = hull[(i + 1) % hull.size()];
+    Eigen::Vector2d out(b.y() - a.y(), a.x() - b.x());  // right of a->b: outside for CCW
+    if (!(out.norm() > 0)) continue;
+    out.normalize();
+    Eigen::Vector3d n3 = out.x() * u + out.y() * v;
+    normals.push_back(n3);
+    offsets.push_back(n3.dot(a.x() * u + a.y() * v));
+  }
+}
 }  // namespace
 
 // Incremental convex hull: start from a non-degenerate tetrahedron, add each point that
@@ -60,7 +103,10 @@ void convexHullPlanes(const std::vector<Eigen::Vector3d>& p, std::vector<Eigen::
   Eigen::Vector3d pn = (p[size_t(i1)] - p[size_t(i0)]).cross(p[size_t(i2)] - p[size_t(i0)]).normalized();
   for (int i = 0; i < n; ++i)
     if (double d = std::abs(pn.dot(p[size_t(i)] - p[size_t(i0)])); d > best) best = d, i3 = i;
-  if (best <= eps) return;  // coplanar
+  if (best <= eps) {  // coplanar: a flat slab
+    planarHullPlanes(p, pn, normals, offsets);
+    return;
+  }
   std::vector<Face> faces;
   Eigen::Vector3d centroid = (p[size_t(i0)] + p[size_t(i1)] + p[size_t(i2)] + p[size_t(i3)]) / 4;
   auto addOriented = [&](int a, int b, int c) {

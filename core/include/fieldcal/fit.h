@@ -21,11 +21,21 @@ enum class Target {
 };
 enum class PolyTail { None = -1, Constant = 0, Linear = 1 };
 
+// What kind of mapping a model is. The interpolant is the method of the paper; the others
+// are the simpler models that the recommended fit falls back to when cross-validation
+// shows that the interpolant does not beat them (never making a site worse): no
+// correction, a rigid transform, an affine transform. They are stored as a Model with
+// zero kernel coefficients and the transform in the linear tail of the displacement, so
+// every consumer evaluates them with the same formula.
+enum class ModelForm { Interpolant, None, Rigid, Affine };
+const char* modelFormName(ModelForm form);  // "interpolant", "none", "rigid", "affine"
+std::optional<ModelForm> parseModelForm(std::string_view s);
+
 const char* targetName(Target t);
 std::optional<Target> parseTarget(std::string_view s);
 const char* polyName(PolyTail p);
 std::optional<PolyTail> parsePoly(std::string_view s);
-int polyTermCount(PolyTail p);  // 0, 1 or 4
+int polyTermCount(PolyTail p);  // 0, 1 or 4 (the rows of Model::polyCoefficients in use)
 
 struct FitOptions {
   Kernel kernel = Kernel::hmq();
@@ -33,6 +43,9 @@ struct FitOptions {
   Target target = Target::Displacement;
   PolyTail poly = PolyTail::Linear;
   double smoothing = 0.0;  // lambda >= 0: solves (A + lambda I) instead of A
+  // A linear tail with only the two terms in the nodes' best-fitting plane (see
+  // FitProblem::planar): the displacement then does not change along the plane's normal.
+  bool tailInPlane = false;
 };
 
 // The orientation error field G(p) = R_true R_measured^T (DESIGN §2), interpolated with
@@ -47,6 +60,7 @@ struct OrientationModel {
 
 // Everything needed to evaluate the fitted mapping.
 struct Model {
+  ModelForm form = ModelForm::Interpolant;
   Kernel kernel;
   double r2 = 0.0;
   Target target = Target::Displacement;
@@ -106,6 +120,15 @@ struct GroupsOut {
   std::size_t interiorCount = 0;
 };
 
+// The solved collocation system M c = y and its inverse, from one factorisation: all that
+// Rippa's closed forms need (leave-one-out, left-out groups, K-fold with tuning inside
+// the training folds: see kfold.h). Rows 0..n-1 are the kernel rows, the rest the tail's.
+struct SystemInverse {
+  Eigen::MatrixXd coefficients;  // (n + m) x 3: c (kernel rows unscaled)
+  Eigen::MatrixXd inverse;       // (n + m)^2; its kernel block is that of M^-1
+  double rcond = 0.0;
+};
+
 // Both kinds from one factorisation of the full system.
 struct CrossValidation {
   LeaveOneOut leaveOneOut;
@@ -138,6 +161,22 @@ class FitProblem {
   // by at least a quarter of their spacing (false on the hull's faces, edges, corners).
   const std::vector<bool>& interior() const { return interior_; }
 
+  // Whether the nodes lie in one plane: their true points are thinner than a tenth of
+  // their spacing across their best-fitting plane (a board, a desk), or the measured
+  // points are coplanar. The recommended fit then also tries the linear tail in the plane
+  // (FitOptions::tailInPlane), and readings off the plane fall outside the nodes' hull.
+  bool planar() const { return planar_; }
+  // The measured points are (numerically) coplanar: a linear tail across the plane would
+  // be singular, so only the in-plane tail can be fitted.
+  bool measuredCoplanar() const { return measuredCoplanar_; }
+  // Unit normal of the measured points' best-fitting plane (their least-spread direction).
+  const Eigen::Vector3d& planeNormal() const { return planeNormal_; }
+  // Number of tail terms: 0, 1, 4, or 3 for a linear tail in the plane.
+  int tailTermCount(const FitOptions& options) const;
+  // Directions of the tail's linear terms: x, y, z (3 x 3), or the plane's two in-plane
+  // axes (3 x 2).
+  const Eigen::Matrix3Xd& tailAxes(bool inPlane) const { return inPlane ? planeAxes_ : spaceAxes_; }
+
   // Lattice indices i, j, k of the nodes (a snapshot's i,j,k columns). They define the
   // lattice planes: every plane i = const (j, k) strictly between the first and the last.
   // Throws FitError on a size mismatch.
@@ -155,6 +194,8 @@ class FitProblem {
   // leaveOneOut and leaveGroupsOut (when `groups` is not empty) from one factorisation.
   CrossValidation crossValidate(const FitOptions& options,
                                 const std::vector<std::vector<std::size_t>>& groups) const;
+  // The system of `options` solved and inverted (throws FitError when it is singular).
+  SystemInverse invert(const FitOptions& options) const;
 
  private:
   std::vector<Eigen::Vector3d> measured_, truth_;
@@ -165,6 +206,11 @@ class FitProblem {
   double diameter_ = 0.0;
   std::vector<bool> interior_;
   std::vector<std::vector<std::size_t>> planes_;
+  bool planar_ = false;
+  bool measuredCoplanar_ = false;
+  Eigen::Vector3d planeNormal_ = Eigen::Vector3d::UnitZ();
+  Eigen::Matrix3Xd spaceAxes_ = Eigen::Matrix3d::Identity();
+  Eigen::Matrix3Xd planeAxes_;
 };
 
 // Indices of two measured points closer than `tolerance`, if any.

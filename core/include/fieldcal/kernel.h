@@ -40,6 +40,9 @@ struct Kernel {
   // diagonal; with the other sign a large lambda would drive the matrix through
   // singularity instead of towards the least-squares polynomial.
   int definitenessSign() const;
+
+  bool operator==(const Kernel& o) const { return family == o.family && exponent == o.exponent; }
+  bool operator!=(const Kernel& o) const { return !(*this == o); }
 };
 
 }  // namespace fieldcal

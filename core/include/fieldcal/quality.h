@@ -41,8 +41,10 @@ class TrustEstimator {
   double step_ = 1e-3;                    // finite-difference step for the Jacobian
 };
 
-// Convex hull faces (outward unit normal, offset) of a point set; empty when the points
-// are (nearly) coplanar.
+// Convex hull faces (outward unit normal, offset) of a point set. Coplanar points give a
+// flat slab: the plane from both sides and the edges of their hull in the plane, so a
+// point off the plane is outside by its distance from it. Empty when the points are
+// (nearly) collinear.
 void convexHullPlanes(const std::vector<Eigen::Vector3d>& points,
                       std::vector<Eigen::Vector3d>& normals, std::vector<double>& offsets);
 
