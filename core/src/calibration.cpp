@@ -156,6 +156,7 @@ Calibration makeCalibration(const FitResult& fit, Unit unit, SelectionInfo selec
                             Provenance provenance) {
   Calibration c;
   c.model = fit.model;
+  c.spec = specOfModel(fit.model, parseR2Method(selection.method).value_or(R2Method::Fixed));
   c.unit = unit;
   c.diagnostics = fit.diagnostics;
   c.selection = std::move(selection);
@@ -483,27 +484,6 @@ Calibration parseCalibration(std::string_view text, const std::string& source) {
         rd.fail("a 'rigid' model's linear part is not a rotation");
     }
   }
-  if (auto sp = j.find("model_spec"); sp != j.end() && !sp->is_null()) {
-    c.spec = detail::modelSpecFromJson(*sp, source);
-    const ModelSpec& s = c.spec;
-    const bool same = s.form.value == m.form && s.kernel.value == m.kernel && s.target.value == m.target &&
-                      s.tail.value == m.poly && (!m.kernel.usesR2() || s.r2.value == m.r2) &&
-                      (m.form != ModelForm::Interpolant || s.smoothing.value == m.smoothing);
-    if (!same) rd.fail("'model_spec' does not describe the model stored in the file");
-  } else {
-    // Files written before the specification was recorded: the model's parts, with no
-    // record of who set them.
-    ModelSpec& s = c.spec;
-    s.form = {m.form, PartOrigin::Default, ""};
-    s.kernel = {m.kernel, PartOrigin::Default, ""};
-    s.target = {m.target, PartOrigin::Default, ""};
-    s.tail = {m.poly, PartOrigin::Default, ""};
-    s.r2 = {m.r2, PartOrigin::Default, ""};
-    s.smoothing = {m.smoothing, PartOrigin::Default, ""};
-    if (auto method = parseR2Method(c.selection.method)) s.method = *method;
-    else s.method = R2Method::Fixed;
-  }
-
   // The mapping must reproduce the values recorded at fit time: this catches altered
   // coefficients, centres, R^2, kernel or tail, and a loader that would evaluate
   // differently from the fitter (the Gadgeteer failure mode in DESIGN.md).
@@ -527,6 +507,22 @@ Calibration parseCalibration(std::string_view text, const std::string& source) {
                 " is off by " + formatDouble(err) + " rad): the file was altered or is corrupt");
     }
   }
+  // The specification, checked after the mapping so that an altered model is reported as
+  // such; then it must describe that model.
+  if (auto sp = j.find("model_spec"); sp != j.end() && !sp->is_null()) {
+    c.spec = detail::modelSpecFromJson(*sp, source);
+    const ModelSpec& s = c.spec;
+    const bool same = s.form.value == m.form && s.kernel.value == m.kernel && s.target.value == m.target &&
+                      s.tail.value == m.poly && (!m.kernel.usesR2() || s.r2.value == m.r2) &&
+                      (m.form != ModelForm::Interpolant || s.smoothing.value == m.smoothing);
+    if (!same) rd.fail("'model_spec' does not describe the model stored in the file");
+  } else {
+    // Files written before the specification was recorded: the model's parts, with no
+    // record of who set them.
+    auto method = parseR2Method(c.selection.method);
+    c.spec = specOfModel(m, method ? *method : R2Method::Fixed);
+  }
+
   return c;
 }
 

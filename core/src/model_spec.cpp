@@ -58,6 +58,18 @@ bool ModelSpec::operator==(const ModelSpec& o) const {
 
 ModelSpec recommendedSpec() { return ModelSpec{}; }
 
+ModelSpec specOfModel(const Model& m, R2Method method) {
+  ModelSpec s;
+  s.form = {m.form, PartOrigin::Default, ""};
+  s.kernel = {m.kernel, PartOrigin::Default, ""};
+  s.target = {m.target, PartOrigin::Default, ""};
+  s.tail = {m.poly, PartOrigin::Default, ""};
+  s.r2 = {m.r2, PartOrigin::Default, ""};
+  s.smoothing = {m.smoothing, PartOrigin::Default, ""};
+  s.method = method;
+  return s;
+}
+
 std::string modelName(const FitOptions& o) {
   const bool plane = o.poly == PolyTail::Linear && o.tailInPlane;
   return o.kernel.name() + "/" + targetName(o.target) + "/" + (plane ? "plane" : polyName(o.poly));

@@ -220,8 +220,8 @@ RecommendedFit recommendFit(const FitProblem& problem, const ModelSpec& request,
     out.notes.push_back(
         s.tailInPlane
             ? "the nodes lie in one plane " + normal +
-                  ": the linear tail is fitted in the plane, the correction does not change along "
-                  "the normal, and readings off the plane are flagged as outside the nodes' hull"
+                  ": the linear tail is fitted in the plane (it has no term along the normal), and "
+                  "readings off the plane are flagged as outside the nodes' hull"
             : "the nodes lie in one plane " + normal +
                   ": the linear tail also follows the readings' spread across it (" +
                   (s.tail.fixed() ? std::string("as asked") : "it predicted held-out nodes better") +

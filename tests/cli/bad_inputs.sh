@@ -44,7 +44,7 @@ expect_error "garbage is called binary" "binary data" "$CLI" fit garbage.csv -o 
 # Calibration files: truncated, altered, foreign.
 expect_ok "fit good" "$CLI" fit good.csv -o cal.json --r2 100
 head -c 300 cal.json > truncated.json
-sed 's/"r2": \([0-9.e+-]*\)/"r2": 1\1/' cal.json > altered_r2.json
+sed 's/^ "r2": \([0-9.e+-]*\)/ "r2": 1\1/' cal.json > altered_r2.json
 python3 - <<'PY' 2>/dev/null || awk 'BEGIN{}{print}' cal.json > altered_coef.json
 import json
 j = json.load(open("cal.json"))

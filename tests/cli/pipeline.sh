@@ -44,36 +44,51 @@ for m in franke loocv 250; do expect_ok "fit --r2 $m" "$CLI" fit snap.csv -o cal
 expect_ok "fit --r2 tracks" "$CLI" fit snap.csv -o cal_tracks.json --r2 tracks --tracks tracks.csv
 expect_ok "fit json" "$CLI" fit snap.csv -o cal2.json --json --kernel rmq --target position --poly none --smoothing 0.01
 checks=$((checks + 1)); "$CLI" fit snap.csv -o cal3.json --json | python3 -c 'import json,sys; d=json.load(sys.stdin); assert d["r2_method"]=="auto" and d["nodes"]==144' || fail "fit --json fields"
-# The selection rule: recorded in the file; the one-standard-error choice scores within the
-# threshold, never below the best score, and takes no more degrees of freedom than minimum's.
-checks=$((checks + 1)); python3 - cal.json <<'PY' || fail "default selection rule recorded"
+# The selection: recorded in the file with every candidate's K-fold figures; the minimum
+# rule (the default) takes the smallest held-out mean, the one-standard-error rule the
+# simplest within one SE of it; the specification says which parts were chosen and how.
+checks=$((checks + 1)); python3 - cal.json <<'PY' || fail "default selection recorded"
 import json, sys
-s = json.load(open(sys.argv[1]))["selection"]
-assert s["rule"] == "one_standard_error", s["rule"]
-assert s["criterion"] == "plane_out_interior_rms", s["criterion"]  # the snapshot has i,j,k
-scores = [c["plane_out_rms"] for c in s["candidates"] if c["plane_out_rms"] is not None]
-assert min(scores) <= s["objective_value"] <= s["threshold"], (min(scores), s["objective_value"], s["threshold"])
-assert all(c["effective_dof"] is None or 4 <= c["effective_dof"] <= 144 + 1e-6 for c in s["candidates"])
+c = json.load(open(sys.argv[1]))
+s = c["selection"]
+assert s["rule"] == "minimum", s["rule"]
+assert s["criterion"] == "kfold_mean_error", s["criterion"]
+assert s["folds"] == 10 and s["fold_seed"] == 1997, (s["folds"], s["fold_seed"])
+scores = [k["held_out_mean"] for k in s["candidates"] if k["held_out_mean"] is not None]
+assert abs(s["objective_value"] - min(scores)) <= 1e-12 * min(scores), (s["objective_value"], min(scores))
+chosen = s["candidates"][s["chosen"]]
+assert chosen["held_out_mean"] == s["objective_value"]
+assert [k["model"] for k in s["candidates"]][:3] == ["none", "rigid", "affine"]
+spec = c["model_spec"]
+assert spec["form"]["origin"] == "chosen" and spec["kernel"]["criterion"] == "kfold_mean_error", spec
+assert c["model_form"] == "interpolant" and not s["fell_back"]
 PY
-expect_ok "fit --selection-rule minimum" "$CLI" fit snap.csv -o cal_min.json --selection-rule minimum
-checks=$((checks + 1)); python3 - cal.json cal_min.json <<'PY' || fail "minimum rule takes the smallest score"
+expect_ok "fit --selection-rule 1se" "$CLI" fit snap.csv -o cal_1se.json --selection-rule 1se
+checks=$((checks + 1)); python3 - cal.json cal_1se.json <<'PY' || fail "1se rule takes the simplest within one SE"
 import json, sys
-d, m = (json.load(open(f))["selection"] for f in sys.argv[1:])
-assert m["rule"] == "minimum"
-scores = [c["plane_out_rms"] for c in m["candidates"] if c["plane_out_rms"] is not None]
-assert abs(m["objective_value"] - min(scores)) <= 1e-12 * min(scores)
-dof = lambda s: next(c["effective_dof"] for c in s["candidates"] if c["plane_out_rms"] == s["objective_value"])
-assert dof(d) <= dof(m) + 1e-9, (dof(d), dof(m))
+d, o = (json.load(open(f))["selection"] for f in sys.argv[1:])
+assert o["rule"] == "one_standard_error"
+best = d["candidates"][d["chosen"]]
+assert abs(o["threshold"] - (best["held_out_mean"] + best["held_out_se"])) <= 1e-9 * o["threshold"]
+pick = o["candidates"][o["chosen"]]
+assert pick["held_out_mean"] <= o["threshold"]
+assert pick["effective_dof"] <= best["effective_dof"] + 1e-9, (pick, best)
 PY
-# Without i,j,k there are no lattice planes: the interior leave-one-out scores instead.
-checks=$((checks + 1)); cut -d, -f4- snap.csv > snap_noijk.csv
-expect_ok "fit without lattice indices" "$CLI" fit snap_noijk.csv -o cal_noijk.json
-checks=$((checks + 1)); python3 - cal_noijk.json <<'PY' || fail "no lattice: scored by interior LOOCV"
+# A fixed part is the user's; the folds and their seed are options.
+expect_ok "fit --kernel r3 --folds 5" "$CLI" fit snap.csv -o cal_r3.json --kernel r3 --folds 5 --fold-seed 42
+checks=$((checks + 1)); python3 - cal_r3.json <<'PY' || fail "fixed kernel recorded as the user's"
 import json, sys
-s = json.load(open(sys.argv[1]))["selection"]
-assert s["criterion"] == "loocv_interior_rms", s["criterion"]
-assert all(c["plane_out_rms"] is None for c in s["candidates"])
+c = json.load(open(sys.argv[1]))
+assert c["model_spec"]["kernel"] == {"value": "r3", "mu": 3.0, "origin": "user", "criterion": ""}, c["model_spec"]["kernel"]
+assert c["model_spec"]["smoothing"]["criterion"] == "loocv_mean_error"
+assert c["selection"]["folds"] == 5 and c["selection"]["fold_seed"] == 42
+assert [k["model"] for k in c["selection"]["candidates"]] == ["r3/displacement/linear"]
 PY
+expect_ok "fit --model affine" "$CLI" fit snap.csv -o cal_affine.json --model affine
+checks=$((checks + 1)); grep -q '"model_form": "affine"' cal_affine.json || fail "--model affine recorded"
+expect_error "fit --model rigid --kernel hmq" "has no kernel" "$CLI" fit snap.csv -o cal_bad.json --model rigid --kernel hmq
+expect_error "fit --folds 1" "--folds must be" "$CLI" fit snap.csv -o cal_bad.json --folds 1
+expect_error "fit --fold-seed x" "--fold-seed must be" "$CLI" fit snap.csv -o cal_bad.json --fold-seed x
 expect_error "fit --selection-rule bogus" "invalid --selection-rule 'best'" "$CLI" fit snap.csv -o cal_bad.json --selection-rule best
 checks=$((checks + 1)); [ ! -e cal_bad.json ] || fail "no file written on a usage error"
 expect_error "fit --selection-rule with --tracks" "--selection-rule applies" "$CLI" fit snap.csv -o cal_bad.json --selection-rule minimum --tracks tracks.csv
@@ -141,7 +156,7 @@ for r in rows[:20]:
 PY
 # Exactness at the nodes is a property of interpolation: the default may smooth, so fix an
 # interpolating model (r3, no smoothing) for this check.
-expect_ok "fit sample, interpolating" "$CLI" fit "$SAMPLE/snapshot.csv" -o pose_exact.json --kernel r3
+expect_ok "fit sample, interpolating" "$CLI" fit "$SAMPLE/snapshot.csv" -o pose_exact.json --kernel r3 --smoothing 0
 "$CLI" correct pose_exact.json nodes_pose.csv | python3 -c '
 import csv, math, sys
 worst = 0

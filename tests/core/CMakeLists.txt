@@ -6,6 +6,7 @@ add_executable(fieldcal_core_tests
   test_calibration.cpp
   test_r2_select.cpp
   test_model_select.cpp
+  test_recommended_fit.cpp
   test_orientation.cpp
   test_quality.cpp
   test_trust_map.cpp

@@ -29,9 +29,20 @@ TEST(Quality, ConvexHullOfABoxAndDistancesOutside) {
   EXPECT_NEAR(outside({20, 20, 20}), -20.0, 1e-9);  // centre: 20 inside every face
   EXPECT_NEAR(outside({42.5, 20, 20}), 2.5, 1e-9);  // the box is [0, 40]^3
   EXPECT_NEAR(outside({20, -7, 20}), 7.0, 1e-9);
-  // Coplanar input has no hull (and no outside distance).
-  std::vector<Eigen::Vector3d> flat = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {2, 1, 0}};
+  // Coplanar input is a flat slab: off the plane is outside by the distance from it, in
+  // the plane by the distance beyond the polygon's edges (here the hull of the points is
+  // the trapezoid (0,0) (1,0) (2,1) (0,1)).
+  std::vector<Eigen::Vector3d> flat = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {2, 1, 0}, {0.5, 0.5, 0}};
   convexHullPlanes(flat, n, d);
+  ASSERT_EQ(n.size(), 2u + 4u);
+  EXPECT_NEAR(outside({0.5, 0.5, 3}), 3.0, 1e-9);
+  EXPECT_NEAR(outside({0.5, 0.5, -2}), 2.0, 1e-9);
+  EXPECT_NEAR(outside({0.5, 0.5, 0}), 0.0, 1e-9);  // on the plane: on the slab's faces
+  EXPECT_NEAR(outside({-1, 0.5, 0}), 1.0, 1e-9);
+  EXPECT_NEAR(outside({0.5, 3, 0}), 2.0, 1e-9);
+  // Collinear input has no hull.
+  std::vector<Eigen::Vector3d> line = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}};
+  convexHullPlanes(line, n, d);
   EXPECT_TRUE(n.empty());
 }
 

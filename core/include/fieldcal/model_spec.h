@@ -97,6 +97,10 @@ struct ModelSpec {
 // The recommended default request: every part chosen by the recommended fit.
 ModelSpec recommendedSpec();
 
+// The specification of a stored model whose choice is not recorded (a calibration made
+// without one, or a file written before specifications were): its parts, origin Default.
+ModelSpec specOfModel(const Model& model, R2Method method = R2Method::Fixed);
+
 // One line for people, e.g. "hmq on the displacement, linear tail, R^2 = 812 cm^2 (R/h =
 // 0.59, chosen by kfold_mean_error), no smoothing" or "no correction (do_no_harm)".
 // `units` names the length unit; `h` the node spacing for R/h (0: not shown).
