@@ -179,4 +179,31 @@ assert float(rows[0]["outside"]) == 0 and rows[0]["fold"] == "0", rows[0]
 assert float(rows[1]["outside"]) > 500, rows[1]
 print("quality: inside %s, far point outside by %s" % (rows[0]["outside"], rows[1]["outside"]))
 PY
+# Do no harm on a measured set where interpolation does worse than nothing (a sensor in a
+# freezer): the fit says so in one line, records it, applies no correction, and still
+# flags readings outside the snapshot's hull.
+MEASURED="$SRC/../../resources/samples/measured"
+checks=$((checks + 1))
+"$CLI" fit "$MEASURED/fob-freezer-right/snapshot.csv" -o freezer.json > freezer.out 2> freezer.err || fail "fit freezer"
+[ "$(grep -c 'do no harm' freezer.err)" -eq 1 ] || fail "one do-no-harm line on stderr"
+checks=$((checks + 1)); grep -q '"model_form": "none"' freezer.json || fail "freezer: no correction recorded"
+checks=$((checks + 1))
+"$CLI" fit "$MEASURED/fob-freezer-right/snapshot.csv" -o freezer2.json --json 2>/dev/null | python3 -c '
+import json, sys
+d = json.load(sys.stdin)
+assert d["fell_back"] is True and d["model_form"] == "none", d
+assert any("do no harm" in n for n in d["notes"]), d["notes"]' || fail "fit --json records the fallback"
+checks=$((checks + 1))
+printf 'x,y,z\n-120,-90,-60\n-120,-90,400\n' | "$CLI" correct freezer.json --quality > freezer_q.csv
+python3 - <<'PY' || fail "freezer: readings pass through, far ones flagged"
+import csv
+rows = list(csv.DictReader(open("freezer_q.csv")))
+assert [float(rows[0][k]) for k in "xyz"] == [-120, -90, -60], rows[0]
+assert float(rows[1]["outside"]) > 300, rows[1]
+PY
+# A planar measured set fits (the board) and says which tail it used.
+checks=$((checks + 1))
+"$CLI" fit "$MEASURED/anser-duplo-standard/snapshot.csv" -o board.json 2> board.err > /dev/null || fail "fit board"
+grep -q "one plane" board.err || fail "planar nodes are reported"
+
 finish

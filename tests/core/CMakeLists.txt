@@ -7,6 +7,7 @@ add_executable(fieldcal_core_tests
   test_r2_select.cpp
   test_model_select.cpp
   test_recommended_fit.cpp
+  test_measured_sets.cpp
   test_orientation.cpp
   test_quality.cpp
   test_trust_map.cpp
@@ -15,6 +16,8 @@ add_executable(fieldcal_core_tests
   test_io_util.cpp
 )
 target_include_directories(fieldcal_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
+# The bundled measured snapshots (test_measured_sets.cpp).
+target_compile_definitions(fieldcal_core_tests PRIVATE FIELDCAL_SAMPLES_DIR="${PROJECT_SOURCE_DIR}/resources/samples")
 target_link_libraries(fieldcal_core_tests PRIVATE fieldcal::core GTest::gtest_main Threads::Threads)
 fieldcal_warnings(fieldcal_core_tests)
 gtest_discover_tests(fieldcal_core_tests DISCOVERY_TIMEOUT 60)
