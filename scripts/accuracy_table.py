@@ -1,4 +1,5 @@
-"""Straight-line accuracy of several fit configurations on simulated rooms (docs/ACCURACY.md).
+"""Straight-line accuracy of several fit configurations on simulated rooms (docs/ACCURACY.md,
+the second judge beside scripts/heldout_accuracy.py's held-out nodes).
 
 usage: python3 scripts/accuracy_table.py [path/to/fieldcal-cli] [workdir] [FIRST-LAST]
 Simulates AC and DC sites with seeds FIRST..LAST (default 1-6), in the documented cave and
@@ -13,27 +14,16 @@ CLI = sys.argv[1] if len(sys.argv) > 1 else "build/app/cli/fieldcal-cli"
 WORK = sys.argv[2] if len(sys.argv) > 2 else tempfile.mkdtemp(prefix="fieldcal-accuracy-")
 FIRST, LAST = map(int, (sys.argv[3] if len(sys.argv) > 3 else "1-6").split("-"))
 configs = {
- "auto (default)": [],
- "auto, minimum rule": ["--selection-rule", "minimum"],
- "auto, snapshot without i,j,k (leave-one-out score)": ["NOIJK"],
- "auto, without i,j,k, minimum rule": ["NOIJK", "--selection-rule", "minimum"],
+ "default": [],
+ "default, 1se rule": ["--selection-rule", "1se"],
  "auto + tracks (paper's proposal)": ["--tracks", "TRACKS"],
  "paper (hmq,pos,none,R2=100)": ["--kernel","hmq","--target","position","--poly","none","--r2","100"],
- "hmq pos none loocv": ["--kernel","hmq","--target","position","--poly","none","--r2","loocv"],
- "hmq disp none loocv": ["--kernel","hmq","--target","displacement","--poly","none","--r2","loocv"],
- "hmq disp const loocv": ["--kernel","hmq","--target","displacement","--poly","constant","--r2","loocv"],
- "hmq disp linear loocv": ["--kernel","hmq","--target","displacement","--poly","linear","--r2","loocv"],
- "rmq disp linear loocv": ["--kernel","rmq","--target","displacement","--poly","linear","--r2","loocv"],
- "r disp linear": ["--kernel","r","--target","displacement","--poly","linear"],
- "r3 disp linear": ["--kernel","r3","--target","displacement","--poly","linear"],
- "r3 disp linear, lambda=1 h^3": ["--kernel","r3","--target","displacement","--poly","linear","--smoothing","H3*1"],
- "r3 disp linear, lambda=2 h^3": ["--kernel","r3","--target","displacement","--poly","linear","--smoothing","H3*2"],
- "r3 disp linear, lambda=3 h^3": ["--kernel","r3","--target","displacement","--poly","linear","--smoothing","H3*3"],
- "r3 disp linear, lambda=5 h^3": ["--kernel","r3","--target","displacement","--poly","linear","--smoothing","H3*5"],
- "r3 disp linear, lambda=10 h^3": ["--kernel","r3","--target","displacement","--poly","linear","--smoothing","H3*10"],
- "r3 disp linear, lambda=30 h^3": ["--kernel","r3","--target","displacement","--poly","linear","--smoothing","H3*30"],
- "r disp linear, lambda=1 h": ["--kernel","r","--target","displacement","--poly","linear","--smoothing","H1*1"],
- "r disp linear, lambda=3 h": ["--kernel","r","--target","displacement","--poly","linear","--smoothing","H1*3"],
+ "hmq pos none (R2 tuned)": ["--kernel","hmq","--target","position","--poly","none"],
+ "hmq disp linear (R2 tuned)": ["--kernel","hmq","--target","displacement","--poly","linear"],
+ "r disp linear (lambda tuned)": ["--kernel","r","--target","displacement","--poly","linear"],
+ "r3 disp linear (lambda tuned)": ["--kernel","r3","--target","displacement","--poly","linear"],
+ "r3 disp linear, lambda=0": ["--kernel","r3","--target","displacement","--poly","linear","--smoothing","0"],
+ "r3 disp linear, lambda=10 h^3 (the earlier default's usual choice)": ["--kernel","r3","--target","displacement","--poly","linear","--smoothing","H3*10"],
 }
 # Smoothing is given relative to the kernel at the node spacing h (lambda = s * phi(h)),
 # as `auto` does, so that it means the same in every room and unit: "H3*s" and "H1*s".
@@ -123,7 +113,8 @@ for name, args in configs.items():
                                               capture_output=True, text=True, check=True).stdout)
         gmax, grms = check_grid_errors(cal, d)
         row.append(dict(track=ev["overall"]["after"]["max"], choosing=ev_choose["overall"]["after"]["max"],
-                        loocv=fit["loocv_rms"], grid_max=gmax, grid_rms=grms))
+                        loocv=fit["loocv_rms"] if fit["loocv_rms"] is not None else float("nan"),
+                        grid_max=gmax, grid_rms=grms))
     res[name] = row
 
 def table(key, title):

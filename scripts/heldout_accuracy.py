@@ -62,12 +62,25 @@ MEASURED = {
 }
 SHORT = {"fob-desk-left": "desk-left", "anser-duplo-standard": "duplo", "fob-freezer-right": "freezer"}
 CM_PER_UNIT = {"mm": 0.1, "cm": 1.0, "m": 100.0, "in": 2.54, "inch": 2.54, "ft": 30.48}
+# The rows of docs/ACCURACY.md: no correction, the paper, SciPy's two usual choices, each
+# candidate of the recommended fit fixed (its own parameter still tuned as auto tunes it),
+# and the default with both selection rules.
 DEFAULT_CONFIGS = [
     ("no correction", "none"),
     ("paper (hmq, position, no tail, R2=100 cm2)",
      ["--kernel", "hmq", "--target", "position", "--poly", "none", "--r2", "cm2:100"]),
     ("SciPy thin-plate spline + linear tail", "scipy-tps"),
     ("SciPy polyharmonic r + linear tail", "scipy-linear"),
+    ("rigid", ["--model", "rigid"]),
+    ("affine", ["--model", "affine"]),
+    ("hmq/position/none (paper's model, R2 tuned)", ["--kernel", "hmq", "--target", "position", "--poly", "none"]),
+    ("hmq/displacement/linear (R2 tuned)", ["--kernel", "hmq", "--target", "displacement", "--poly", "linear"]),
+    ("hmq/displacement/plane (R2 tuned)", ["--kernel", "hmq", "--target", "displacement", "--poly", "plane"]),
+    ("r/displacement/linear (lambda tuned)", ["--kernel", "r", "--target", "displacement", "--poly", "linear"]),
+    ("r/displacement/plane (lambda tuned)", ["--kernel", "r", "--target", "displacement", "--poly", "plane"]),
+    ("r3/displacement/linear (lambda tuned)", ["--kernel", "r3", "--target", "displacement", "--poly", "linear"]),
+    ("r3/displacement/plane (lambda tuned)", ["--kernel", "r3", "--target", "displacement", "--poly", "plane"]),
+    ("default, --selection-rule 1se", ["--selection-rule", "1se"]),
     ("default (fit with no options)", []),
 ]
 SIM_RE = re.compile(r"^(ac|dc)(\d+)(?:r(\d+))?$")
@@ -460,6 +473,39 @@ def print_summary(cases, names):
           + (" (than the paper row's where both work)" if paper else "") + ".")
 
 
+def print_pooled(cases, names):
+    """One table over all cases: each measured set on its own, and the simulated rooms with
+    their held-out nodes pooled (all in cm); rows = configurations."""
+    measured = [c for c in cases if c["name"] in MEASURED]
+    simulated = [c for c in cases if c["name"] not in MEASURED]
+    groups = [(c["short"] + " (%s)" % c["units"], [c]) for c in measured]
+    if simulated and len(set(c["units"] for c in simulated)) == 1:
+        groups.append(("%d simulated rooms, pooled (%s)" % (len(simulated), simulated[0]["units"]), simulated))
+    print("\n## All cases: held-out mean / p95 / max, and mean inside / outside the hull\n")
+    print("| configuration | " + " | ".join(md(g) for g, _ in groups) + " |")
+    print("|---|" + "---:|" * len(groups))
+    for name in names:
+        cells = []
+        for _, cs in groups:
+            if any(c["configs"][name]["failed"] for c in cs):
+                cells.append("fails")
+                continue
+            e = np.array([x for c in cs for x in c["configs"][name]["errors"]])
+            fl = [x for c in cs for x in c["outside"]]
+            ins = np.array([f is False for f in fl])
+            out = np.array([f is True for f in fl])
+            cells.append("%s / %s / %s; %s / %s" % (fmt(float(e.mean())), fmt(float(np.percentile(e, 95))),
+                                                     fmt(float(e.max())),
+                                                     fmt(float(e[ins].mean())) if ins.any() else "–",
+                                                     fmt(float(e[out].mean())) if out.any() else "–"))
+        print("| %s | %s |" % (md(name), " | ".join(cells)))
+    counts = []
+    for g, cs in groups:
+        fl = [x for c in cs for x in c["outside"]]
+        counts.append("%s: %d inside, %d outside" % (g, sum(1 for f in fl if f is False), sum(1 for f in fl if f is True)))
+    print("\nHeld-out nodes " + "; ".join(counts) + ".")
+
+
 # ---------------------------------------------------------------- main
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0],
@@ -503,6 +549,7 @@ def main():
     for c in results:
         print_case(c, a.outside_threshold_h)
     print_summary(results, names)
+    print_pooled(results, names)
     wall = time.time() - t0
     if a.json:
         with open(a.json, "w") as f:

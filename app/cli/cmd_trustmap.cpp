@@ -89,13 +89,9 @@ int cmdTrustmap(int argc, char** argv) {
     checkSameNodes(cal, snap, snapPath);
 
     FitProblem problem(snap.measuredPoints(), snap.truePoints());
-    FitOptions options;
-    options.kernel = cal.model.kernel;
-    options.r2 = cal.model.r2;
-    options.target = cal.model.target;
-    options.poly = cal.model.poly;
-    options.smoothing = cal.model.smoothing;
-    ErrorEstimate errors(problem, options);
+    // The calibration's own model, as its specification describes it (the in-plane tail,
+    // a simple form).
+    ErrorEstimate errors(problem, cal.spec);
     Corrector corrector(cal.model);
     TrustEstimator trust(corrector);
     SliceSpec spec = defaultSliceSpec(problem, axis, fraction, int(cells));

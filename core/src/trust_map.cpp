@@ -1,5 +1,8 @@
 #include "fieldcal/trust_map.h"
 
+#include "fieldcal/errors.h"
+#include "fieldcal/kfold.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -16,6 +19,20 @@ ErrorEstimate::ErrorEstimate(const FitProblem& problem, const FitOptions& option
   for (const Eigen::Vector3d& e : loo.errors) errors_.push_back(e.norm());
   rms_ = loo.rms;
   max_ = loo.max;
+}
+
+ErrorEstimate::ErrorEstimate(const FitProblem& problem, const ModelSpec& spec) : nodes_(problem.measured()) {
+  if (spec.form.value == ModelForm::Interpolant) {
+    *this = ErrorEstimate(problem, spec.fitOptions());
+    return;
+  }
+  Folds single(problem.size());
+  for (std::size_t i = 0; i < single.size(); ++i) single[i] = {i};
+  const HeldOut h = simpleKFold(problem, spec.form.value, single);
+  if (!std::isfinite(h.summary.mean)) throw FitError("too few nodes to leave one out of this model");
+  errors_ = h.errors;
+  rms_ = h.summary.rms;
+  max_ = h.summary.max;
 }
 
 double ErrorEstimate::at(const Eigen::Vector3d& p) const {

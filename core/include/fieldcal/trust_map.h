@@ -1,4 +1,4 @@
-// A map of where to trust a correction (issue 6 §3), for the GUI's trust map and
+// A map of where to trust a correction, for the GUI's trust map and
 // `fieldcal-cli trustmap`: the leave-one-out error at each node (what the correction
 // would get wrong there had that node not been measured; Rippa's closed form) spread
 // through tracker space, together with TrustEstimator's extrapolation distance and fold
@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "fieldcal/fit.h"
+#include "fieldcal/model_spec.h"
 #include "fieldcal/quality.h"
 
 namespace fieldcal {
@@ -20,6 +21,9 @@ class ErrorEstimate {
   // Leave-one-out errors of the fit `options` on `problem`. Throws FitError when the
   // fit fails (the same conditions as FitProblem::fit).
   ErrorEstimate(const FitProblem& problem, const FitOptions& options);
+  // The same for the model a specification describes: an interpolant as above (with its
+  // in-plane tail), a simple form (none, rigid, affine) by refitting it without each node.
+  ErrorEstimate(const FitProblem& problem, const ModelSpec& spec);
 
   // |e_k| per node (file units), located at the node's measured (tracker) position.
   const std::vector<double>& nodeErrors() const { return errors_; }
