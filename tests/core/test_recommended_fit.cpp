@@ -10,6 +10,7 @@
 #include "fieldcal/calibration.h"
 #include "fieldcal/corrector.h"
 #include "fieldcal/errors.h"
+#include "fieldcal/fieldcal.h"
 #include "fieldcal/quality.h"
 #include "fieldcal/recommended_fit.h"
 #include "synthetic.h"
@@ -264,4 +265,26 @@ TEST(Provenance, FileNameOnlyAndSourceDateEpoch) {
   EXPECT_EQ(p.created, "1970-01-02T00:00:10Z");
   EXPECT_EQ(p.toolVersion.rfind("fieldcal ", 0), 0u);
   EXPECT_EQ(p.toolVersion, toolVersionString());
+}
+
+TEST(CalibrationSpec, TheCApiLoadsASimpleModelAndPassesReadingsThrough) {
+  const FitProblem problem = latticeProblem();
+  ModelSpec request;
+  request.form.fix(ModelForm::None);
+  const std::string path = ::testing::TempDir() + "/none_cal.json";
+  writeCalibrationFile(makeCalibration(recommendFit(problem, request), Unit::Centimetre, makeProvenance("s.csv", "x")),
+                       path);
+  char err[256] = {0};
+  fieldcal_corrector* c = fieldcal_open(path.c_str(), err, sizeof err);
+  ASSERT_NE(c, nullptr) << err;
+  const double in[3] = {100.5, 50.25, 80.125};
+  double out[3];
+  ASSERT_EQ(fieldcal_correct(c, in, out), 0);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(out[k], in[k]);
+  double outside = -1, det = 0;
+  int fold = -1;
+  const double far[3] = {1000, 50, 80};
+  ASSERT_EQ(fieldcal_quality(c, far, &outside, &det, &fold), 0);
+  EXPECT_GT(outside, 700);  // the hull of the snapshot still says it is an extrapolation
+  fieldcal_close(c);
 }
