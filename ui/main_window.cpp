@@ -10,6 +10,7 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QLabel>
+#include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
@@ -186,10 +187,23 @@ void MainWindow::createActions() {
   });
   closeCompareAct_ = new QAction(tr("Close Comparison"), this);
   connect(closeCompareAct_, &QAction::triggered, doc_, &Document::closeComparison);
-  openSampleAct_ = new QAction(tr("Open &Sample Site"), this);
-  connect(openSampleAct_, &QAction::triggered, this, [this] {
-    if (maybeSave()) openSample();
-  });
+  sampleMenu_ = new QMenu(tr("Open &Sample Site"), this);
+  sampleMenu_->setObjectName(QStringLiteral("sampleMenu"));
+  bool measured = false;
+  for (const SampleSite& site : sampleSites()) {
+    if (site.measured && !measured) sampleMenu_->addSection(tr("Measured"));
+    measured = site.measured;
+    QAction* a = sampleMenu_->addAction(QStringLiteral("%1 — %2").arg(site.name, site.title));
+    a->setObjectName(QStringLiteral("sample_") + site.name);
+    const QString dir = findSampleSite(site.name);
+    a->setEnabled(!dir.isEmpty());
+    a->setStatusTip(dir.isEmpty() ? tr("not installed (looked in %1)").arg(sampleSearchPaths().join(QStringLiteral(", ")))
+                                  : dir + QStringLiteral("/snapshot.csv"));
+    const QString name = site.name;
+    connect(a, &QAction::triggered, this, [this, name] {
+      if (maybeSave()) openSample(name);
+    });
+  }
 
   exportCalAct_ = new QAction(QIcon::fromTheme(QStringLiteral("document-save")), tr("&Export Calibration…"), this);
   exportCalAct_->setShortcut(QKeySequence::Save);
@@ -256,7 +270,7 @@ void MainWindow::createMenus() {
   file->addAction(openCompareAct_);
   file->addAction(closeCompareAct_);
   recentMenu_ = file->addMenu(tr("Open &Recent"));
-  file->addAction(openSampleAct_);
+  file->addMenu(sampleMenu_);
   file->addSeparator();
   file->addAction(exportCalAct_);
   file->addAction(exportShotAct_);
@@ -374,6 +388,7 @@ bool MainWindow::openSample(const QString& site) {
                                      .arg(site, sampleSearchPaths().join(QStringLiteral(", "))));
     return false;
   }
+  // The simulated sites have their tracks beside the snapshot; the measured sets have none.
   return openSnapshotFile(dir + QStringLiteral("/snapshot.csv"), true);
 }
 

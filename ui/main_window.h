@@ -49,7 +49,10 @@ class MainWindow : public QMainWindow {
   bool openSnapshotFile(const QString& path, bool siblingTracks = true);
   bool openTracksFile(const QString& path);
   bool openComparisonFile(const QString& path);
+  // A bundled sample site by name (sampleSites(): ac, dc, ac-repeat, fob-desk-left,
+  // anser-duplo-standard, fob-freezer-right); the simulated ones open with their tracks.
   bool openSample(const QString& site = QStringLiteral("ac"));
+  QMenu* sampleMenu() const { return sampleMenu_; }
   QString lastError() const { return lastError_; }
 
   bool exportCalibration(const QString& path);
@@ -99,7 +102,8 @@ class MainWindow : public QMainWindow {
   QLabel* fitLabel_;
   QMenu* recentMenu_ = nullptr;
   QMenu* viewMenu_ = nullptr;
-  QAction *openAct_, *openTracksAct_, *openCompareAct_, *closeCompareAct_, *openSampleAct_;
+  QMenu* sampleMenu_ = nullptr;  // File > Open Sample Site, one action per bundled site
+  QAction *openAct_, *openTracksAct_, *openCompareAct_, *closeCompareAct_;
   QAction *exportCalAct_, *exportShotAct_, *exportWindowShotAct_, *exportTracksAct_, *exportVtpAct_;
   QAction *quitAct_, *resetCameraAct_, *aboutAct_;
   std::array<QAction*, DistortionView::LayerCount> layerActions_{};

@@ -13,5 +13,5 @@ install(FILES ${PROJECT_SOURCE_DIR}/resources/icons/fieldcal.svg
   DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)
 if(EXISTS ${PROJECT_SOURCE_DIR}/resources/samples)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/resources/samples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/fieldcal/samples
-    FILES_MATCHING PATTERN "*.csv" PATTERN "*.md")
+    FILES_MATCHING PATTERN "*.csv" PATTERN "*.md" PATTERN "License.txt")  # the measured sets' licences
 endif()

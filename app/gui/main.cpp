@@ -23,7 +23,7 @@ struct Options {
   QCommandLineOption compare{QStringLiteral("compare"), QStringLiteral("Compare with a second snapshot of the same site."), QStringLiteral("B.csv")};
   QCommandLineOption screenshot{QStringLiteral("screenshot"), QStringLiteral("Render the whole window to a PNG and exit (use xvfb-run without a display)."), QStringLiteral("OUT.png")};
   QCommandLineOption size{QStringLiteral("size"), QStringLiteral("Window size for --screenshot (default 1280x860)."), QStringLiteral("WxH"), QStringLiteral("1280x860")};
-  QCommandLineOption sample{QStringLiteral("sample"), QStringLiteral("Open bundled sample site NAME (ac, dc, ac-repeat)."), QStringLiteral("NAME")};
+  QCommandLineOption sample{QStringLiteral("sample"), QStringLiteral("Open bundled sample site NAME (ac, dc, ac-repeat; measured: fob-desk-left, anser-duplo-standard, fob-freezer-right)."), QStringLiteral("NAME")};
   QCommandLineOption pick{QStringLiteral("pick"), QStringLiteral("Pick node INDEX (0-based, file order) as a click would."), QStringLiteral("INDEX")};
   QCommandLineOption hide{QStringLiteral("hide"), QStringLiteral("Hide layers: comma-separated measured, true, vectors, tracks, comparison, axes, transmitter, orientation, trust."), QStringLiteral("LAYERS")};
   QCommandLineOption show{QStringLiteral("show"), QStringLiteral("Show layers: comma-separated, the same names as --hide (orientation and trust are off by default)."), QStringLiteral("LAYERS")};
