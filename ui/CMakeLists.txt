@@ -15,6 +15,7 @@ find_package(VTK 9.1 REQUIRED COMPONENTS ${FIELDCAL_VTK_COMPONENTS})
 
 add_library(fieldcal_ui_model STATIC
   document.cpp
+  document_spec.cpp
   document.h
   fit_state.h
   scene_builders.cpp
@@ -35,6 +36,7 @@ add_library(fieldcal_ui STATIC
   plot_widget.h
   control_panel.cpp
   control_panel_models.cpp
+  control_panel_spec.cpp
   control_panel.h
   panel_text.h
   plot_panel.cpp

@@ -17,6 +17,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <string>
 
 #include "document.h"
 #include "panel_text.h"
@@ -25,7 +27,6 @@
 namespace fieldcal::ui {
 
 namespace {
-using panel_text::criterionText;
 using panel_text::num;
 QString fixed(double v, int decimals = 2) { return QString::number(v, 'f', decimals); }
 }  // namespace
@@ -58,56 +59,82 @@ ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent
   grid->setColumnStretch(2, 1);
 
   auto* form = new QFormLayout;
+  form_ = new QComboBox(fitBox);
+  form_->setObjectName(QStringLiteral("modelForm"));
+  // Item data: -1 chooses the form (auto), else the ModelForm.
+  form_->addItem(tr("auto"), -1);
+  form_->addItem(tr("interpolant"), int(ModelForm::Interpolant));
+  form_->addItem(tr("no correction"), int(ModelForm::None));
+  form_->addItem(tr("rigid transform"), int(ModelForm::Rigid));
+  form_->addItem(tr("affine transform"), int(ModelForm::Affine));
+  form_->setToolTip(tr("auto: cross-validation compares the interpolants with the simpler models and keeps "
+                       "one of these only when no interpolant predicts held-out nodes better (do no harm; "
+                       "fieldcal-cli fit --model)"));
   kernel_ = new QComboBox(fitBox);
+  kernel_->setObjectName(QStringLiteral("kernel"));
   kernel_->addItem(tr("Hardy multiquadric (hmq)"), QStringLiteral("hmq"));
   kernel_->addItem(tr("reciprocal multiquadric (rmq)"), QStringLiteral("rmq"));
   kernel_->addItem(tr("polyharmonic r (no R²)"), QStringLiteral("r"));
   kernel_->addItem(tr("polyharmonic r³ (no R²)"), QStringLiteral("r3"));
   target_ = new QComboBox(fitBox);
+  target_->setObjectName(QStringLiteral("target"));
   target_->addItem(tr("displacement Q − P"), QStringLiteral("displacement"));
   target_->addItem(tr("position Q (paper)"), QStringLiteral("position"));
   poly_ = new QComboBox(fitBox);
+  poly_->setObjectName(QStringLiteral("tail"));
   poly_->addItem(tr("none (paper)"), QStringLiteral("none"));
   poly_->addItem(tr("constant"), QStringLiteral("constant"));
   poly_->addItem(tr("linear"), QStringLiteral("linear"));
+  poly_->addItem(tr("linear in plane"), QStringLiteral("plane"));
+  poly_->setItemData(3, tr("For nodes in one plane (a board, a desk): the linear terms in the plane only, so the "
+                           "correction does not change along its normal (fit --poly plane)"), Qt::ToolTipRole);
   smoothing_ = new QDoubleSpinBox(fitBox);
+  smoothing_->setObjectName(QStringLiteral("smoothing"));
   smoothing_->setDecimals(6);
-  // λ has the kernel's units: the automatic choice gives up to 10 h^3 for r^3, which is
-  // 10^6 cm^3 at 48 cm spacing and 10^9 in mm; a lower limit would silently clamp it.
+  // λ has the kernel's units: the automatic choice gives up to 30 h^3 for r^3, which is
+  // 3·10^6 cm^3 at 48 cm spacing and 3·10^9 in mm; a lower limit would silently clamp it.
   smoothing_->setRange(0.0, 1e15);
   smoothing_->setKeyboardTracking(false);
   smoothing_->setToolTip(tr("λ ≥ 0: solves (A + sλI), s the kernel's definiteness sign, trading exactness at the "
                             "nodes for a smoother correction; 0 interpolates exactly. In the kernel's units "
                             "(about h³ for r³, h for r)"));
-  form->addRow(tr("Kernel"), kernel_);
-  form->addRow(tr("Target"), target_);
-  form->addRow(tr("Polynomial"), poly_);
-  form->addRow(tr("Smoothing λ"), smoothing_);
+  formLabel_ = new QLabel(fitBox);
+  kernelLabel_ = new QLabel(fitBox);
+  targetLabel_ = new QLabel(fitBox);
+  polyLabel_ = new QLabel(fitBox);
+  smoothingLabel_ = new QLabel(fitBox);
+  form->addRow(formLabel_, form_);
+  form->addRow(kernelLabel_, kernel_);
+  form->addRow(targetLabel_, target_);
+  form->addRow(polyLabel_, poly_);
+  form->addRow(smoothingLabel_, smoothing_);
   grid->addLayout(form, 2, 0, 1, 3);
 
   auto* buttons = new QGridLayout;
   franke_ = new QPushButton(tr("Franke"), fitBox);
-  franke_->setToolTip(tr("Franke's rule R = 1.25 D / √N"));
+  franke_->setToolTip(tr("R² by Franke's rule R = 1.25 D / √N, the rest of the model kept (fit --r2 franke)"));
   loocv_ = new QPushButton(tr("LOOCV"), fitBox);
-  loocv_->setToolTip(tr("Minimise the leave-one-out error (Rippa)"));
+  loocv_->setToolTip(tr("R² minimising the leave-one-out error (Rippa), the rest of the model kept (fit --r2 loocv)"));
   tracks_ = new QPushButton(tr("Tracks"), fitBox);
-  tracks_->setToolTip(tr("Minimise the corrected tracks' deviation from their lines (the paper)"));
+  tracks_->setToolTip(tr("R² minimising the corrected tracks' deviation from their lines (the paper), the rest "
+                         "of the model kept (fit --r2 tracks --tracks)"));
   auto_ = new QPushButton(tr("Auto"), fitBox);
-  auto_->setToolTip(tr("The recommended automatic choice"));
+  auto_->setToolTip(tr("R², and every part you have not fixed, chosen by cross-validation (fit --r2 auto)"));
   int col = 0;
   for (QPushButton* b : {franke_, loocv_, tracks_, auto_}) {
     b->setObjectName(QStringLiteral("method_") + b->text().toLower());
     buttons->addWidget(b, 0, col++);
   }
-  model_ = new QPushButton(tr("Best model (kernel, target, polynomial, λ and R²)"), fitBox);
+  model_ = new QPushButton(tr("Best model (form, kernel, target, tail, λ and R²)"), fitBox);
   model_->setObjectName(QStringLiteral("method_model"));
-  model_->setToolTip(tr("Try HMQ, RMQ, r and r³ (also smoothed) on the displacement with a linear tail "
-                        "and the paper's HMQ on the true points, each with R² by leave-one-out, score "
-                        "them by leaving out lattice planes, and keep the choice of the rule below — "
-                        "what fieldcal-cli fit does by default"));
+  model_->setToolTip(tr("Forget what you fixed and choose the whole model by 10-fold cross-validation: hmq on "
+                        "the true points (the paper), hmq, r and r³ on the displacement with a linear tail, each "
+                        "with its R² or λ tuned inside the training folds, against no correction, a rigid and an "
+                        "affine transform (do no harm) — what fieldcal-cli fit does with no options"));
   buttons->addWidget(model_, 1, 0, 1, 4);
   grid->addLayout(buttons, 3, 0, 1, 3);
   selection_ = new QLabel(fitBox);
+  selection_->setObjectName(QStringLiteral("modelDescription"));
   selection_->setWordWrap(true);
   status_ = new QLabel(fitBox);
   status_->setObjectName(QStringLiteral("fitStatus"));
@@ -122,7 +149,7 @@ ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent
   modelLabel_ = new QLabel(modelBox);
   modelLabel_->setObjectName(QStringLiteral("modelLabel"));
   modelLabel_->setWordWrap(true);
-  models_ = new QTableWidget(0, 7, modelBox);
+  models_ = new QTableWidget(0, kModelColumns, modelBox);
   models_->setObjectName(QStringLiteral("modelTable"));
   models_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   models_->setSelectionMode(QAbstractItemView::NoSelection);
@@ -133,25 +160,31 @@ ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent
   models_->setWordWrap(false);
   models_->setTextElideMode(Qt::ElideMiddle);
   models_->verticalHeader()->setDefaultSectionSize(models_->fontMetrics().height() + 6);
-  models_->setMinimumHeight(6 * (models_->fontMetrics().height() + 6) + 4);  // header + 5 candidates
+  // Header and seven candidates: all of them for a lattice, the planar ones scroll.
+  models_->setMinimumHeight(8 * (models_->fontMetrics().height() + 6) + 4);
   models_->setMaximumHeight(models_->minimumHeight());
-  models_->setToolTip(tr("Each candidate's R² is tuned by leave-one-out cross-validation (Rippa); of the "
-                         "candidates within one standard error of the best score, the smoothest is kept, "
-                         "as fieldcal-cli fit does"));
+  models_->setToolTip(tr("Each candidate is scored by 10-fold cross-validation: every node predicted by a fit that "
+                         "never saw it, R² or λ tuned inside the training folds; the rule above picks one, as "
+                         "fieldcal-cli fit does"));
   auto* ruleRow = new QHBoxLayout;
   ruleRow->addWidget(new QLabel(tr("Rule"), modelBox));
   rule_ = new QComboBox(modelBox);
   rule_->setObjectName(QStringLiteral("selectionRule"));
-  // Item data: the core rule, in the order of SelectionRule.
-  rule_->addItem(tr("smoothest within one standard error"), int(SelectionRule::OneStandardError));
-  rule_->addItem(tr("best score"), int(SelectionRule::Minimum));
-  rule_->setToolTip(tr("How the scores become a choice (fieldcal-cli fit --selection-rule): the smoothest "
-                       "candidate within one standard error of the best score (default; best on the "
-                       "tracks), or the best score itself (a little better on a dense grid)"));
+  // Item data: the core rule.
+  rule_->addItem(tr("best score (minimum, default)"), int(SelectionRule::Minimum));
+  rule_->addItem(tr("simplest within 1 SE (1se)"), int(SelectionRule::OneStandardError));
+  rule_->setToolTip(tr("How the scores become a choice (fieldcal-cli fit --selection-rule): the smallest held-out "
+                       "mean error (default), or the simplest candidate (none < rigid < affine < interpolants by "
+                       "degrees of freedom) within one standard error of it"));
   ruleRow->addWidget(rule_, 1);
+  modelNote_ = new QLabel(modelBox);
+  modelNote_->setObjectName(QStringLiteral("modelNote"));
+  modelNote_->setWordWrap(true);
+  modelNote_->hide();
   modelLayout->addLayout(ruleRow);
   modelLayout->addWidget(modelLabel_);
   modelLayout->addWidget(models_);
+  modelLayout->addWidget(modelNote_);
   layout->addWidget(modelBox);
 
   // --- trust map: where the correction can be trusted, on a slice
@@ -221,9 +254,24 @@ ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent
 
   connect(slider_, &QSlider::valueChanged, this, &ControlPanel::onSlider);
   connect(spin_, qOverload<double>(&QDoubleSpinBox::valueChanged), this, &ControlPanel::onSpin);
-  for (QComboBox* c : {kernel_, target_, poly_})
-    connect(c, qOverload<int>(&QComboBox::currentIndexChanged), this, &ControlPanel::onChoices);
-  connect(smoothing_, qOverload<double>(&QDoubleSpinBox::valueChanged), this, &ControlPanel::onChoices);
+  // Each control fixes its own part of the specification; the document chooses the rest.
+  connect(form_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this](int index) {
+    const int f = form_->itemData(index).toInt();
+    doc_->setForm(f < 0 ? std::nullopt : std::optional<ModelForm>(static_cast<ModelForm>(f)));
+  });
+  connect(kernel_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this](int index) {
+    if (auto k = Kernel::parse(kernel_->itemData(index).toString().toStdString())) doc_->setKernel(*k);
+  });
+  connect(target_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this](int index) {
+    if (auto t = parseTarget(target_->itemData(index).toString().toStdString())) doc_->setTarget(*t);
+  });
+  connect(poly_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this](int index) {
+    const QString p = poly_->itemData(index).toString();
+    if (p == QLatin1String("plane")) doc_->setTail(PolyTail::Linear, true);
+    else if (auto t = parsePoly(p.toStdString())) doc_->setTail(*t, false);
+  });
+  connect(smoothing_, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
+          [this](double lambda) { doc_->setSmoothing(lambda); });
   connect(franke_, &QPushButton::clicked, this, [this] { doc_->selectR2(R2Method::Franke); });
   connect(loocv_, &QPushButton::clicked, this, [this] { doc_->selectR2(R2Method::Loocv); });
   connect(tracks_, &QPushButton::clicked, this, [this] { doc_->selectR2(R2Method::Tracks); });
@@ -231,7 +279,6 @@ ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent
   connect(model_, &QPushButton::clicked, this, [this] { doc_->selectModel(); });
   connect(rule_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this](int index) {
     doc_->setSelectionRule(static_cast<SelectionRule>(rule_->itemData(index).toInt()));
-    if (doc_->hasSnapshot()) doc_->selectModel();  // show what the other rule chooses
   });
 
   connect(doc_, &Document::snapshotChanged, this, [this] {
@@ -239,28 +286,23 @@ ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent
     syncFromDocument();
   });
   connect(doc_, &Document::tracksChanged, this, &ControlPanel::syncFromDocument);
-  connect(doc_, &Document::optionsChanged, this, &ControlPanel::syncFromDocument);
+  connect(doc_, &Document::specChanged, this, &ControlPanel::syncFromDocument);
+  connect(doc_, &Document::fitFinished, this, &ControlPanel::syncFromDocument);
   connect(doc_, &Document::fitFinished, this, &ControlPanel::showFit);
   connect(doc_, &Document::snapshotChanged, this, [this] { showNode(-1); });
-  connect(doc_, &Document::selectionStarted, this, [this](const QString& m) {
-    selection_->setText(tr("Choosing R² (%1)…").arg(m));
-  });
-  connect(doc_, &Document::selectionFinished, this, [this](const QString& m, double r2) {
-    if (m.startsWith(QLatin1String("model "))) {
-      QString text = tr("Best model: %1").arg(m.mid(6));
-      if (doc_->options().kernel.usesR2()) text += tr(", R² = %1 %2").arg(num(r2, 4), doc_->unitName() + QStringLiteral("²"));
-      if (doc_->options().smoothing > 0) text += tr(", λ = %1").arg(num(doc_->options().smoothing, 3));
-      const double rms = doc_->selectionInfo().objectiveValue;
-      if (std::isfinite(rms))
-        text += tr(" (%1 %2 %3)").arg(criterionText(doc_->selectionInfo().criterion), num(rms, 3), doc_->unitName());
-      selection_->setText(text);
-      return;
+  connect(doc_, &Document::fitStarted, this, [this] {
+    // What the running fit chooses; the live R^2 preview chooses nothing, and neither
+    // does evaluating the shown fit on newly opened tracks: keep quiet then.
+    const ModelSpec s = doc_->spec();
+    if (doc_->fitState() && doc_->fitState()->recommended && doc_->fitState()->request == s) return;
+    const int folds = s.folds > 0 ? s.folds : kDefaultFoldCount;
+    switch (s.method) {
+      case R2Method::Auto: selection_->setText(tr("Choosing the model by %1-fold cross-validation…").arg(folds)); break;
+      case R2Method::Franke: selection_->setText(tr("Choosing R² by Franke's rule…")); break;
+      case R2Method::Loocv: selection_->setText(tr("Choosing R² by leave-one-out…")); break;
+      case R2Method::Tracks: selection_->setText(tr("Choosing R² by the tracks…")); break;
+      case R2Method::Fixed: break;
     }
-    selection_->setText(tr("%1 chose R² = %2 %3").arg(m, num(r2, 4), doc_->unitName() + QStringLiteral("²")));
-  });
-  connect(doc_, &Document::selectionDropped, this, [this](const QString&) { selection_->clear(); });
-  connect(doc_, &Document::selectionFailed, this, [this](const QString& m, const QString& msg) {
-    selection_->setText(tr("<span style='color:#b00'>%1 failed: %2</span>").arg(m, msg.toHtmlEscaped()));
   });
   connect(trustCheck_, &QCheckBox::toggled, this, [this](bool on) { doc_->setTrustMapEnabled(on); });
   connect(trustAxis_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this](int axis) {
@@ -325,99 +367,28 @@ QPushButton* ControlPanel::methodButton(const QString& method) const {
   return nullptr;
 }
 
-double ControlPanel::sliderToR2(int position) const {
-  const double t = static_cast<double>(position) / kSliderSteps;
-  return std::exp(std::log(lo_) + t * (std::log(hi_) - std::log(lo_)));
-}
-
-int ControlPanel::r2ToSlider(double r2) const {
-  if (!(r2 > 0.0)) return 0;
-  const double t = (std::log(r2) - std::log(lo_)) / (std::log(hi_) - std::log(lo_));
-  return static_cast<int>(std::lround(std::clamp(t, 0.0, 1.0) * kSliderSteps));
-}
-
-void ControlPanel::syncFromDocument() {
-  const bool has = doc_->hasSnapshot();
-  setEnabled(has);
-  const FitOptions o = doc_->options();
-  if (has) {
-    // The slider spans the core's search range for this snapshot; it only grows (to
-    // include a typed-in R^2), so it does not jump under the user's hand.
-    const auto range = doc_->r2Range();
-    if (doc_->problem() != rangeFor_) {
-      rangeFor_ = doc_->problem();
-      lo_ = range.first;
-      hi_ = range.second;
-    }
-    if (o.r2 > 0.0) {
-      lo_ = std::min(lo_, o.r2);
-      hi_ = std::max(hi_, o.r2);
-    }
-    if (!(lo_ > 0.0) || !(hi_ > lo_)) { lo_ = 1.0; hi_ = 1e4; }
-  }
-  const QSignalBlocker b1(slider_), b2(spin_), b3(kernel_), b4(target_), b5(poly_), b6(smoothing_);
-  slider_->setValue(r2ToSlider(o.r2));
-  spin_->setSingleStep(std::max(o.r2 * 0.05, 1e-4));
-  spin_->setValue(o.r2);
-  const QString unit = doc_->unitName();
-  unitLabel_->setText(unit + QStringLiteral("²"));
-  const double h = doc_->nodeSpacing();
-  ratio_->setText(h > 0 && o.kernel.usesR2() ? tr("R/h = %1").arg(fixed(std::sqrt(o.r2) / h)) : QString());
-  ratio_->setToolTip(h > 0 ? tr("R relative to the mean nearest-neighbour node spacing h = %1 %2").arg(num(h), unit) : QString());
-  const bool poly = o.kernel.family == KernelFamily::Polyharmonic;
-  kernel_->setCurrentIndex(poly ? (o.kernel.exponent > 2.0 ? 3 : 2) : (o.kernel.exponent < 0 ? 1 : 0));
-  // Polyharmonic kernels have no shape parameter: R² and its automatic choices do not apply.
-  for (QWidget* w : {static_cast<QWidget*>(slider_), static_cast<QWidget*>(spin_),
-                     static_cast<QWidget*>(franke_), static_cast<QWidget*>(loocv_),
-                     static_cast<QWidget*>(auto_)})
-    w->setEnabled(!poly);
-  target_->setCurrentIndex(o.target == Target::Position ? 1 : 0);
-  poly_->setCurrentIndex(static_cast<int>(o.poly) + 1);
-  smoothing_->setValue(o.smoothing);
-  tracks_->setEnabled(doc_->tracks() != nullptr && !poly);
-}
-
-void ControlPanel::onSlider(int position) {
-  const double r2 = sliderToR2(position);
-  {
-    const QSignalBlocker b(spin_);
-    spin_->setValue(r2);
-  }
-  doc_->setR2(r2);
-}
-
-void ControlPanel::onSpin(double value) {
-  if (value > 0.0) doc_->setR2(value);
-}
-
-void ControlPanel::onChoices() {
-  FitOptions o = doc_->options();
-  switch (kernel_->currentIndex()) {
-    case 1: o.kernel = Kernel::rmq(); break;
-    case 2: o.kernel = Kernel::polyharmonic(1); break;
-    case 3: o.kernel = Kernel::polyharmonic(3); break;
-    default: o.kernel = Kernel::hmq(); break;
-  }
-  // r^3 needs at least the linear tail for a well-posed system.
-  if (o.kernel.minimumPolyDegree() > static_cast<int>(o.poly)) o.poly = static_cast<PolyTail>(o.kernel.minimumPolyDegree());
-  o.target = target_->currentIndex() == 1 ? Target::Position : Target::Displacement;
-  o.poly = static_cast<PolyTail>(poly_->currentIndex() - 1);
-  o.smoothing = smoothing_->value();
-  doc_->setOptions(o);
-}
-
 void ControlPanel::showFit() {
   const auto state = doc_->fitState();
   const QString unit = doc_->unitName();
   if (!state) {
     status_->setText(doc_->hasSnapshot() ? tr("Fitting…") : tr("No snapshot loaded."));
+    selection_->clear();
   } else if (!state->ok()) {
     status_->setText(tr("<span style='color:#b00'>Fit failed: %1</span>").arg(state->error.toHtmlEscaped()));
+    selection_->clear();
   } else {
+    // One line of what the model is and where each part came from (core describeSpec).
+    selection_->setText(tr("Model: %1").arg(QString::fromStdString(
+        describeSpec(*state->spec(), unit.toStdString(), doc_->nodeSpacing()))));
     const FitDiagnostics& d = state->fit->diagnostics;
-    status_->setText(tr("Fit of %1 nodes in %2 ms · rcond %3 · node residual %4 %5")
-                         .arg(doc_->problem()->size())
-                         .arg(fixed(state->elapsedMs, 2), num(d.rcond, 2), num(d.maxNodeResidual, 2), unit));
+    status_->setText(state->fit->model.form == ModelForm::Interpolant
+                         ? tr("Fit of %1 nodes in %2 ms · rcond %3 · node residual %4 %5")
+                               .arg(doc_->problem()->size())
+                               .arg(fixed(state->elapsedMs, 2), num(d.rcond, 2), num(d.maxNodeResidual, 2), unit)
+                         : tr("Fit of %1 nodes in %2 ms · %3, no interpolation")
+                               .arg(doc_->problem()->size())
+                               .arg(fixed(state->elapsedMs, 2),
+                                    QString::fromLatin1(modelFormName(state->fit->model.form))));
   }
 
   const TrackSet* tracks = doc_->tracks();

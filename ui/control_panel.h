@@ -1,8 +1,11 @@
 // The control panel (the paper's interactive program, figures 3 and 4): R^2 on a
 // log-scale slider with a numeric field in the file's units and R/h beside it, the
-// kernel, target and polynomial choices, the automatic choices, and the straight-line
-// deviation per line and overall, updating as the slider moves; the model selection's
-// candidates with their cross-validation figures; the trust map's slice controls.
+// model's form, kernel, target, tail and smoothing (each shown with where it came from:
+// fixed by you, chosen, or the default), the automatic choices, and the straight-line
+// deviation per line and overall, updating as the slider moves; the cross-validated
+// model choice's candidates with their held-out figures; the trust map's slice controls.
+// Every control edits the document's model specification (Document::setR2, setKernel,
+// ...); nothing here chooses a model.
 #pragma once
 
 #include <QWidget>
@@ -37,11 +40,21 @@ class ControlPanel : public QWidget {
   QLabel* trustLabel() const { return trust_; }
   QLabel* fitStatusLabel() const { return status_; }
   QLabel* nodeLabel() const { return node_; }
+  QLabel* selectionLabel() const { return selection_; }
   QPushButton* methodButton(const QString& method) const;
-  // Model selection: one row per candidate (model, R², LOOCV RMS, note), the chosen one
-  // marked; greyed out once the model is changed by hand.
+  // The parts of the model. Form: auto, interpolant, none, rigid, affine (item data:
+  // -1 auto, else the ModelForm); tail: none, constant, linear, linear in plane.
+  QComboBox* formBox() const { return form_; }
+  QComboBox* kernelBox() const { return kernel_; }
+  QComboBox* targetBox() const { return target_; }
+  QComboBox* tailBox() const { return poly_; }
+  QDoubleSpinBox* smoothingBox() const { return smoothing_; }
+  // Model selection: one row per candidate (model, R², λ, held-out mean ± se, p95, max,
+  // DoF), the chosen one marked and bold; greyed out once the model is changed by hand.
+  // The note under it says when the choice fell back to a simple model (do no harm).
   QTableWidget* modelTable() const { return models_; }
   QLabel* modelLabel() const { return modelLabel_; }
+  QLabel* modelNoteLabel() const { return modelNote_; }
   // Trust map: show it, the slice's axis and position, and its figures.
   QCheckBox* trustCheckBox() const { return trustCheck_; }
   QComboBox* trustAxisBox() const { return trustAxis_; }
@@ -49,6 +62,9 @@ class ControlPanel : public QWidget {
   QSlider* trustSlider() const { return trustPos_; }
   QLabel* trustMapLabel() const { return trustInfo_; }
   static constexpr int kTrustSliderSteps = 100;
+  // Model table: model, R², λ, held-out mean ± se, p95, max, DoF, error (shown only
+  // when a candidate could not be fitted).
+  static constexpr int kModelColumns = 8;
 
  public slots:
   void showNode(int index);
@@ -58,7 +74,6 @@ class ControlPanel : public QWidget {
   void showFit();
   void onSlider(int position);
   void onSpin(double value);
-  void onChoices();
   void showModelSelection();
   void showTrustMap();
   void syncTrustControls();
@@ -69,11 +84,14 @@ class ControlPanel : public QWidget {
   QDoubleSpinBox* spin_;
   QLabel* unitLabel_;
   QLabel* ratio_;
-  QComboBox* rule_;  // how Best model turns the scores into a choice
+  QComboBox* rule_;  // how the cross-validated scores become a choice (spec.rule)
+  QComboBox* form_;
   QComboBox* kernel_;
   QComboBox* target_;
   QComboBox* poly_;
   QDoubleSpinBox* smoothing_;
+  // The rows' labels, which also say where each part came from.
+  QLabel *formLabel_, *kernelLabel_, *targetLabel_, *polyLabel_, *smoothingLabel_;
   QPushButton* franke_;
   QPushButton* loocv_;
   QPushButton* tracks_;
@@ -87,6 +105,7 @@ class ControlPanel : public QWidget {
   QLabel* node_;
   QTableWidget* models_;
   QLabel* modelLabel_;
+  QLabel* modelNote_;
   QCheckBox* trustCheck_;
   QComboBox* trustAxis_;
   QSlider* trustPos_;

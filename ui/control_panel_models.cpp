@@ -1,5 +1,6 @@
-// The control panel's model-choice table: what the last model selection compared and
-// which candidate its rule chose (ControlPanel::showModelSelection).
+// The control panel's model-choice table: what the last cross-validated choice compared
+// (core ModelSelection, as recommendFit returned it) and which candidate its rule chose,
+// with the do-no-harm note when that is a simple model (ControlPanel::showModelSelection).
 #include "control_panel.h"
 
 #include <QAbstractItemView>
@@ -22,36 +23,36 @@ using panel_text::num;
 using panel_text::shortModelName;
 
 void ControlPanel::showModelSelection() {
-  const auto& ms = doc_->modelSelection();
+  const auto last = doc_->lastSelection();
+  const ModelSelection* ms = doc_->modelSelection();
   const QString unit = doc_->unitName();
   // Short headers so the model names fit the dock; the units are in the tooltips.
   models_->setHorizontalHeaderLabels(
-      {tr("Model"), tr("R²"), tr("λ"), tr("LOOCV"), tr("Planes"), tr("DoF"), tr("Error")});
-  models_->horizontalHeaderItem(1)->setToolTip(tr("R² tuned by leave-one-out, %1²").arg(unit));
+      {tr("Model"), tr("R²"), tr("λ"), tr("Held-out"), tr("p95"), tr("Max"), tr("DoF"), tr("Error")});
+  const int folds = ms ? ms->folds : kDefaultFoldCount;
+  models_->horizontalHeaderItem(1)->setToolTip(tr("R² tuned by leave-one-out on all nodes, %1²").arg(unit));
   models_->horizontalHeaderItem(2)->setToolTip(
       tr("smoothing λ, as a multiple of the kernel at the node spacing h (h³ for r³, h for r)"));
   models_->horizontalHeaderItem(3)->setToolTip(
-      tr("leave-one-out RMS error over the interior nodes (not on the lattice's hull), %1; the "
-         "cell's tooltip has it over all nodes").arg(unit));
-  models_->horizontalHeaderItem(4)->setToolTip(
-      tr("RMS error at the interior nodes of fits that leave out one inner lattice plane at a "
-         "time, %1: it tests the middle of the cells, and is what the choice ranks by when the "
-         "snapshot has lattice indices (else the interior leave-one-out)").arg(unit));
-  models_->horizontalHeaderItem(5)->setToolTip(
-      tr("effective degrees of freedom (the number of nodes for an interpolant, fewer the "
-         "more it smooths): of the candidates within one standard error of the best score, "
-         "the choice takes the fewest"));
-  models_->setVisible(ms.has_value());  // no empty table before the first selection
+      tr("mean error at the held-out nodes of %1-fold cross-validation ± its standard error, %2: each node "
+         "predicted by a fit that never saw it, with R² or λ tuned inside the training folds")
+          .arg(folds).arg(unit));
+  models_->horizontalHeaderItem(4)->setToolTip(tr("95th percentile of the held-out errors, %1").arg(unit));
+  models_->horizontalHeaderItem(5)->setToolTip(tr("largest held-out error, %1").arg(unit));
+  models_->horizontalHeaderItem(6)->setToolTip(
+      tr("effective degrees of freedom: 0 for no correction, 6 rigid, 12 affine (9 in a plane), the number of "
+         "nodes for an interpolant, fewer the more it smooths"));
+  models_->setVisible(ms != nullptr);  // no empty table before the first selection
   if (!ms) {
     models_->setRowCount(0);
-    modelLabel_->setText(doc_->hasSnapshot() ? tr("No model selection yet: “Best model” compares the candidates.")
+    modelNote_->hide();
+    modelLabel_->setText(doc_->hasSnapshot() ? tr("No cross-validated choice yet: “Best model” compares the candidates.")
                                              : QString());
     return;
   }
   const bool stale = doc_->modelSelectionStale();
   bool anyFailed = false;
   models_->setRowCount(static_cast<int>(ms->candidates.size()));
-  const std::string chosen = modelName(ms->best);
   QFont bold = models_->font();
   bold.setBold(true);
   // λ as a multiple of the kernel at the node spacing h, as the candidates are built
@@ -64,23 +65,26 @@ void ControlPanel::showModelSelection() {
              (o.kernel.exponent == 1 ? QStringLiteral("h") : QStringLiteral("h") + QChar(0x00B3));
     return num(o.smoothing, 3);
   };
-  const QString criterion = QString::fromStdString(ms->criterion);
+  const QString criterion = criterionText(ms->criterion);
   const QString chosenTip =
       ms->rule == "one_standard_error"
-          ? tr("chosen: the fewest degrees of freedom with %1 within one standard error of the "
-               "smallest (%2 ≤ %3 %4)").arg(criterion, num(ms->score, 4), num(ms->threshold, 4), unit)
+          ? tr("chosen: the simplest with %1 within one standard error of the smallest (%2 ≤ %3 %4)")
+                .arg(criterion, num(ms->score, 4), num(ms->threshold, 4), unit)
           : tr("chosen: smallest %1").arg(criterion);
   for (std::size_t i = 0; i < ms->candidates.size(); ++i) {
     const ModelCandidate& c = ms->candidates[i];
-    const bool isBest = i == ms->chosen;
-    const bool failed = !std::isfinite(c.loocvRms);
+    const bool isChosen = i == ms->chosen;
+    const bool interpolant = c.form == ModelForm::Interpolant;
+    const bool failed = !std::isfinite(c.heldOut.mean);
     anyFailed = anyFailed || failed;
     // The chosen candidate is marked with a check and bold.
-    const QStringList cells = {(isBest ? QStringLiteral("✔ ") : QString()) + shortModelName(c.name),
-                               c.options.kernel.usesR2() ? num(c.options.r2, 4) : tr("—"),
-                               smoothingText(c.options),
-                               failed ? tr("not fitted") : num(c.loocvInteriorRms, 4),
-                               failed || !std::isfinite(c.planeOutRms) ? tr("—") : num(c.planeOutRms, 4),
+    const QStringList cells = {(isChosen ? QStringLiteral("✔ ") : QString()) + shortModelName(c.name),
+                               interpolant && c.options.kernel.usesR2() ? num(c.options.r2, 4) : tr("—"),
+                               interpolant ? smoothingText(c.options) : tr("—"),
+                               // Three digits: the folds' own noise is in the second.
+                               failed ? tr("not fitted") : num(c.heldOut.mean, 3) + QStringLiteral("\u2009±\u2009") + num(c.heldOut.se, 2),
+                               failed ? QString() : num(c.heldOut.p95, 3),
+                               failed ? QString() : num(c.heldOut.max, 3),
                                failed ? QString() : num(c.effectiveDof, 3),
                                failed ? QString::fromStdString(c.error) : QString()};
     for (int col = 0; col < cells.size(); ++col) {
@@ -90,42 +94,48 @@ void ControlPanel::showModelSelection() {
         models_->setItem(static_cast<int>(i), col, item);
       }
       item->setText(cells[col]);
-      QString tip = failed ? QString::fromStdString(c.error) : (isBest ? chosenTip : QString());
+      QString tip = failed ? QString::fromStdString(c.error) : (isChosen ? chosenTip : QString());
+      if (i == ms->bestInterpolant && ms->fellBack)
+        tip += (tip.isEmpty() ? QString() : QStringLiteral("\n")) + tr("the best interpolant, not better than the chosen simple model");
       if (col == 0) tip = QString::fromStdString(c.name) + (tip.isEmpty() ? QString() : QStringLiteral("\n") + tip);
-      if (col == 3 && !failed)
-        tip = tr("leave-one-out RMS over all nodes %1 %2").arg(num(c.loocvRms, 4), unit) +
+      if (col == 3 && !failed && std::isfinite(c.loocvMean))
+        tip = tr("leave-one-out over all nodes: mean %1 %3, RMS %2 %3").arg(num(c.loocvMean, 4), num(c.loocvRms, 4), unit) +
               (tip.isEmpty() ? QString() : QStringLiteral("\n") + tip);
       item->setToolTip(tip);
       item->setData(Qt::UserRole + 1, QString::fromStdString(c.name));
-      item->setFont(isBest ? bold : models_->font());
-      item->setData(Qt::UserRole, isBest);
-      if (col >= 1 && col <= 5) item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
+      item->setFont(isChosen ? bold : models_->font());
+      item->setData(Qt::UserRole, isChosen);
+      if (col >= 1 && col <= 6) item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
       item->setForeground(stale ? palette().color(QPalette::Disabled, QPalette::Text)
                                 : (failed ? QColor(0xb0, 0, 0) : palette().color(QPalette::Text)));
     }
   }
-  models_->setColumnHidden(6, !anyFailed);  // the error column only when a candidate failed
-  // The chosen row is often a smoothed candidate below the first five: keep it in view.
-  // Deferred: the table is laid out (and its scroll range known) only after this returns.
+  models_->setColumnHidden(kModelColumns - 1, !anyFailed);  // the error column only when a candidate failed
+  // The chosen row may be below the visible ones (planar sets have ten candidates): keep
+  // it in view. Deferred: the table is laid out (and its scroll range known) only after
+  // this returns.
   if (ms->chosen < ms->candidates.size()) {
     const int row = static_cast<int>(ms->chosen);
     QTimer::singleShot(0, models_, [this, row] {
       if (row < models_->rowCount()) models_->scrollToItem(models_->item(row, 0), QAbstractItemView::PositionAtCenter);
     });
   }
-  const QString best = tr("%1%2%3, %4 %5 %6")
-                           .arg(QString::fromStdString(chosen),
-                                ms->best.kernel.usesR2() ? tr(", R² = %1 %2²").arg(num(ms->best.r2, 4), unit) : QString(),
-                                ms->best.smoothing > 0 ? tr(", λ = %1").arg(num(ms->best.smoothing, 3)) : QString(),
-                                criterionText(ms->criterion),
-                                num(ms->score, 4), unit) +
-                       (ms->score > ms->bestScore
-                            ? tr(", the smoothest within one standard error of the best (%1 %2)")
-                                  .arg(num(ms->bestScore, 4), unit)
-                            : QString());
-  modelLabel_->setText(stale ? tr("<span style='color:#a60'>Stale: the model was changed since the selection "
+  const QString best =
+      tr("%1, %2 %3 %4 (%5 folds, rule %6)")
+          .arg(QString::fromStdString(modelName(last->spec)), criterion,
+               num(ms->score, 4), unit)
+          .arg(ms->folds)
+          .arg(QString::fromStdString(ms->rule)) +
+      (ms->score > ms->bestScore
+           ? tr(", the simplest within one standard error of the best (%1 %2)").arg(num(ms->bestScore, 4), unit)
+           : QString());
+  modelLabel_->setText(stale ? tr("<span style='color:#a60'>Stale: the model was changed since cross-validation "
                                   "chose %1.</span>").arg(best.toHtmlEscaped())
                              : tr("Chosen: <b>%1</b>").arg(best.toHtmlEscaped()));
+  // Do no harm, said where the table shows it: the chosen row is a simple model.
+  const QString note = QString::fromStdString(last->record.note);
+  modelNote_->setVisible(ms->fellBack && !note.isEmpty());
+  modelNote_->setText(tr("<span style='color:#a60'><b>%1</b></span>").arg(note.toHtmlEscaped()));
 }
 
 }  // namespace fieldcal::ui

@@ -1,7 +1,6 @@
 #include "document.h"
 
 #include <QCoreApplication>
-#include <QDateTime>
 #include <QElapsedTimer>
 #include <QFileInfo>
 #include <QThread>
@@ -9,7 +8,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 
 #include "exports.h"
@@ -17,49 +15,56 @@
 #include "fieldcal/errors.h"
 #include "fieldcal/evaluate.h"
 #include "fieldcal/snapshot_problem.h"
-#include "fieldcal/version.h"
 
 namespace fieldcal::ui {
 
 namespace {
 
-const double kNaN = std::numeric_limits<double>::quiet_NaN();
-
 std::string toLocal(const QString& path) { return QFile::encodeName(path).toStdString(); }
 
-// Tracks recorded in another unit than the snapshot are converted once on load, so the
-// fit (in the snapshot's units) can be evaluated on them directly.
-TrackSet convertTracks(TrackSet tracks, Unit to) {
-  if (tracks.unit == to) return tracks;
-  const double f = unitFactor(tracks.unit, to);
-  for (Track& t : tracks.tracks) {
-    for (TrackSample& s : t.samples) {
-      s.meas *= f;
-      s.truth *= f;  // NaN stays NaN
-    }
-  }
-  tracks.unit = to;
-  return tracks;
+// Whether two fits have the same shape (everything but R^2): the objective curves scan R^2.
+bool sameShape(const FitOptions& a, const FitOptions& b) {
+  return a.kernel == b.kernel && a.target == b.target && a.poly == b.poly && a.tailInPlane == b.tailInPlane &&
+         a.smoothing == b.smoothing;
 }
 
-// One fit with everything the views need; runs on a pool thread.
-std::shared_ptr<const FitState> runFit(quint64 generation,
-                                       std::shared_ptr<const FitProblem> problem,
-                                       std::shared_ptr<const TrackSet> tracks,
-                                       FitOptions options) {
+// Everything one fit needs, copied to the pool thread.
+struct FitJob {
+  quint64 generation = 0, snapshotRevision = 0, tracksRevision = 0;
+  std::shared_ptr<const FitProblem> problem;
+  std::shared_ptr<const TrackSet> tracks;  // for the evaluation (and owns options.tracks)
+  ModelSpec request;
+  RecommendOptions options;
+  std::shared_ptr<const FitState> reuse;  // a fit of the same request and data: evaluate only
+};
+
+// One recommended fit with everything the views need; runs on a pool thread.
+std::shared_ptr<const FitState> runFit(const FitJob& job) {
   auto state = std::make_shared<FitState>();
-  state->generation = generation;
-  state->options = options;
+  state->generation = job.generation;
+  state->snapshotRevision = job.snapshotRevision;
+  state->tracksRevision = job.tracksRevision;
+  state->request = job.request;
+  state->options = job.request.fitOptions();
   QElapsedTimer timer;
   timer.start();
   try {
-    auto fit = std::make_shared<FitResult>(problem->fit(options));
+    std::shared_ptr<const RecommendedFit> rec;
+    if (job.reuse) {
+      rec = job.reuse->recommended;
+      state->withLoocv = job.reuse->withLoocv;
+    } else {
+      rec = std::make_shared<const RecommendedFit>(recommendFit(*job.problem, job.request, job.options));
+      state->withLoocv = job.options.computeLoocv;
+    }
+    state->options = rec->spec.fitOptions();
+    std::shared_ptr<const FitResult> fit(rec, &rec->fit);  // shares the recommended fit's lifetime
     auto corrector = std::make_shared<Corrector>(fit->model);
     const TrustEstimator trust(*corrector);
-    for (const Eigen::Vector3d& p : problem->measured())
+    for (const Eigen::Vector3d& p : job.problem->measured())
       if (trust.assess(p.data()).fold) ++state->nodesInFold;
-    if (tracks) {
-      for (const Track& t : tracks->tracks) {
+    if (job.tracks) {
+      for (const Track& t : job.tracks->tracks) {
         std::vector<ReadingQuality> q;
         for (const TrackSample& s : t.samples) {
           q.push_back(trust.assess(s.meas.data()));
@@ -69,15 +74,16 @@ std::shared_ptr<const FitState> runFit(quint64 generation,
         }
         state->trackQuality.push_back(std::move(q));
       }
-      state->evaluation = evaluateTracks(corrector.get(), *tracks);
-      state->correctedTracks.reserve(tracks->tracks.size());
-      for (const Track& t : tracks->tracks) {
+      state->evaluation = evaluateTracks(corrector.get(), *job.tracks);
+      state->correctedTracks.reserve(job.tracks->tracks.size());
+      for (const Track& t : job.tracks->tracks) {
         std::vector<Eigen::Vector3d> corrected;
         corrected.reserve(t.samples.size());
         for (const TrackSample& s : t.samples) corrected.push_back(corrector->correct(s.meas));
         state->correctedTracks.push_back(std::move(corrected));
       }
     }
+    state->recommended = std::move(rec);
     state->fit = std::move(fit);
     state->corrector = std::move(corrector);
   } catch (const std::exception& e) {
@@ -103,7 +109,9 @@ std::shared_ptr<const TrustMapOutcome> runTrustMap(quint64 request,
     timer.start();
     std::shared_ptr<const ErrorEstimate> errors = cached;
     if (!errors) {
-      errors = std::make_shared<ErrorEstimate>(*problem, state->options);
+      // Of the model the resolved spec describes: a simple form (none, rigid, affine)
+      // too, by refitting it without each node.
+      errors = std::make_shared<ErrorEstimate>(*problem, *state->spec());
       out->errorsMs = static_cast<double>(timer.nsecsElapsed()) / 1e6;
       timer.restart();
     }
@@ -131,17 +139,13 @@ std::shared_ptr<const TrustMapOutcome> runTrustMap(quint64 request,
 
 Document::Document(QObject* parent) : QObject(parent) {
   connect(&fitWatcher_, &QFutureWatcherBase::finished, this, &Document::onFitDone);
-  connect(&selectionWatcher_, &QFutureWatcherBase::finished, this, &Document::onSelectionDone);
   connect(&curvesWatcher_, &QFutureWatcherBase::finished, this, &Document::onCurvesDone);
   connect(&trustWatcher_, &QFutureWatcherBase::finished, this, &Document::onTrustMapDone);
-  selection_.objectiveValue = kNaN;
-  selection_.loocvRms = kNaN;
 }
 
 Document::~Document() {
   // The tasks hold their inputs by shared_ptr, but their watchers must not outlive us.
   fitWatcher_.waitForFinished();
-  selectionWatcher_.waitForFinished();
   curvesWatcher_.waitForFinished();
   trustWatcher_.waitForFinished();
 }
@@ -179,39 +183,30 @@ bool Document::openSnapshot(const QString& path, QString* error) {
 }
 
 void Document::resetForNewSnapshot() {
+  ++snapshotRevision_;
+  ++tracksRevision_;
   tracks_.reset();
   tracksPath_.clear();
   comparison_.reset();
   comparisonSnapshot_.reset();
   comparisonPath_.clear();
   fitState_.reset();
+  carryOver_.reset();
   curves_ = CurvesOutcome{};
-  // Start from Franke's rule (instant), then refine with the recommended automatic choice
-  // off-thread, as `fieldcal-cli fit` does by default.
-  options_.r2 = frankeR2(*problem_);
-  selection_ = SelectionInfo{};
-  selection_.method = "franke";
-  selection_.objectiveValue = kNaN;
-  selection_.loocvRms = kNaN;
-  ++optionsRevision_;
-  ++modelRevision_;
-  modelSelection_.reset();
-  lastModelStale_ = false;
+  lastSelection_.reset();
+  lastSelectionStale_ = false;
   trustMap_.reset();
   emit snapshotChanged();
   emit tracksChanged();
   emit comparisonChanged();
-  emit optionsChanged();
+  emit specChanged();
   emit modelSelectionChanged();
   emit trustMapChanged();
+  emit curvesChanged();
   setModified(false);
+  // The current specification as it is: with nothing changed, recommendedSpec(), the
+  // same fit as `fieldcal-cli fit SNAPSHOT` with no options.
   requestFit();
-  requestCurves();
-  // The same default as `fieldcal-cli fit`: choose the whole model (kernel, target,
-  // polynomial, R^2 by leave-one-out); only R^2 when the options were restored or given.
-  openedWithModel_ = selectModelOnOpen_;
-  if (openedWithModel_) selectModel(false);
-  else selectR2(R2Method::Auto, false);
 }
 
 bool Document::openTracks(const QString& path, QString* error) {
@@ -220,21 +215,21 @@ bool Document::openTracks(const QString& path, QString* error) {
     return false;
   }
   try {
-    auto tracks = std::make_shared<TrackSet>(convertTracks(readTracksFile(toLocal(path)), snapshot_->unit));
-    if (tracks->tracks.empty()) throw InputError(toLocal(path), 0, 0, "no tracks in file");
-    tracks_ = std::move(tracks);
+    // Tracks in another unit than the snapshot are converted once (as the CLI does), so
+    // the fit (in the snapshot's units) is evaluated on them directly.
+    TrackSet read = readTracksFile(toLocal(path));
+    convertUnits(read, snapshot_->unit);
+    if (read.tracks.empty()) throw InputError(toLocal(path), 0, 0, "no tracks in file");
+    tracks_ = std::make_shared<const TrackSet>(std::move(read));
   } catch (const std::exception& e) {
     if (error) *error = QString::fromUtf8(e.what());
     return false;
   }
   tracksPath_ = QFileInfo(path).absoluteFilePath();
-  ++optionsRevision_;
+  ++tracksRevision_;
   emit tracksChanged();
+  // Evaluates the shown fit on them; only R^2 by tracks fits again.
   requestFit();
-  requestCurves();
-  // The automatic R^2 choice may use the tracks: redo it unless the user chose R^2
-  // themselves. The model selection (leave-one-out only) does not depend on them.
-  if (!modified_ && !openedWithModel_) selectR2(R2Method::Auto, false);
   return true;
 }
 
@@ -242,10 +237,9 @@ void Document::closeTracks() {
   if (!tracks_) return;
   tracks_.reset();
   tracksPath_.clear();
-  ++optionsRevision_;
+  ++tracksRevision_;
   emit tracksChanged();
   requestFit();
-  requestCurves();
 }
 
 bool Document::openComparison(const QString& path, QString* error) {
@@ -275,43 +269,44 @@ void Document::closeComparison() {
   emit comparisonChanged();
 }
 
-void Document::setOptions(const FitOptions& options, bool userChoice) {
-  const bool shapeChanged = options.kernel.family != options_.kernel.family ||
-                            options.kernel.exponent != options_.kernel.exponent ||
-                            options.target != options_.target || options.poly != options_.poly ||
-                            options.smoothing != options_.smoothing;
-  const bool r2Changed = options.r2 != options_.r2;
-  if (!shapeChanged && !r2Changed) return;
-  options_ = options;
-  ++optionsRevision_;
-  ++modelRevision_;
-  if (userChoice) {
-    selection_ = SelectionInfo{};
-    selection_.method = "fixed";
-    selection_.objectiveValue = kNaN;
-    selection_.loocvRms = kNaN;
-    setModified(true);
-  }
-  emit optionsChanged();
-  if (modelSelectionStale() != lastModelStale_) {
-    lastModelStale_ = !lastModelStale_;
-    emit modelSelectionChanged();
-  }
-  requestFit();
-  if (shapeChanged) requestCurves();
-}
-
 bool Document::modelSelectionStale() const {
-  if (!modelSelection_) return false;
-  const FitOptions& b = modelSelection_->best;
-  return modelName(b) != modelName(options_) || b.kernel.exponent != options_.kernel.exponent ||
-         (b.kernel.usesR2() && b.r2 != options_.r2) || b.smoothing != options_.smoothing;
+  return lastSelection_ && (!fitState_ || fitState_->recommended != lastSelection_);
 }
 
-void Document::setR2(double r2, bool userChoice) {
-  FitOptions o = options_;
-  o.r2 = r2;
-  setOptions(o, userChoice);
+void Document::updateSelection() {
+  bool changed = false;
+  const auto shown = fitState_ ? fitState_->recommended : nullptr;
+  if (shown && shown->selection && shown != lastSelection_) {
+    lastSelection_ = shown;
+    changed = true;
+  }
+  const bool stale = modelSelectionStale();
+  if (stale != lastSelectionStale_) {
+    lastSelectionStale_ = stale;
+    changed = true;
+  }
+  if (changed) emit modelSelectionChanged();
+}
+
+// --- fitting
+
+RecommendOptions Document::recommendOptions(bool computeLoocv) const {
+  RecommendOptions o;
+  // The tracks are passed only to choose R^2 by them (fit --r2 tracks --tracks). Opening
+  // the tracks beside a snapshot is for judging the correction: with method auto they
+  // would make the model be chosen on half of them instead (fit --tracks), and the
+  // default would no longer be `fieldcal-cli fit SNAPSHOT`.
+  o.tracks = spec_.method == R2Method::Tracks ? tracks_.get() : nullptr;
+  o.computeLoocv = computeLoocv;
+  o.units = fieldcal::unitName(snapshot_ ? snapshot_->unit : Unit::Centimetre);
+  return o;
+}
+
+std::shared_ptr<const FitState> Document::reusable(const std::shared_ptr<const FitState>& state) const {
+  if (!state || !state->recommended || state->snapshotRevision != snapshotRevision_ || state->request != spec_)
+    return nullptr;
+  if (spec_.method == R2Method::Tracks && state->tracksRevision != tracksRevision_) return nullptr;
+  return state;
 }
 
 void Document::requestFit() {
@@ -323,9 +318,20 @@ void Document::requestFit() {
 
 void Document::startFit() {
   fitRunning_ = true;
-  startedGeneration_ = generation_;
+  FitJob job;
+  job.generation = generation_;
+  job.snapshotRevision = snapshotRevision_;
+  job.tracksRevision = tracksRevision_;
+  job.problem = problem_;
+  job.tracks = tracks_;
+  job.request = spec_;
+  // The live R^2 preview (method fixed) skips the leave-one-out figure of the record; the
+  // export fits once more with it.
+  job.options = recommendOptions(spec_.method != R2Method::Fixed);
+  job.reuse = carryOver_ ? carryOver_ : reusable(fitState_);
+  carryOver_.reset();
   emit fitStarted(generation_);
-  fitWatcher_.setFuture(QtConcurrent::run(runFit, generation_, problem_, tracks_, options_));
+  fitWatcher_.setFuture(QtConcurrent::run([job]() { return runFit(job); }));
 }
 
 void Document::onFitDone() {
@@ -333,116 +339,43 @@ void Document::onFitDone() {
   std::shared_ptr<const FitState> state = fitWatcher_.result();
   if (state->generation == generation_) {
     fitState_ = std::move(state);
+    updateSelection();
     emit fitFinished(generation_);
     requestTrustMap();
+    requestCurves();
   } else {
-    // Superseded while it ran (slider moved on): drop it and fit the latest request.
+    // Superseded while it ran (slider moved on): drop it and fit the latest request. When
+    // only the tracks changed meanwhile, its fit is the latest request's too.
     ++dropped_;
+    carryOver_ = reusable(state);
     startFit();
   }
   updateBusy();
 }
 
-void Document::selectR2(R2Method method, bool userChoice) {
-  if (!problem_ || !options_.kernel.usesR2()) return;  // polyharmonic: no R^2 to choose
-  if (method == R2Method::Tracks && !tracks_) {
-    emit selectionFailed(QString::fromLatin1(r2MethodName(method)), tr("Open a tracks file first."));
-    return;
-  }
-  selectionMethod_ = QString::fromLatin1(r2MethodName(method));
-  selectionUserChoice_ = userChoice;
-  selectionRunning_ = true;
-  const quint64 revision = optionsRevision_;
-  auto problem = problem_;
-  auto tracks = tracks_;
-  const FitOptions base = options_;
-  selectionWatcher_.setFuture(QtConcurrent::run([=]() {
-    SelectionOutcome out;
-    out.revision = revision;
-    try {
-      out.selection = fieldcal::selectR2(*problem, base, method, tracks.get());
-    } catch (const std::exception& e) {
-      out.error = QString::fromUtf8(e.what());
-    }
-    return out;
-  }));
-  emit selectionStarted(selectionMethod_);
-  updateBusy();
-}
-
-void Document::selectModel(bool userChoice) {
-  if (!problem_) return;
-  selectionMethod_ = QStringLiteral("model");
-  selectionUserChoice_ = userChoice;
-  selectionRunning_ = true;
-  const quint64 revision = modelRevision_;
-  auto problem = problem_;
-  const SelectionRule rule = selectionRule_;
-  selectionWatcher_.setFuture(QtConcurrent::run([=]() {
-    SelectionOutcome out;
-    out.revision = revision;
-    try {
-      // What `fieldcal-cli fit` does with no options: smoothing is chosen too, so the
-      // current smoothing (perhaps chosen by an earlier selection) is not imposed.
-      out.model = fieldcal::selectModel(*problem, defaultModelCandidates(*problem, 0.0), rule);
-    } catch (const std::exception& e) {
-      out.error = QString::fromUtf8(e.what());
-    }
-    return out;
-  }));
-  emit selectionStarted(selectionMethod_);
-  updateBusy();
-}
-
-void Document::onSelectionDone() {
-  selectionRunning_ = false;
-  const SelectionOutcome out = selectionWatcher_.result();
-  // The model selection uses no tracks: only option and snapshot changes overtake it.
-  const bool isModel = selectionMethod_ == QLatin1String("model");
-  if (out.revision != (isModel ? modelRevision_ : optionsRevision_)) {
-    ++dropped_;  // the user changed something meanwhile: their choice wins
-    emit selectionDropped(selectionMethod_);
-  } else if (out.model) {
-    const ModelSelection& ms = *out.model;
-    setOptions(ms.best, false);
-    selection_ = selectionRecord(ms, false);  // as `fieldcal-cli fit` records it
-    selection_.loocvRms = kNaN;  // recomputed for the fit that is exported
-    modelSelection_ = ms;
-    lastModelStale_ = modelSelectionStale();
-    emit modelSelectionChanged();
-    if (selectionUserChoice_) setModified(true);
-    emit selectionFinished(QStringLiteral("model %1").arg(QString::fromStdString(modelName(ms.best))), ms.best.r2);
-  } else if (!out.selection) {
-    emit selectionFailed(selectionMethod_, out.error);
-  } else {
-    const R2Selection& sel = *out.selection;
-    FitOptions o = options_;
-    o.r2 = sel.r2;
-    setOptions(o, false);
-    selection_ = SelectionInfo{};
-    selection_.method = r2MethodName(sel.method);
-    selection_.objective = sel.objectiveName;
-    selection_.objectiveValue = sel.objectiveName.empty() ? kNaN : sel.objective;
-    selection_.loocvRms = kNaN;
-    if (selectionUserChoice_) setModified(true);
-    emit selectionFinished(selectionMethod_, sel.r2);
-  }
-  updateBusy();
-}
-
 void Document::requestCurves() {
-  if (!problem_) return;
+  if (curvesRunning_ || !problem_) return;  // onCurvesDone asks again
+  const ModelSpec* shown = fitState_ && fitState_->snapshotRevision == snapshotRevision_ ? fitState_->spec() : nullptr;
+  if (!shown) return;
+  const FitOptions base = fitState_->options;
+  const bool current = curves_.snapshotRevision == snapshotRevision_ && curves_.tracksRevision == tracksRevision_ &&
+                       curves_.form == shown->form.value && sameShape(curves_.base, base);
+  if (current) return;
   curvesRunning_ = true;
-  const quint64 revision = optionsRevision_;
+  CurvesOutcome job;
+  job.form = shown->form.value;
+  job.base = base;
+  job.snapshotRevision = snapshotRevision_;
+  job.tracksRevision = tracksRevision_;
   auto problem = problem_;
   auto tracks = tracks_;
-  const FitOptions base = options_;
-  curvesWatcher_.setFuture(QtConcurrent::run([=]() {
-    CurvesOutcome out;
-    out.revision = revision;
+  curvesWatcher_.setFuture(QtConcurrent::run([job, problem, tracks]() {
+    CurvesOutcome out = job;
+    // A simple model has no R^2: nothing to scan.
+    if (job.form != ModelForm::Interpolant) return out;
     try {
-      out.loocv = scanLoocv(*problem, base, 40);
-      if (tracks) out.tracks = scanTracks(*problem, base, *tracks, 40);
+      out.loocv = scanLoocv(*problem, job.base, 40);
+      if (tracks) out.tracks = scanTracks(*problem, job.base, *tracks, 40);
     } catch (const std::exception&) {
       // A scan that fails leaves its curve empty; the plot says "no data".
     }
@@ -453,8 +386,12 @@ void Document::requestCurves() {
 
 void Document::onCurvesDone() {
   curvesRunning_ = false;
-  curves_ = curvesWatcher_.result();
-  emit curvesChanged();
+  CurvesOutcome out = curvesWatcher_.result();
+  if (out.snapshotRevision == snapshotRevision_) {
+    curves_ = std::move(out);
+    emit curvesChanged();
+  }
+  requestCurves();  // the shown model or the tracks may have changed meanwhile
   updateBusy();
 }
 
@@ -517,7 +454,7 @@ void Document::onTrustMapDone() {
   updateBusy();
 }
 
-bool Document::busy() const { return fitRunning_ || selectionRunning_ || curvesRunning_ || trustRunning_; }
+bool Document::busy() const { return fitRunning_ || curvesRunning_ || trustRunning_; }
 
 void Document::updateBusy() {
   const bool b = busy();
@@ -545,19 +482,21 @@ void Document::setModified(bool modified) {
 }
 
 std::optional<Calibration> Document::makeCurrentCalibration(QString* error) const {
-  if (!snapshot_ || !fitState_ || !fitState_->ok()) {
-    if (error) *error = tr("There is no successful fit to export.");
+  if (!snapshot_ || !problem_) {
+    if (error) *error = tr("There is no snapshot to calibrate.");
+    return std::nullopt;
+  }
+  if (fitIsCurrent() && !fitState_->ok()) {
+    if (error) *error = tr("There is no successful fit to export: %1").arg(fitState_->error);
     return std::nullopt;
   }
   try {
-    SelectionInfo sel = selection_;
-    sel.loocvRms = problem_->leaveOneOut(fitState_->options).rms;
-    Provenance prov;
-    prov.sourceFile = QFileInfo(snapshotPath_).fileName().toStdString();
-    prov.sourceSha256 = snapshot_->sha256;
-    prov.created = QDateTime::currentDateTimeUtc().toString(Qt::ISODate).toStdString();
-    prov.toolVersion = std::string("fieldcal ") + kVersion;
-    return makeCalibration(*fitState_->fit, snapshot_->unit, sel, prov);
+    // Exactly what `fieldcal-cli fit` writes for this specification: the shown fit when
+    // it answers it with the leave-one-out figure, else the same recommendFit here.
+    std::shared_ptr<const RecommendedFit> rec;
+    if (fitIsCurrent() && fitState_->withLoocv) rec = fitState_->recommended;
+    else rec = std::make_shared<const RecommendedFit>(recommendFit(*problem_, spec_, recommendOptions(true)));
+    return makeCalibration(*rec, snapshot_->unit, makeProvenance(toLocal(snapshotPath_), snapshot_->sha256));
   } catch (const std::exception& e) {
     if (error) *error = QString::fromUtf8(e.what());
     return std::nullopt;

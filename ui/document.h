@@ -1,8 +1,10 @@
 // The document/controller of the desktop application (Qt Core only, no widgets): owns
-// the loaded snapshot, tracks and comparison snapshot, the current fit options and the
-// current fit. Fits, R^2 selections and objective scans run on the thread pool; every
+// the loaded snapshot, tracks and comparison snapshot, the model specification (ModelSpec,
+// the request as the user has edited it) and the current fit. Every fit is core
+// recommendFit, the entry point `fieldcal-cli fit` uses, run on the thread pool; every
 // request carries a generation number and a result that is no longer the latest is
-// dropped, so the GUI thread never waits and never shows a stale fit.
+// dropped, so the GUI thread never waits and never shows a stale fit. The document adds
+// no selection policy of its own: it only edits the specification.
 #pragma once
 
 #include <QFutureWatcher>
@@ -16,7 +18,9 @@
 #include "fieldcal/compare.h"
 #include "fieldcal/fit.h"
 #include "fieldcal/model_select.h"
+#include "fieldcal/model_spec.h"
 #include "fieldcal/r2_select.h"
+#include "fieldcal/recommended_fit.h"
 #include "fieldcal/snapshot.h"
 #include "fieldcal/tracks.h"
 #include "fieldcal/trust_map.h"
@@ -24,17 +28,12 @@
 
 namespace fieldcal::ui {
 
-// Result of an off-thread R^2 selection.
-struct SelectionOutcome {
-  quint64 revision = 0;  // options revision the selection started from
-  std::optional<R2Selection> selection;
-  std::optional<ModelSelection> model;  // when the whole model was chosen (selectModel)
-  QString error;
-};
-
 // Result of an off-thread objective scan (for the objective plot).
 struct CurvesOutcome {
-  quint64 revision = 0;
+  // What was scanned: the model shape (R^2 varies) and the document's data revisions.
+  ModelForm form = ModelForm::Interpolant;
+  FitOptions base;
+  quint64 snapshotRevision = 0, tracksRevision = 0;
   R2Curve loocv;
   R2Curve tracks;  // empty without tracks
 };
@@ -65,6 +64,8 @@ class Document : public QObject {
   // --- loading: each reads into a temporary and swaps it in only on success, so a bad
   // file leaves the session as it was. On failure returns false and sets *error to the
   // core's message ("file:line:column: reason").
+  // Opening a snapshot fits it with the current specification (recommendedSpec() unless
+  // changed: the same as `fieldcal-cli fit` with no options).
   bool openSnapshot(const QString& path, QString* error);
   bool openTracks(const QString& path, QString* error);
   bool openComparison(const QString& path, QString* error);
@@ -87,29 +88,49 @@ class Document : public QObject {
   double nodeSpacing() const;
   std::pair<double, double> r2Range() const;
 
-  // --- fitting
-  FitOptions options() const { return options_; }
-  // Changing options refits off-thread. `userChoice` marks the calibration modified.
-  void setOptions(const FitOptions& options, bool userChoice = true);
+  // --- the model specification
+  // The request as the user has edited it (what recommendFit is asked for). Setting a
+  // different one refits off-thread; `userChoice` marks the calibration modified. It is
+  // kept when another snapshot is opened.
+  ModelSpec spec() const { return spec_; }
+  void setSpec(const ModelSpec& spec, bool userChoice = true);
+  // The model as it stands: the shown fit's resolved parts (with their origins), the
+  // request's own (user) parts over them, and the request's method, rule and folds. The
+  // controls show it, and the edits below start from it, so that an edit keeps what the
+  // last fit chose unless it asks for a new choice. The request itself without a fit.
+  ModelSpec resolvedSpec() const;
+  // The fit options of resolvedSpec() (the plots' R^2 marker, the slider).
+  FitOptions options() const { return resolvedSpec().fitOptions(); }
+
+  // Edits of the specification, each one setSpec (the controls call these):
+  // R^2 fixed at `r2` and nothing chosen (method fixed): the slider's live preview.
   void setR2(double r2, bool userChoice = true);
-  // Runs core selectR2 off-thread, then applies the chosen R^2 and refits. A result
-  // that arrives after the user changed the options again is dropped.
+  // One part fixed; the parts that are not the user's are chosen again (method auto),
+  // R^2 too unless the user fixed it.
+  void setKernel(const Kernel& kernel);
+  void setTarget(Target target);
+  void setTail(PolyTail tail, bool inPlane = false);
+  void setSmoothing(double lambda);
+  // The model's form: nullopt chooses it (auto); a simple form (none, rigid, affine)
+  // also frees kernel, target, tail, R^2 and smoothing, which it does not have.
+  void setForm(std::optional<ModelForm> form);
+  // R^2 back to its default and chosen by `method` (Franke, LOOCV, tracks; auto chooses
+  // every part that is not the user's), the rest of the model kept.
   void selectR2(R2Method method, bool userChoice = true);
-  // Runs core selectModel off-thread (kernel, target, polynomial, smoothing and R^2, the
-  // choice `fieldcal-cli fit` makes by default), then applies the best candidate.
+  // "Best model": every part back to its default and chosen by cross-validation (the
+  // rule and folds are kept).
   void selectModel(bool userChoice = true);
-  // What opening a snapshot chooses automatically: the whole model (selectModel, the
-  // CLI's default; on by default) or, when off, only R^2 (selectR2 auto) with the current
-  // kernel, target and polynomial — for a restored session or options given on the
-  // command line.
-  // How selectModel turns the candidates' scores into a choice (as fit --selection-rule).
-  void setSelectionRule(SelectionRule rule) { selectionRule_ = rule; }
-  SelectionRule selectionRule() const { return selectionRule_; }
-  void setSelectModelOnOpen(bool on) { selectModelOnOpen_ = on; }
-  bool selectModelOnOpen() const { return selectModelOnOpen_; }
-  // The last model selection with every candidate's figures; stale once the current
-  // options are no longer the chosen model's (changed by hand or by another choice).
-  const std::optional<ModelSelection>& modelSelection() const { return modelSelection_; }
+  // How the candidates' scores become a choice (fit --selection-rule); chooses again.
+  void setSelectionRule(SelectionRule rule);
+  SelectionRule selectionRule() const { return spec_.rule; }
+
+  // The last fit whose model was chosen by cross-validation (with every candidate's
+  // figures, for the model table); null before the first. Stale once the shown fit is
+  // another one (R^2 or a part changed since).
+  std::shared_ptr<const RecommendedFit> lastSelection() const { return lastSelection_; }
+  const ModelSelection* modelSelection() const {
+    return lastSelection_ && lastSelection_->selection ? &*lastSelection_->selection : nullptr;
+  }
   bool modelSelectionStale() const;
 
   // --- trust map (off until enabled; the 3D view's trust layer enables it)
@@ -122,18 +143,19 @@ class Document : public QObject {
   static constexpr int kTrustCells = 64;
   std::shared_ptr<const TrustMapOutcome> trustMap() const { return trustMap_; }
   std::shared_ptr<const FitState> fitState() const { return fitState_; }
-  const SelectionInfo& selectionInfo() const { return selection_; }
+  // Whether the shown fit answers the latest request (false while a refit runs).
+  bool fitIsCurrent() const { return fitState_ && fitState_->generation == generation_; }
 
   const CurvesOutcome& curves() const { return curves_; }
 
-  // True while a fit, selection or scan is running or queued.
+  // True while a fit, scan or trust map is running or queued.
   bool busy() const;
   // Processes events until idle or the timeout (ms) expires; returns busy() == false.
   bool waitForIdle(int timeoutMs = 10000);
   quint64 generation() const { return generation_; }
   int droppedResults() const { return dropped_; }
 
-  // Unsaved calibration choices (options changed since load or the last export).
+  // Unsaved calibration choices (the specification changed since load or the last export).
   bool isModified() const { return modified_; }
   void setModified(bool modified);
 
@@ -141,20 +163,18 @@ class Document : public QObject {
   bool exportCalibration(const QString& path, QString* error);
   bool exportCorrectedTracks(const QString& path, QString* error) const;
   bool exportPolyData(const QString& path, QString* error) const;
-  // The calibration that exportCalibration writes.
+  // The calibration that exportCalibration writes: core makeCalibration of exactly what
+  // recommendFit returns for spec() with the leave-one-out figure (the shown fit when it
+  // is that, else fitted again here, synchronously), as `fieldcal-cli fit` writes it.
   std::optional<Calibration> makeCurrentCalibration(QString* error) const;
 
  signals:
   void snapshotChanged();
   void tracksChanged();
   void comparisonChanged();
-  void optionsChanged();
+  void specChanged();
   void fitStarted(quint64 generation);
   void fitFinished(quint64 generation);  // fitState() is the new result (ok or failed)
-  void selectionStarted(QString method);
-  void selectionFinished(QString method, double r2);
-  void selectionFailed(QString method, QString message);
-  void selectionDropped(QString method);  // overtaken by a user change: not applied
   void curvesChanged();
   void modifiedChanged(bool modified);
   void busyChanged(bool busy);
@@ -167,13 +187,18 @@ class Document : public QObject {
   void startFit();
   void onFitDone();
   void requestCurves();
-  void onSelectionDone();
+  void startCurves();
   void onCurvesDone();
   void resetForNewSnapshot();
   void updateBusy();
+  void updateSelection();
   void requestTrustMap();
   void startTrustMap();
   void onTrustMapDone();
+  // `state` when its recommended fit can be shown again for the current request and data
+  // without fitting again (only its evaluation on the tracks is redone); else null.
+  std::shared_ptr<const FitState> reusable(const std::shared_ptr<const FitState>& state) const;
+  RecommendOptions recommendOptions(bool computeLoocv) const;
 
   std::shared_ptr<const Snapshot> snapshot_;
   std::shared_ptr<const FitProblem> problem_;
@@ -182,33 +207,27 @@ class Document : public QObject {
   std::shared_ptr<const SnapshotComparison> comparison_;
   QString snapshotPath_, tracksPath_, comparisonPath_;
 
-  FitOptions options_;
-  quint64 optionsRevision_ = 0;  // bumps on every options/data change
-  SelectionInfo selection_;
+  ModelSpec spec_ = recommendedSpec();
   std::shared_ptr<const FitState> fitState_;
   CurvesOutcome curves_;
 
   quint64 generation_ = 0;         // latest requested fit
-  quint64 startedGeneration_ = 0;  // fit currently running (if fitRunning_)
+  quint64 snapshotRevision_ = 0;   // bumps when a snapshot is opened
+  quint64 tracksRevision_ = 0;     // bumps when tracks are opened or closed
   bool fitRunning_ = false;
   int dropped_ = 0;
   bool modified_ = false;
   bool lastBusy_ = false;
-  QString selectionMethod_;
-  bool selectionUserChoice_ = true;
+  // Set when a result for an older request is dropped whose fit the latest request can
+  // reuse (only the tracks changed meanwhile).
+  std::shared_ptr<const FitState> carryOver_;
 
   QFutureWatcher<std::shared_ptr<const FitState>> fitWatcher_;
-  QFutureWatcher<SelectionOutcome> selectionWatcher_;
   QFutureWatcher<CurvesOutcome> curvesWatcher_;
-  bool selectionRunning_ = false;
   bool curvesRunning_ = false;
 
-  SelectionRule selectionRule_ = SelectionRule::OneStandardError;
-  bool selectModelOnOpen_ = true;
-  bool openedWithModel_ = false;  // the open's automatic choice was the whole model
-  quint64 modelRevision_ = 0;     // bumps on options and snapshot changes (not tracks)
-  std::optional<ModelSelection> modelSelection_;
-  bool lastModelStale_ = false;
+  std::shared_ptr<const RecommendedFit> lastSelection_;
+  bool lastSelectionStale_ = false;
 
   bool trustEnabled_ = false;
   int trustAxis_ = 2;

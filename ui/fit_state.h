@@ -1,6 +1,7 @@
-// The outcome of one fit as the GUI shows it: the model, the runtime corrector built
-// from it, and what it does to the straight-line tracks. Produced off the GUI thread,
-// then shared read-only (std::shared_ptr<const FitState>) by every view.
+// The outcome of one fit as the GUI shows it: the recommended fit that core
+// recommendFit returned for the document's model specification, the runtime corrector
+// built from it, and what it does to the straight-line tracks. Produced off the GUI
+// thread, then shared read-only (std::shared_ptr<const FitState>) by every view.
 #pragma once
 
 #include <Eigen/Core>
@@ -14,14 +15,26 @@
 #include "fieldcal/corrector.h"
 #include "fieldcal/evaluate.h"
 #include "fieldcal/fit.h"
+#include "fieldcal/model_spec.h"
 #include "fieldcal/quality.h"
+#include "fieldcal/recommended_fit.h"
 
 namespace fieldcal::ui {
 
 struct FitState {
   quint64 generation = 0;  // request counter value this result answers
-  FitOptions options;
-  std::shared_ptr<const FitResult> fit;         // null when the fit failed
+  // The document's snapshot and tracks revisions it was computed with: a result can be
+  // shown again for a new request only when it was fitted to the same data.
+  quint64 snapshotRevision = 0, tracksRevision = 0;
+  ModelSpec request;       // the specification that was fitted (Document::spec() then)
+  // What core recommendFit returned for `request`: the resolved spec, the fit, the record
+  // of how it was chosen and the notes for the user. Null when the fit failed.
+  std::shared_ptr<const RecommendedFit> recommended;
+  // Whether `recommended` was computed with RecommendOptions::computeLoocv (the live
+  // R^2 preview skips the leave-one-out figure; the export then fits once more with it).
+  bool withLoocv = false;
+  FitOptions options;  // the fitted model's options (the resolved spec's)
+  std::shared_ptr<const FitResult> fit;         // recommended->fit; null when the fit failed
   std::shared_ptr<const Corrector> corrector;   // null when the fit failed
   std::optional<TrackEvaluation> evaluation;    // when tracks are loaded
   // Corrected track samples, same shape as TrackSet::tracks[t].samples.
@@ -36,6 +49,8 @@ struct FitState {
   double elapsedMs = 0.0; // wall time of fit + evaluation
 
   bool ok() const { return fit != nullptr; }
+  // The resolved model specification (every part with its origin); null on failure.
+  const ModelSpec* spec() const { return recommended ? &recommended->spec : nullptr; }
 };
 
 }  // namespace fieldcal::ui

@@ -20,6 +20,7 @@
 #include <QTextStream>
 #include <QToolBar>
 
+#include <algorithm>
 #include <cstdio>
 #include <iterator>
 
@@ -92,7 +93,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   auto* panelDock = new QDockWidget(tr("Calibration"), this);
   panelDock->setObjectName(QStringLiteral("calibrationDock"));
   panelDock->setWidget(panelScroll);
-  panelDock->setMinimumWidth(400);
+  panelDock->setMinimumWidth(470);  // the model table's seven columns
   addDockWidget(Qt::RightDockWidgetArea, panelDock);
 
   plots_ = new PlotPanel(doc_, this);
@@ -115,16 +116,15 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   viewMenu_->addAction(panelDock->toggleViewAction());
   viewMenu_->addAction(plotDock->toggleViewAction());
 
-  connect(doc_, &Document::snapshotChanged, this, [this] { updateTitle(); updateActions(); updateStatus(); });
+  connect(doc_, &Document::snapshotChanged, this, [this] { updateTitle(); updateActions(); updateStatus(); showFitNotes(); });
   connect(doc_, &Document::tracksChanged, this, &MainWindow::updateActions);
   connect(doc_, &Document::comparisonChanged, this, &MainWindow::updateActions);
   connect(doc_, &Document::comparisonChanged, this, &MainWindow::updateTitle);
   connect(doc_, &Document::modifiedChanged, this, &MainWindow::updateTitle);
   connect(doc_, &Document::fitFinished, this, &MainWindow::updateStatus);
+  connect(doc_, &Document::fitFinished, this, &MainWindow::showFitNotes);
+  connect(doc_, &Document::specChanged, this, &MainWindow::updateStatus);
   connect(doc_, &Document::fitFinished, this, &MainWindow::updateActions);
-  connect(doc_, &Document::selectionFailed, this, [this](const QString& m, const QString& msg) {
-    statusBar()->showMessage(tr("%1 could not choose R²: %2").arg(m, msg), 8000);
-  });
   // The trust map's checkbox in the control panel and the View menu's toggle are one switch.
   connect(doc_, &Document::trustMapSettingsChanged, this, [this] {
     layerActions_[DistortionView::TrustMap]->setChecked(doc_->trustMapEnabled());
@@ -154,7 +154,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(doc_, &Document::snapshotChanged, this, scheduleSave);
   connect(doc_, &Document::tracksChanged, this, scheduleSave);
   connect(doc_, &Document::comparisonChanged, this, scheduleSave);
-  connect(doc_, &Document::optionsChanged, this, scheduleSave);
+  connect(doc_, &Document::specChanged, this, scheduleSave);
 
   resize(1280, 860);
   updateTitle();
@@ -517,12 +517,14 @@ void MainWindow::updateStatus() {
     return;
   }
   const QString u = doc_->unitName();
-  const FitOptions o = doc_->options();
-  const QString shape = o.kernel.usesR2()
-                            ? tr("R² = %1 %2").arg(QString::number(o.r2, 'g', 4), u + QStringLiteral("²"))
-                            : tr("kernel %1 (no R²)").arg(QString::fromStdString(o.kernel.name()));
+  const ModelSpec s = doc_->resolvedSpec();
+  QString model = QString::fromStdString(modelName(s));
+  if (s.form.value == ModelForm::Interpolant) {
+    if (s.kernel.value.usesR2()) model += tr(", R² = %1 %2").arg(QString::number(s.r2.value, 'g', 4), u + QStringLiteral("²"));
+    if (s.smoothing.value > 0) model += tr(", λ = %1").arg(QString::number(s.smoothing.value, 'g', 3));
+  }
   QString text = tr("%1 nodes · %2 · %3").arg(doc_->snapshot()->nodes.size())
-                     .arg(shape, QString::fromStdString(doc_->selectionInfo().method));
+                     .arg(model, QString::fromLatin1(r2MethodName(s.method)));
   if (state && state->ok() && state->evaluation)
     text += tr(" · tracks max %1 → %2 %3").arg(state->evaluation->before.max, 0, 'f', 2)
                 .arg(state->evaluation->after.max, 0, 'f', 2).arg(u);
@@ -530,11 +532,34 @@ void MainWindow::updateStatus() {
   fitLabel_->setText(text);
 }
 
+void MainWindow::showFitNotes() {
+  const auto state = doc_->fitState();
+  // The fit's notes for the user (core RecommendedFit::notes: do no harm, the planar
+  // tail, the tracks), as one message that stays until the next fit or another message.
+  QString notes;
+  if (state && state->recommended) {
+    QStringList lines;
+    for (const std::string& n : state->recommended->notes) lines << QString::fromStdString(n);
+    notes = lines.join(QStringLiteral(" · "));
+  } else if (state && !state->ok()) {
+    notes = tr("Fit failed: %1").arg(state->error);
+  }
+  notes_ = notes;
+  statusBar()->setToolTip(notes);
+  // Elided to the room beside the fit summary (the whole text is the tooltip): the
+  // status bar clips a long message under its permanent widget otherwise.
+  const int room = statusBar()->width() - fitLabel_->sizeHint().width() - 40;
+  const QString shown = notes.isEmpty() ? QString() : statusBar()->fontMetrics().elidedText(notes, Qt::ElideRight, std::max(room, 200));
+  if (!shown.isEmpty()) statusBar()->showMessage(shown);
+  else if (!shownNotes_.isEmpty() && statusBar()->currentMessage() == shownNotes_) statusBar()->clearMessage();
+  shownNotes_ = shown;
+}
+
 bool MainWindow::maybeSave() {
   if (!doc_->isModified() || !interactive_) return true;
   const auto answer = QMessageBox::warning(
       this, tr("Unsaved calibration"),
-      tr("The calibration choices (R², kernel, target, polynomial) have not been exported.\n"
+      tr("The calibration choices (model, R², kernel, target, tail, smoothing) have not been exported.\n"
          "Export the calibration before continuing?"),
       QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
   if (answer == QMessageBox::Cancel) return false;

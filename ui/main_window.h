@@ -54,6 +54,9 @@ class MainWindow : public QMainWindow {
   bool openSample(const QString& site = QStringLiteral("ac"));
   QMenu* sampleMenu() const { return sampleMenu_; }
   QString lastError() const { return lastError_; }
+  // The shown fit's notes (core RecommendedFit::notes, joined), as the status bar shows
+  // them: do no harm, the planar tail, the tracks; a failed fit's error.
+  QString fitNotes() const { return notes_; }
 
   bool exportCalibration(const QString& path);
   bool exportViewScreenshot(const QString& path);
@@ -85,6 +88,7 @@ class MainWindow : public QMainWindow {
   void createMenus();
   void updateTitle();
   void updateStatus();
+  void showFitNotes();
   void updateActions();
   void addRecent(const QString& path);
   void rebuildRecentMenu();
@@ -103,6 +107,8 @@ class MainWindow : public QMainWindow {
   QMenu* recentMenu_ = nullptr;
   QMenu* viewMenu_ = nullptr;
   QMenu* sampleMenu_ = nullptr;  // File > Open Sample Site, one action per bundled site
+  QString notes_;       // fitNotes()
+  QString shownNotes_;  // the fit's notes last shown as the status bar's message (elided)
   QAction *openAct_, *openTracksAct_, *openCompareAct_, *closeCompareAct_;
   QAction *exportCalAct_, *exportShotAct_, *exportWindowShotAct_, *exportTracksAct_, *exportVtpAct_;
   QAction *quitAct_, *resetCameraAct_, *aboutAct_;

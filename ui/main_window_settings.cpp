@@ -1,17 +1,26 @@
-// MainWindow's persistence: QSettings for the layout, layer toggles, fit options and
-// recent files, and the crash-safe session (open files and R^2, saved shortly after every
-// change by the debounce timer set up in the constructor).
+// MainWindow's persistence: QSettings for the layout, layer toggles, the model
+// specification and recent files, and the crash-safe session (open files, saved shortly
+// after every change by the debounce timer set up in the constructor).
 #include "main_window.h"
 
 #include <QAction>
 #include <QFileInfo>
 #include <QSettings>
 
+#include <cstdio>
+
 #include "distortion_view.h"
 #include "document.h"
+#include "fieldcal/model_spec.h"
 #include "layer_keys.h"
 
 namespace fieldcal::ui {
+
+namespace {
+// The model specification as the calibration file records it (core modelSpecToJson):
+// every part with its origin, R^2 and smoothing included.
+const QString kSpecKey = QStringLiteral("fit/spec");
+}  // namespace
 
 void MainWindow::restoreSettings() {
   QSettings s;
@@ -22,11 +31,19 @@ void MainWindow::restoreSettings() {
   for (int i = 0; i < DistortionView::LayerCount; ++i)
     layerActions_[static_cast<std::size_t>(i)]->setChecked(
         s.value(QStringLiteral("view/") + QLatin1String(kLayerKeys[i]), kLayerDefaultVisible[i]).toBool());
-  FitOptions o = doc_->options();
-  if (auto k = Kernel::parse(s.value(QStringLiteral("fit/kernel")).toString().toStdString())) o.kernel = *k;
-  if (auto t = parseTarget(s.value(QStringLiteral("fit/target")).toString().toStdString())) o.target = *t;
-  if (auto p = parsePoly(s.value(QStringLiteral("fit/poly")).toString().toStdString())) o.poly = *p;
-  doc_->setOptions(o, false);
+  // A stored specification that does not parse (another version, edited by hand) is
+  // ignored: the recommended default then applies.
+  ModelSpec spec = recommendedSpec();
+  const QByteArray stored = s.value(kSpecKey).toString().toUtf8();
+  if (!stored.isEmpty()) {
+    try {
+      spec = parseModelSpec(std::string_view(stored.constData(), static_cast<std::size_t>(stored.size())),
+                            s.fileName().toStdString());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "fieldcal: ignoring the stored model specification: %s\n", e.what());
+    }
+  }
+  doc_->setSpec(spec, false);
   rebuildRecentMenu();
 }
 
@@ -39,34 +56,27 @@ void MainWindow::saveSettings() {
   s.setValue(QStringLiteral("lastDirectory"), lastDir_);
   for (int i = 0; i < DistortionView::LayerCount; ++i)
     s.setValue(QStringLiteral("view/") + QLatin1String(kLayerKeys[i]), layerActions_[static_cast<std::size_t>(i)]->isChecked());
-  const FitOptions o = doc_->options();
-  s.setValue(QStringLiteral("fit/kernel"), QString::fromStdString(o.kernel.name()));
-  s.setValue(QStringLiteral("fit/target"), QString::fromLatin1(targetName(o.target)));
-  s.setValue(QStringLiteral("fit/poly"), QString::fromLatin1(polyName(o.poly)));
+  // The request as the user edited it (not the resolved model): fitted again after a
+  // restart it gives the same model, what the user fixed (R^2, lambda, ...) stays fixed
+  // and what was left to the choice is chosen again.
+  s.setValue(kSpecKey, QString::fromStdString(modelSpecToJson(doc_->spec())));
+  // Keys of older versions, superseded by fit/spec.
+  for (const char* old : {"fit/kernel", "fit/target", "fit/poly", "session/r2"}) s.remove(QLatin1String(old));
   s.setValue(QStringLiteral("session/snapshot"), doc_->snapshotPath());
   s.setValue(QStringLiteral("session/tracks"), doc_->tracksPath());
   s.setValue(QStringLiteral("session/comparison"), doc_->comparisonPath());
-  s.setValue(QStringLiteral("session/r2"), o.r2);
 }
 
 bool MainWindow::restoreSession() {
   QSettings s;
   const QString snapshot = s.value(QStringLiteral("session/snapshot")).toString();
   if (snapshot.isEmpty() || !QFileInfo::exists(snapshot)) return false;
-  // The session's options are restored, not chosen again: only R^2 is refined until
-  // the session's own R^2 below replaces it.
-  const bool model = doc_->selectModelOnOpen();
-  doc_->setSelectModelOnOpen(false);
-  const bool opened = openSnapshotFile(snapshot, false);
-  doc_->setSelectModelOnOpen(model);
-  if (!opened) return false;
+  // Fitted with the specification restoreSettings restored: the same model as before.
+  if (!openSnapshotFile(snapshot, false)) return false;
   const QString tracks = s.value(QStringLiteral("session/tracks")).toString();
   if (!tracks.isEmpty() && QFileInfo::exists(tracks)) openTracksFile(tracks);
   const QString comparison = s.value(QStringLiteral("session/comparison")).toString();
   if (!comparison.isEmpty() && QFileInfo::exists(comparison)) openComparisonFile(comparison);
-  bool isNumber = false;
-  const double r2 = s.value(QStringLiteral("session/r2")).toDouble(&isNumber);
-  if (isNumber && r2 > 0.0) doc_->setR2(r2, false);
   return true;
 }
 

@@ -13,9 +13,10 @@ inline QString num(double v, int digits = 3) { return QString::number(v, 'g', di
 
 // What a selection criterion measures, for the labels.
 inline QString criterionText(const std::string& criterion) {
-  if (criterion == "plane_out_interior_rms") return QObject::tr("leave-a-plane-out RMS");
-  if (criterion == "loocv_interior_rms") return QObject::tr("interior leave-one-out RMS");
-  return QObject::tr("leave-one-out RMS");
+  if (criterion == "kfold_mean_error") return QObject::tr("held-out mean error");
+  if (criterion == "track_max_deviation") return QObject::tr("largest track deviation");
+  if (criterion == "loocv_mean_error") return QObject::tr("leave-one-out mean error");
+  return QString::fromStdString(criterion);
 }
 
 // "hmq/displacement/linear" -> "hmq disp lin": the model column is the narrowest part of

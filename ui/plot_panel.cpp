@@ -60,7 +60,8 @@ PlotPanel::PlotPanel(Document* document, QWidget* parent) : QWidget(parent), doc
   connect(doc_, &Document::snapshotChanged, this, &PlotPanel::updateDistortion);
   connect(doc_, &Document::snapshotChanged, this, &PlotPanel::updateObjective);
   connect(doc_, &Document::curvesChanged, this, &PlotPanel::updateObjective);
-  connect(doc_, &Document::optionsChanged, this, &PlotPanel::updateMarker);
+  connect(doc_, &Document::specChanged, this, &PlotPanel::updateMarker);
+  connect(doc_, &Document::fitFinished, this, &PlotPanel::updateMarker);
   connect(doc_, &Document::comparisonChanged, this, &PlotPanel::updateRepeatability);
   connect(doc_, &Document::comparisonChanged, this, &PlotPanel::updateDistortion);
   updateDistortion();
@@ -108,6 +109,10 @@ void PlotPanel::updateObjective() {
     series.push_back({tr("leave-one-out RMS"), toPoints(c.loocv), QColor(40, 90, 190), Qt::SolidLine});
   if (!c.tracks.r2.empty())
     series.push_back({tr("track max deviation"), toPoints(c.tracks), QColor(10, 140, 60), Qt::DashLine});
+  // A simple model (no correction, rigid, affine) has no R^2: nothing was scanned.
+  const bool simple = c.form != ModelForm::Interpolant;
+  objective_->setEmptyText(simple ? tr("No R² to choose: the model is %1").arg(QString::fromLatin1(modelFormName(c.form)))
+                                  : tr("Scanning R²…"));
   objective_->setSeries(series);
   updateMarker();
 }
@@ -117,11 +122,13 @@ void PlotPanel::updateMarker() {
     objective_->setMarker(std::nullopt);
     return;
   }
-  if (!doc_->options().kernel.usesR2()) {  // polyharmonic: the curves are flat, no R^2 to mark
+  // Polyharmonic kernels (flat curves) and the simple models have no R^2 to mark.
+  const ModelSpec s = doc_->resolvedSpec();
+  if (s.form.value != ModelForm::Interpolant || !s.kernel.value.usesR2()) {
     objective_->setMarker(std::nullopt);
     return;
   }
-  const double r2 = doc_->options().r2;
+  const double r2 = s.r2.value;
   objective_->setMarker(r2, tr("R² = %1").arg(QString::number(r2, 'g', 4)));
 }
 

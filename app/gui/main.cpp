@@ -28,7 +28,7 @@ struct Options {
   QCommandLineOption hide{QStringLiteral("hide"), QStringLiteral("Hide layers: comma-separated measured, true, vectors, tracks, comparison, axes, transmitter, orientation, trust."), QStringLiteral("LAYERS")};
   QCommandLineOption show{QStringLiteral("show"), QStringLiteral("Show layers: comma-separated, the same names as --hide (orientation and trust are off by default)."), QStringLiteral("LAYERS")};
   QCommandLineOption slice{QStringLiteral("slice"), QStringLiteral("Trust map slice: AXIS[:FRACTION], e.g. z:0.5 (axis x, y or z; fraction 0..1 of the padded node box)."), QStringLiteral("AXIS[:F]")};
-  QCommandLineOption r2{QStringLiteral("r2"), QStringLiteral("Start with this R² (a number in the file's units², or franke, loocv, tracks, auto; model also chooses kernel, target and polynomial)."), QStringLiteral("VALUE")};
+  QCommandLineOption r2{QStringLiteral("r2"), QStringLiteral("Start with this R² (a number in the file's units², or franke, loocv, tracks; auto or model choose the whole model, the default), as fieldcal-cli fit --r2."), QStringLiteral("VALUE")};
 };
 
 void configure(QCommandLineParser& parser, const Options& o) {
@@ -103,9 +103,26 @@ int main(int argc, char** argv) {
   window.setInteractive(!headless);
   window.setPersistSettings(!headless);
   if (!headless) window.restoreSettings();
-  // Opening a snapshot chooses the whole model, as `fieldcal-cli fit` does by default,
-  // unless --r2 says how to choose.
-  if (parser.isSet(r2Opt)) window.document()->setSelectModelOnOpen(false);
+  // Opening a snapshot fits the document's model specification: the default is the
+  // recommended fit, as `fieldcal-cli fit` runs it; --r2 edits it before anything opens.
+  if (parser.isSet(r2Opt)) {
+    const QString v = parser.value(r2Opt);
+    bool isNumber = false;
+    const double r2 = v.toDouble(&isNumber);
+    fieldcal::ui::Document* doc = window.document();
+    if (isNumber && r2 > 0.0) {
+      doc->setR2(r2, false);
+    } else if (v == QLatin1String("model")) {
+      doc->selectModel(false);
+    } else if (auto m = fieldcal::parseR2Method(v.toStdString())) {
+      // R^2 by tracks needs the tracks, which open with the snapshot: chosen after it.
+      if (*m != fieldcal::R2Method::Tracks) doc->selectR2(*m, false);
+    } else {
+      std::fprintf(stderr, "fieldcal: --r2 expects a positive number or franke, loocv, tracks, auto, model (got '%s')\n",
+                   v.toLocal8Bit().constData());
+      return 2;
+    }
+  }
 
   bool ok = true;
   if (!args.isEmpty()) {
@@ -121,22 +138,12 @@ int main(int argc, char** argv) {
       ok = window.openSample(site);
   }
   if (ok && parser.isSet(compareOpt)) ok = window.openComparisonFile(parser.value(compareOpt));
-  if (ok && parser.isSet(r2Opt)) {
-    const QString v = parser.value(r2Opt);
-    bool isNumber = false;
-    const double r2 = v.toDouble(&isNumber);
-    if (isNumber && r2 > 0.0) {
-      window.document()->setR2(r2, true);  // a fixed choice, as if typed in
-      window.document()->setModified(false);
-    } else if (v == QLatin1String("model")) {
-      window.document()->selectModel(false);
-    } else if (auto m = fieldcal::parseR2Method(v.toStdString())) {
-      window.document()->selectR2(*m, false);
-    } else {
-      std::fprintf(stderr, "fieldcal: --r2 expects a positive number or franke, loocv, tracks, auto, model (got '%s')\n",
-                   v.toLocal8Bit().constData());
+  if (ok && parser.isSet(r2Opt) && parser.value(r2Opt) == QLatin1String("tracks")) {
+    if (!window.document()->tracks()) {
+      std::fprintf(stderr, "fieldcal: --r2 tracks needs a tracks file (TRACKS.csv or tracks.csv beside the snapshot)\n");
       return 2;
     }
+    window.document()->selectR2(fieldcal::R2Method::Tracks, false);
   }
 
   if (ok && parser.isSet(opt.hide)) {
