@@ -19,6 +19,7 @@ function(fieldcal_ui_test name)
     FIELDCAL_UI_TEST_DATA="${FIELDCAL_UI_TEST_DATA}"
     FIELDCAL_UI_BASELINES="${FIELDCAL_UI_BASELINES}"
     FIELDCAL_UI_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}"
+    FIELDCAL_SAMPLES_DIR="${PROJECT_SOURCE_DIR}/resources/samples"
     FIELDCAL_CLI_EXE="$<TARGET_FILE:fieldcal-cli>"
     FIELDCAL_GUI_EXE="$<TARGET_FILE:fieldcal>")
   add_dependencies(${name} fieldcal-cli fieldcal)
@@ -44,7 +45,9 @@ endfunction()
 
 fieldcal_ui_test(test_scene_builders)
 fieldcal_ui_test(test_document)
+fieldcal_ui_test(test_document_spec)
 fieldcal_ui_test(test_widgets DISPLAY)
+fieldcal_ui_test(test_model_controls DISPLAY)
 fieldcal_ui_test(test_rendering DISPLAY)
 
 # Smoke test of the real executable on the bundled sample site (the README's main job

@@ -1,6 +1,8 @@
 // The document/controller: loading (and refusing bad files without touching the
-// session), off-thread refits with stale results dropped, R^2 selection, compare mode,
-// and exports — the calibration is checked against the core, the C API and fieldcal-cli.
+// session), off-thread refits with stale results dropped, R^2 choices and the trust map
+// (each fit is core recommendFit of the document's ModelSpec; its edits are in
+// test_document_spec), compare mode, and exports — the calibration is checked against the core, the C API and
+// fieldcal-cli (test_cli_identity compares whole files).
 #include <QtTest>
 
 #include <QProcess>
@@ -30,6 +32,20 @@ class TestDocument : public QObject {
     return doc.waitForIdle(20000);
   }
 
+  // What core recommendFit returns for `spec` on the document's snapshot (no tracks, as
+  // the document passes them only to choose R^2 by tracks).
+  static RecommendedFit expected(const Document& doc, const ModelSpec& spec) {
+    RecommendOptions o;
+    o.units = doc.unitName().toStdString();
+    return recommendFit(*doc.problem(), spec, o);
+  }
+  static const RecommendedFit& shown(const Document& doc) { return *doc.fitState()->recommended; }
+  // The parts of the model (resolvedSpec() keeps the request's folds, 0 for the default).
+  static bool sameModel(const ModelSpec& a, const ModelSpec& b) {
+    return a.form == b.form && a.kernel == b.kernel && a.target == b.target && a.tail == b.tail &&
+           a.tailInPlane == b.tailInPlane && a.r2 == b.r2 && a.smoothing == b.smoothing;
+  }
+
   // A few readings inside and around the lattice.
   static std::vector<Eigen::Vector3d> probes() {
     std::vector<Eigen::Vector3d> p;
@@ -55,7 +71,11 @@ class TestDocument : public QObject {
     QCOMPARE(state->options.r2, doc.options().r2);
     QVERIFY(doc.nodeSpacing() > 30.0 && doc.nodeSpacing() < 50.0);
     QVERIFY(!doc.isModified());  // the automatic choice at load is not a user choice
-    QCOMPARE(QString::fromStdString(doc.selectionInfo().method), QStringLiteral("auto"));
+    // The default request, `fieldcal-cli fit` with no options.
+    QCOMPARE(doc.spec(), recommendedSpec());
+    QVERIFY(doc.fitIsCurrent());
+    QCOMPARE(QString::fromStdString(shown(doc).record.method), QStringLiteral("auto"));
+    QVERIFY(sameModel(doc.resolvedSpec(), shown(doc).spec));
   }
 
   void badSnapshotLeavesSessionUnchanged() {
@@ -110,7 +130,7 @@ class TestDocument : public QObject {
     QCOMPARE(state->options.r2, last);
     QCOMPARE(state->generation, doc.generation());
     QVERIFY(doc.isModified());
-    QCOMPARE(QString::fromStdString(doc.selectionInfo().method), QStringLiteral("fixed"));
+    QCOMPARE(QString::fromStdString(shown(doc).record.method), QStringLiteral("fixed"));
   }
 
   void tracksAreCorrected() {
@@ -180,33 +200,48 @@ class TestDocument : public QObject {
   void selectsR2OffThread() {
     Document doc;
     QVERIFY(load(doc));
+    const ModelSpec chosen = shown(doc).spec;
     doc.setR2(doc.r2Range().first);  // start from an extreme
     QVERIFY(doc.waitForIdle());
-    QSignalSpy done(&doc, &Document::selectionFinished);
+    QSignalSpy done(&doc, &Document::fitFinished);
     doc.selectR2(R2Method::Loocv);
     QVERIFY(doc.busy());
     QVERIFY(done.wait(20000) || done.count() == 1);
     QVERIFY(doc.waitForIdle());
-    const double r2 = done.at(0).at(1).toDouble();
-    QCOMPARE(doc.options().r2, r2);
-    QCOMPARE(doc.fitState()->options.r2, r2);
-    QCOMPARE(QString::fromStdString(doc.selectionInfo().method), QStringLiteral("loocv"));
-    QCOMPARE(QString::fromStdString(doc.selectionInfo().objective), QStringLiteral("loocv_rms"));
+    // R^2 back to the choice, the chosen model kept: what the core does with that request.
+    QCOMPARE(doc.spec().method, R2Method::Loocv);
+    QCOMPARE(doc.spec().r2.origin, PartOrigin::Default);
+    QCOMPARE(doc.spec().kernel, chosen.kernel);
+    QCOMPARE(doc.spec().target, chosen.target);
+    const RecommendedFit core = expected(doc, doc.spec());
+    QCOMPARE(doc.options().r2, core.spec.r2.value);
+    QCOMPARE(doc.fitState()->options.r2, core.spec.r2.value);
+    QCOMPARE(QString::fromStdString(shown(doc).record.method), QStringLiteral("loocv"));
+    QCOMPARE(QString::fromStdString(shown(doc).record.objective), QStringLiteral("loocv_rms"));
+    QCOMPARE(QString::fromStdString(shown(doc).spec.r2.criterion), QStringLiteral("loocv_rms"));
 
-    // A selection overtaken by a user change is dropped: the user's R^2 stays.
+    // A choice overtaken by a user change is dropped: the user's R^2 stays.
+    const int dropped = doc.droppedResults();
     doc.selectR2(R2Method::Franke);
     doc.setR2(123.0);
     QVERIFY(doc.waitForIdle());
     QCOMPARE(doc.options().r2, 123.0);
+    QCOMPARE(doc.fitState()->options.r2, 123.0);
+    QVERIFY(doc.droppedResults() > dropped);
+    // R^2 by tracks needs tracks.
+    doc.closeTracks();
+    const ModelSpec before = doc.spec();
+    doc.selectR2(R2Method::Tracks);
+    QCOMPARE(doc.spec(), before);
   }
 
   void guiThreadStaysResponsiveDuringSelection() {
     // The bundled 144-node site: selection and scans take long enough to notice a block.
-    const QString sample = QStringLiteral(FIELDCAL_UI_TEST_DATA "/../../../resources/samples/ac/snapshot.csv");
+    const QString sample = test::sampleFile("ac/snapshot.csv");
     if (!QFileInfo::exists(sample)) QSKIP("bundled sample site not present");
     Document doc;
     QString error;
-    QVERIFY2(doc.openSnapshot(sample, &error), qPrintable(error));  // starts auto + scans
+    QVERIFY2(doc.openSnapshot(sample, &error), qPrintable(error));  // starts the recommended fit
     doc.selectR2(R2Method::Loocv);
     QElapsedTimer clock;
     clock.start();
@@ -227,37 +262,8 @@ class TestDocument : public QObject {
     QVERIFY2(worst < 200, qPrintable(QString::number(worst)));
   }
 
-  void selectsTheWholeModelLikeTheCli() {
-    Document doc;
-    QVERIFY(load(doc));
-    QSignalSpy done(&doc, &Document::selectionFinished);
-    doc.selectModel();
-    QVERIFY(doc.waitForIdle(30000));
-    QCOMPARE(done.count(), 1);
-    const ModelSelection expected = fieldcal::selectModel(*doc.problem(), defaultModelCandidates(*doc.problem(), 0.0));
-    const FitOptions o = doc.options();
-    QCOMPARE(modelName(o), modelName(expected.best));
-    QCOMPARE(o.r2, expected.best.r2);
-    QCOMPARE(QString::fromStdString(doc.selectionInfo().method), QStringLiteral("auto"));
-    QCOMPARE(doc.selectionInfo().candidates.size(), expected.candidates.size());
-    QCOMPARE(o.smoothing, expected.best.smoothing);
-    // The exported calibration records the selection as the CLI does: the criterion and
-    // each candidate's smoothing and both leave-one-out figures.
-    QString error;
-    const auto cal = doc.makeCurrentCalibration(&error);
-    QVERIFY2(cal, qPrintable(error));
-    QCOMPARE(cal->selection.criterion, expected.criterion);
-    QCOMPARE(cal->selection.objective, expected.criterion);
-    for (std::size_t i = 0; i < expected.candidates.size(); ++i) {
-      QCOMPARE(cal->selection.candidates[i].smoothing, expected.candidates[i].options.smoothing);
-      QCOMPARE(cal->selection.candidates[i].loocvInteriorRms, expected.candidates[i].loocvInteriorRms);
-    }
-    QVERIFY(doc.fitState()->ok());
-    QVERIFY(doc.isModified());
-  }
-
   void orientationsAreCalibratedWhenPresent() {
-    const QString sample = QStringLiteral(FIELDCAL_UI_TEST_DATA "/../../../resources/samples/ac/snapshot.csv");
+    const QString sample = test::sampleFile("ac/snapshot.csv");
     if (!QFileInfo::exists(sample)) QSKIP("bundled sample site not present");
     Document doc;
     QString error;
@@ -294,7 +300,11 @@ class TestDocument : public QObject {
   void exportedCalibrationCorrectsLikeCoreCApiAndCli() {
     Document doc;
     QVERIFY(load(doc));
-    doc.setR2(2500.0);
+    ModelSpec spec = recommendedSpec();  // fieldcal-cli fit --kernel hmq --r2 2500
+    spec.kernel.fix(Kernel::hmq());
+    spec.r2.fix(2500.0);
+    spec.method = R2Method::Fixed;
+    doc.setSpec(spec);
     QVERIFY(doc.waitForIdle());
     QVERIFY(doc.isModified());
     QTemporaryDir dir;
@@ -310,6 +320,8 @@ class TestDocument : public QObject {
     QCOMPARE(loaded.provenance.sourceFile, std::string("snapshot.csv"));
     QCOMPARE(loaded.provenance.sourceSha256, doc.snapshot()->sha256);
     QCOMPARE(loaded.selection.method, std::string("fixed"));
+    QCOMPARE(loaded.spec.r2.origin, PartOrigin::User);
+    QVERIFY(std::isfinite(loaded.selection.loocvRms));  // the export adds it to the preview
     const Corrector fromFile(loaded.model);
     const Corrector& live = *doc.fitState()->corrector;
 
@@ -383,60 +395,6 @@ class TestDocument : public QObject {
     QVERIFY(!error.isEmpty());
   }
 
-  void openingChoosesTheWholeModelLikeTheCli() {
-    Document doc;
-    QSignalSpy changed(&doc, &Document::modelSelectionChanged);
-    QVERIFY(load(doc));
-    QVERIFY(doc.modelSelection().has_value());
-    QVERIFY(!doc.modelSelectionStale());
-    QVERIFY(!doc.isModified());  // an automatic choice, not the user's
-    const ModelSelection expected = fieldcal::selectModel(*doc.problem(), defaultModelCandidates(*doc.problem(), 0.0));
-    const ModelSelection& got = *doc.modelSelection();
-    QCOMPARE(modelName(doc.options()), modelName(expected.best));
-    QCOMPARE(doc.options().r2, expected.best.r2);
-    QCOMPARE(got.candidates.size(), expected.candidates.size());
-    for (std::size_t i = 0; i < got.candidates.size(); ++i) {
-      QCOMPARE(got.candidates[i].name, expected.candidates[i].name);
-      QCOMPARE(got.candidates[i].loocvRms, expected.candidates[i].loocvRms);
-    }
-    // Opening the tracks (beside it) does not replace the model choice with an R^2 choice.
-    QCOMPARE(QString::fromStdString(doc.selectionInfo().method), QStringLiteral("auto"));
-    QCOMPARE(doc.selectionInfo().candidates.size(), expected.candidates.size());
-
-    // Changing the model by hand makes the table stale; choosing it again makes it current.
-    const int before = changed.count();
-    FitOptions o = doc.options();
-    o.poly = PolyTail::Constant;
-    doc.setOptions(o);
-    QVERIFY(doc.modelSelectionStale());
-    QCOMPARE(changed.count(), before + 1);
-    QVERIFY(doc.waitForIdle());
-    doc.setOptions(expected.best);
-    QVERIFY(!doc.modelSelectionStale());
-
-    // A new snapshot clears it until its own selection arrives.
-    QString error;
-    QVERIFY(doc.openSnapshot(test::dataFile("repeat.csv"), &error));
-    QVERIFY(!doc.modelSelection());
-    QVERIFY(doc.waitForIdle(30000));
-    QVERIFY(doc.modelSelection());
-  }
-
-  void restoredOptionsOnlyRefineR2() {
-    Document doc;
-    doc.setSelectModelOnOpen(false);
-    FitOptions o;
-    o.target = Target::Position;
-    o.poly = PolyTail::None;
-    doc.setOptions(o, false);
-    QVERIFY(load(doc, false));
-    QVERIFY(!doc.modelSelection());
-    QCOMPARE(doc.options().target, Target::Position);  // kept
-    QCOMPARE(doc.options().poly, PolyTail::None);
-    QCOMPARE(QString::fromStdString(doc.selectionInfo().method), QStringLiteral("auto"));
-    QVERIFY(doc.selectionInfo().candidates.empty());
-  }
-
   void trustMapIsTheCoreSliceComputedOffThread() {
     Document doc;
     QVERIFY(load(doc));
@@ -450,7 +408,7 @@ class TestDocument : public QObject {
     QCOMPARE(map->fitGeneration, doc.fitState()->generation);
     QVERIFY(map->errorsMs > 0.0);
     // The same numbers as the core computes for the same fit and slice.
-    const ErrorEstimate errors(*doc.problem(), doc.fitState()->options);
+    const ErrorEstimate errors(*doc.problem(), *doc.fitState()->spec());
     const TrustEstimator trust(*doc.fitState()->corrector);
     const SliceSpec spec = defaultSliceSpec(*doc.problem(), 2, 0.5, Document::kTrustCells);
     const TrustSlice expected = computeTrustSlice(errors, trust, spec);
@@ -480,9 +438,9 @@ class TestDocument : public QObject {
     QCOMPARE(doc.trustMap()->fitGeneration, doc.fitState()->generation);
     QVERIFY(doc.trustMap()->errorsMs > 0.0);
     // A failed fit: no map, a reason, no crash.
-    FitOptions bad = doc.options();
-    bad.smoothing = -1.0;
-    doc.setOptions(bad);
+    ModelSpec bad = doc.spec();
+    bad.smoothing.fix(-1.0);
+    doc.setSpec(bad);
     QVERIFY(doc.waitForIdle());
     QVERIFY(doc.trustMap() && !doc.trustMap()->ok());
     QVERIFY(!doc.trustMap()->error.isEmpty());
@@ -505,12 +463,14 @@ class TestDocument : public QObject {
     QVERIFY(sim.waitForFinished(60000));
     QVERIFY2(sim.exitCode() == 0, sim.readAllStandardError().constData());
     Document doc;
-    doc.setSelectModelOnOpen(false);  // a fixed model: time the trust map alone
+    ModelSpec franke = recommendedSpec();  // R^2 by Franke's rule only: time the trust map alone
+    franke.method = R2Method::Franke;
+    doc.setSpec(franke, false);
     QString error;
     QVERIFY2(doc.openSnapshot(dir.filePath(QStringLiteral("snapshot.csv")), &error), qPrintable(error));
     QCOMPARE(doc.problem()->size(), std::size_t(1000));
-    doc.setR2(frankeR2(*doc.problem()));
     QVERIFY(doc.waitForIdle(60000));
+    QCOMPARE(doc.options().r2, frankeR2(*doc.problem()));
     QElapsedTimer clock;
     clock.start();
     qint64 last = 0, worst = 0;
@@ -542,15 +502,20 @@ class TestDocument : public QObject {
   void fitErrorsAreReported() {
     Document doc;
     QVERIFY(load(doc));
-    FitOptions o = doc.options();
-    o.smoothing = -1.0;  // invalid: the core refuses it
-    doc.setOptions(o);
+    ModelSpec spec = recommendedSpec();  // as fit --kernel hmq --r2 900 with a lambda the spin box cannot give
+    spec.kernel.fix(Kernel::hmq());
+    spec.r2.fix(900.0);
+    spec.method = R2Method::Fixed;
+    spec.smoothing.fix(-1.0);  // invalid: the core refuses it
+    doc.setSpec(spec);
     QVERIFY(doc.waitForIdle());
     auto state = doc.fitState();
     QVERIFY(state && !state->ok());
     QVERIFY(!state->error.isEmpty());
+    QVERIFY(!state->recommended);
     QString error;
     QVERIFY(!doc.exportCalibration(QDir::temp().filePath(QStringLiteral("never.json")), &error));
+    QVERIFY2(error.contains(state->error), qPrintable(error));
   }
 };
 

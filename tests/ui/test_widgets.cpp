@@ -1,6 +1,8 @@
 // Widgets under Xvfb: the R^2 slider drives a refit and the deviation readout follows;
 // the main window refuses bad input without losing the session; compare mode shows the
-// repeatability plot; picking a node reports it; the app's --screenshot works headless.
+// repeatability plot; picking a node reports it; settings and the session persist; the
+// sample menu opens every bundled site; the app's --screenshot works headless. (The
+// model's controls: test_model_controls.)
 #include <cmath>
 #include <QtTest>
 
@@ -66,11 +68,6 @@ void answerNextMessageBox(QMessageBox::StandardButton button, QString* text, boo
   timer->start(30);
 }
 
-// Opens the test snapshot and waits for what opening starts (the model selection).
-bool openAndSettle(Document& doc, QString* error) {
-  return doc.openSnapshot(test::dataFile("snapshot.csv"), error) && doc.waitForIdle(20000);
-}
-
 class TestWidgets : public QObject {
   Q_OBJECT
 
@@ -99,6 +96,8 @@ class TestWidgets : public QObject {
     QVERIFY(doc.waitForIdle());
     const double r2 = panel.sliderToR2(40);
     QCOMPARE(doc.options().r2, r2);
+    QCOMPARE(doc.spec().r2.origin, PartOrigin::User);
+    QCOMPARE(doc.spec().method, R2Method::Fixed);
     QCOMPARE(doc.fitState()->options.r2, r2);
     QVERIFY(std::abs(panel.r2SpinBox()->value() - r2) <= 1e-4 * r2 + 1e-4);
     const auto& ev = *doc.fitState()->evaluation;
@@ -124,134 +123,34 @@ class TestWidgets : public QObject {
     QCOMPARE(doc.fitState()->options.r2, 900.0);
     QCOMPARE(panel.r2Slider()->value(), panel.r2ToSlider(900.0));
 
-    // The automatic buttons run the core's selection.
-    QSignalSpy sel(&doc, &Document::selectionFinished);
+    // The automatic buttons ask the core to choose R^2.
     QTest::mouseClick(panel.methodButton(QStringLiteral("franke")), Qt::LeftButton);
-    QVERIFY(sel.wait(10000) || sel.count() == 1);
+    QCOMPARE(doc.spec().method, R2Method::Franke);
     QVERIFY(doc.waitForIdle());
     QCOMPARE(doc.options().r2, frankeR2(*doc.problem()));
+    QVERIFY2(panel.selectionLabel()->text().contains(QStringLiteral("franke")), qPrintable(panel.selectionLabel()->text()));
   }
 
-  void bestModelButtonAppliesTheCoreChoice() {
-    Document doc;
-    ControlPanel panel(&doc);
-    panel.show();
-    QString error;
-    QVERIFY(openAndSettle(doc, &error));  // chooses the model
-    QSignalSpy sel(&doc, &Document::selectionFinished);
-    QTest::mouseClick(panel.methodButton(QStringLiteral("model")), Qt::LeftButton);
-    QVERIFY(sel.wait(20000) || sel.count() == 1);
-    QVERIFY(doc.waitForIdle(20000));
-    const FitOptions best = selectModel(*doc.problem(), defaultModelCandidates(*doc.problem(), 0.0)).best;
-    QCOMPARE(modelName(doc.options()), modelName(best));
-    QCOMPARE(panel.r2Slider()->isEnabled(), best.kernel.usesR2());
-    QCOMPARE(panel.methodButton(QStringLiteral("loocv"))->isEnabled(), best.kernel.usesR2());
-    // Picking a polyharmonic kernel by hand disables R² too, and r³ forces the linear tail.
-    auto* kernel = panel.findChild<QComboBox*>();
-    QVERIFY(kernel);
-    kernel->setCurrentIndex(3);
-    QVERIFY(doc.waitForIdle());
-    QCOMPARE(doc.options().kernel.family, KernelFamily::Polyharmonic);
-    QCOMPARE(doc.options().poly, PolyTail::Linear);
-    QVERIFY(!panel.r2Slider()->isEnabled());
-    QVERIFY(doc.fitState()->ok());
-    kernel->setCurrentIndex(0);
-    QVERIFY(doc.waitForIdle());
-    QVERIFY(panel.r2Slider()->isEnabled());
-  }
-
-  void largeSmoothingSurvivesTheControls() {
-    // r^3's automatic smoothing reaches 10 h^3: 10^9 for a site in mm. Editing another
-    // control must not clamp it.
-    Document doc;
-    ControlPanel panel(&doc);
-    QString error;
-    QVERIFY(openAndSettle(doc, &error));  // chooses the model
-    FitOptions o = doc.options();
-    o.kernel = Kernel::polyharmonic(3);
-    o.poly = PolyTail::Linear;
-    o.smoothing = 2.5e9;
-    doc.setOptions(o);
-    QVERIFY(doc.waitForIdle());
-    auto* target = panel.findChildren<QComboBox*>().at(1);
-    target->setCurrentIndex(target->currentIndex() == 0 ? 1 : 0);
-    QVERIFY(doc.waitForIdle());
-    QCOMPARE(doc.options().smoothing, 2.5e9);
-  }
-
-  void modelTableListsTheCandidates() {
-    Document doc;
-    ControlPanel panel(&doc);
-    panel.show();
-    QString error;
-    QVERIFY(openAndSettle(doc, &error));  // chooses the model
-    QVERIFY(doc.modelSelection());
-    const ModelSelection& ms = *doc.modelSelection();
-    QTableWidget* table = panel.modelTable();
-    QCOMPARE(table->rowCount(), int(ms.candidates.size()));
-    // Exactly one row is marked, and it is the one the rule chose: of the candidates whose
-    // score (the leave-one-out RMS over the interior nodes, or over all when few are
-    // interior) is within the threshold, the one with the fewest degrees of freedom.
-    QVERIFY(ms.criterion == "plane_out_interior_rms" || ms.criterion == "loocv_interior_rms" ||
-            ms.criterion == "loocv_rms");
-    QCOMPARE(QString::fromStdString(ms.rule), QStringLiteral("one_standard_error"));
-    int marked = -1, simplest = -1;
-    for (int r = 0; r < table->rowCount(); ++r) {
-      QCOMPARE(table->item(r, 0)->data(Qt::UserRole + 1).toString(), QString::fromStdString(ms.candidates[std::size_t(r)].name));
-      QVERIFY(table->item(r, 0)->toolTip().startsWith(QString::fromStdString(ms.candidates[std::size_t(r)].name)));
-      QCOMPARE(table->item(r, 3)->text(), QString::number(ms.candidates[std::size_t(r)].loocvInteriorRms, 'g', 4));
-      QVERIFY(table->item(r, 3)->toolTip().contains(QString::number(ms.candidates[std::size_t(r)].loocvRms, 'g', 4)));
-      QCOMPARE(table->item(r, 4)->text(), QString::number(ms.candidates[std::size_t(r)].planeOutRms, 'g', 4));
-      if (table->item(r, 0)->data(Qt::UserRole).toBool()) {
-        QCOMPARE(marked, -1);
-        marked = r;
-        QVERIFY(table->item(r, 0)->text().startsWith(QStringLiteral("✔")));
-        QVERIFY(table->item(r, 0)->font().bold());
-      }
-      QCOMPARE(table->item(r, 5)->text(), QString::number(ms.candidates[std::size_t(r)].effectiveDof, 'g', 3));
-      const auto& c = ms.candidates[std::size_t(r)];
-      if (c.score <= ms.threshold) {
-        const auto& s = ms.candidates[std::size_t(simplest < 0 ? r : simplest)];
-        if (simplest < 0 || c.effectiveDof < s.effectiveDof - 1e-6 ||
-            (std::abs(c.effectiveDof - s.effectiveDof) <= 1e-6 && c.score < s.score))
-          simplest = r;
-      }
+  void sampleMenuOpensEveryBundledSite() {
+    MainWindow w;
+    w.setInteractive(false);
+    w.setPersistSettings(false);
+    w.show();
+    QMenu* menu = w.sampleMenu();
+    QVERIFY(menu);
+    for (const char* name : {"ac", "dc", "ac-repeat", "fob-desk-left", "anser-duplo-standard", "fob-freezer-right"}) {
+      auto* a = menu->findChild<QAction*>(QStringLiteral("sample_") + QLatin1String(name));
+      QVERIFY2(a, name);
+      if (!a->isEnabled()) QSKIP("bundled samples not present");
+      a->trigger();
+      QVERIFY2(w.document()->hasSnapshot(), qPrintable(w.lastError()));
+      QVERIFY(w.document()->snapshotPath().endsWith(QLatin1String(name) + QStringLiteral("/snapshot.csv")));
+      // The simulated sites open with their tracks, the measured sets have none.
+      const bool measured = w.document()->snapshotPath().contains(QStringLiteral("/measured/"));
+      QCOMPARE(w.document()->tracks() != nullptr, !measured);
+      QVERIFY(w.document()->waitForIdle(30000));
+      QVERIFY2(w.document()->fitState()->ok(), qPrintable(w.document()->fitState()->error));
     }
-    QCOMPARE(marked, simplest);
-    QVERIFY(panel.modelLabel()->text().contains(QString::fromStdString(modelName(ms.best))));
-    QVERIFY(!panel.modelLabel()->text().contains(QStringLiteral("Stale")));
-    // Changing the model by hand keeps the table but marks it stale.
-    auto* poly = panel.findChildren<QComboBox*>().at(2);
-    poly->setCurrentIndex(1);  // constant tail
-    QVERIFY(doc.waitForIdle());
-    QVERIFY(doc.modelSelectionStale());
-    QCOMPARE(table->rowCount(), int(ms.candidates.size()));
-    QVERIFY2(panel.modelLabel()->text().contains(QStringLiteral("Stale")), qPrintable(panel.modelLabel()->text()));
-  }
-
-  void selectionRuleBoxRerunsTheChoiceWithThatRule() {
-    Document doc;
-    ControlPanel panel(&doc);
-    panel.show();
-    QString error;
-    QVERIFY(openAndSettle(doc, &error));  // chooses the model
-    QCOMPARE(QString::fromStdString(doc.modelSelection()->rule), QStringLiteral("one_standard_error"));
-    panel.selectionRuleBox()->setCurrentIndex(1);  // best score
-    QVERIFY(doc.waitForIdle(20000));
-    QCOMPARE(doc.selectionRule(), SelectionRule::Minimum);
-    const ModelSelection& ms = *doc.modelSelection();
-    QCOMPARE(QString::fromStdString(ms.rule), QStringLiteral("minimum"));
-    // The core's choice with that rule, and the candidate with the smallest score.
-    const ModelSelection expected =
-        fieldcal::selectModel(*doc.problem(), defaultModelCandidates(*doc.problem(), 0.0), SelectionRule::Minimum);
-    QCOMPARE(ms.chosen, expected.chosen);
-    for (const auto& c : ms.candidates) QVERIFY(c.score >= ms.candidates[ms.chosen].score);
-    QCOMPARE(modelName(doc.options()), modelName(expected.best));
-    QCOMPARE(doc.options().smoothing, expected.best.smoothing);
-    // The exported calibration records the rule.
-    const auto cal = doc.makeCurrentCalibration(&error);
-    QVERIFY2(cal, qPrintable(error));
-    QCOMPARE(QString::fromStdString(cal->selection.rule), QStringLiteral("minimum"));
   }
 
   void trustMapControlsTheLayerAndShowsTheCoreSlice() {
@@ -368,7 +267,8 @@ class TestWidgets : public QObject {
     // The distortion histogram and objective plot have data too.
     QVERIFY(!w.plotPanel()->distortionPlot()->bars().counts.isEmpty());
     QCOMPARE(w.plotPanel()->objectivePlot()->series().size(), 2);
-    QCOMPARE(*w.plotPanel()->objectivePlot()->marker(), w.document()->options().r2);
+    if (w.document()->options().kernel.usesR2())
+      QCOMPARE(*w.plotPanel()->objectivePlot()->marker(), w.document()->options().r2);
   }
 
   void pickingANodeShowsIt() {
@@ -440,10 +340,8 @@ class TestWidgets : public QObject {
       w.show();
       openTestSite(w);
       w.layerAction(DistortionView::TrueLattice)->setChecked(false);
-      FitOptions o = w.document()->options();
-      o.poly = PolyTail::Constant;
-      o.target = Target::Position;
-      w.document()->setOptions(o);
+      w.document()->setTail(PolyTail::Constant);
+      w.document()->setTarget(Target::Position);
       QVERIFY(w.document()->waitForIdle());
       w.document()->setModified(false);
       QVERIFY(w.close());
@@ -454,8 +352,9 @@ class TestWidgets : public QObject {
     QVERIFY(!w2.layerAction(DistortionView::TrueLattice)->isChecked());
     QVERIFY(!w2.view()->layerVisible(DistortionView::TrueLattice));
     QVERIFY(w2.view()->layerVisible(DistortionView::ErrorVectors));
-    QCOMPARE(w2.document()->options().poly, PolyTail::Constant);
-    QCOMPARE(w2.document()->options().target, Target::Position);
+    QCOMPARE(w2.document()->spec().tail.value, PolyTail::Constant);
+    QCOMPARE(w2.document()->spec().tail.origin, PartOrigin::User);
+    QCOMPARE(w2.document()->spec().target.value, Target::Position);
     QVERIFY(!w2.recentFiles().isEmpty());
     QVERIFY(w2.recentFiles().first().endsWith(QStringLiteral("snapshot.csv")));
     QSettings().clear();
