@@ -125,6 +125,11 @@ RecommendedFit recommendFit(const FitProblem& problem, const ModelSpec& request,
   if (s.folds == 0) s.folds = kDefaultFoldCount;
   if (s.foldSeed == 0) s.foldSeed = kDefaultFoldSeed;
   if (s.folds < 2) throw FitError("cross-validation needs at least 2 folds");
+  // The user's numbers, whatever form wins: a request is refused, not half applied.
+  if (s.smoothing.origin != PartOrigin::Default && !(std::isfinite(s.smoothing.value) && s.smoothing.value >= 0))
+    throw FitError("smoothing must be a finite number >= 0 (got " + formatDouble(s.smoothing.value) + ")");
+  if (s.r2.fixed() && !(std::isfinite(s.r2.value) && s.r2.value > 0))
+    throw FitError("R^2 must be a positive finite number (got " + formatDouble(s.r2.value) + ")");
   const TrackSet* tracks = opts.tracks && !opts.tracks->tracks.empty() ? opts.tracks : nullptr;
   if (s.method == R2Method::Tracks && !tracks) throw FitError("R^2 by tracks needs a tracks file");
   SelectionInfo& rec = out.record;

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdlib>
+#include <limits>
 
 #include "fieldcal/calibration.h"
 #include "fieldcal/corrector.h"
@@ -102,6 +103,13 @@ TEST(RecommendedFit, UserPartsAreKeptAndChosenPartsSurviveAFixedRSquared) {
   ModelSpec tracks;
   tracks.method = R2Method::Tracks;
   EXPECT_THROW(recommendFit(problem, tracks), FitError);
+  // Bad numbers are refused even where a simple model would have won.
+  ModelSpec negative;
+  negative.smoothing.fix(-1.0);
+  EXPECT_THROW(recommendFit(problem, negative), FitError);
+  ModelSpec nanR2;
+  nanR2.r2.fix(std::numeric_limits<double>::quiet_NaN());
+  EXPECT_THROW(recommendFit(problem, nanR2), FitError);
 }
 
 TEST(RecommendedFit, RSquaredMethodsKeepTheDefaultsOfTheOtherParts) {
