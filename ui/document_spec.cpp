@@ -31,6 +31,18 @@ void allowInterpolant(ModelSpec& s) {
   if (s.form.fixed() && s.form.value != ModelForm::Interpolant) s.form = recommendedSpec().form;
 }
 
+// The request after the user fixed one part of an interpolant (`fix` sets it): the parts
+// that are not the user's are chosen again around it (method auto), as the same command-
+// line option would have them chosen.
+template <class Fix>
+ModelSpec fixingInterpolantPart(ModelSpec s, Fix&& fix) {
+  freeUnfixed(s);
+  allowInterpolant(s);
+  fix(s);
+  s.method = R2Method::Auto;
+  return s;
+}
+
 }  // namespace
 
 void Document::setSpec(const ModelSpec& spec, bool userChoice) {
@@ -77,44 +89,28 @@ void Document::setR2(double r2, bool userChoice) {
 }
 
 void Document::setKernel(const Kernel& kernel) {
-  ModelSpec s = resolvedSpec();
-  freeUnfixed(s);
-  allowInterpolant(s);
-  s.kernel.fix(kernel);
-  // A tail the user fixed below what the kernel needs (r^3: linear) would make the
-  // system ill-posed; raise it rather than fail the fit.
-  if (s.tail.fixed() && static_cast<int>(s.tail.value) < kernel.minimumPolyDegree())
-    s.tail.fix(static_cast<PolyTail>(kernel.minimumPolyDegree()));
-  s.method = R2Method::Auto;
-  setSpec(s);
+  setSpec(fixingInterpolantPart(resolvedSpec(), [&](ModelSpec& s) {
+    s.kernel.fix(kernel);
+    // A tail the user fixed below what the kernel needs (r^3: linear) would make the
+    // system ill-posed; raise it rather than fail the fit.
+    if (s.tail.fixed() && static_cast<int>(s.tail.value) < kernel.minimumPolyDegree())
+      s.tail.fix(static_cast<PolyTail>(kernel.minimumPolyDegree()));
+  }));
 }
 
 void Document::setTarget(Target target) {
-  ModelSpec s = resolvedSpec();
-  freeUnfixed(s);
-  allowInterpolant(s);
-  s.target.fix(target);
-  s.method = R2Method::Auto;
-  setSpec(s);
+  setSpec(fixingInterpolantPart(resolvedSpec(), [&](ModelSpec& s) { s.target.fix(target); }));
 }
 
 void Document::setTail(PolyTail tail, bool inPlane) {
-  ModelSpec s = resolvedSpec();
-  freeUnfixed(s);
-  allowInterpolant(s);
-  s.tail.fix(tail);
-  s.tailInPlane = inPlane && tail == PolyTail::Linear;
-  s.method = R2Method::Auto;
-  setSpec(s);
+  setSpec(fixingInterpolantPart(resolvedSpec(), [&](ModelSpec& s) {
+    s.tail.fix(tail);
+    s.tailInPlane = inPlane && tail == PolyTail::Linear;
+  }));
 }
 
 void Document::setSmoothing(double lambda) {
-  ModelSpec s = resolvedSpec();
-  freeUnfixed(s);
-  allowInterpolant(s);
-  s.smoothing.fix(lambda);
-  s.method = R2Method::Auto;
-  setSpec(s);
+  setSpec(fixingInterpolantPart(resolvedSpec(), [&](ModelSpec& s) { s.smoothing.fix(lambda); }));
 }
 
 void Document::setForm(std::optional<ModelForm> form) {

@@ -36,7 +36,4 @@ inline bool printHelpIfAsked(const Args& args, const char* usageText) {
   return true;
 }
 
-// Current UTC time as ISO 8601, for provenance.
-std::string utcNowIso8601();
-
 }  // namespace fieldcal::cli

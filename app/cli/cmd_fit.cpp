@@ -4,7 +4,6 @@
 #include <limits>
 #include <optional>
 #include <cstdio>
-#include <ctime>
 
 #include <nlohmann/json.hpp>
 
@@ -66,8 +65,6 @@ const char* kUsage =
     "  --fold-seed S             seed of the fold assignment (default 1997)\n"
     "  --json                    print the fit summary as JSON on stdout\n";
 }  // namespace
-
-std::string utcNowIso8601() { return makeProvenance("", "").created; }
 
 namespace {
 

@@ -3,12 +3,15 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdlib>
+#include <ctime>
 #include <limits>
 
 #include "fieldcal/corrector.h"
 #include "fieldcal/errors.h"
 #include "fieldcal/io_util.h"
 #include "fieldcal/rotation.h"
+#include "fieldcal/version.h"
 #include "model_spec_json.h"
 
 namespace fieldcal {
@@ -181,6 +184,27 @@ Calibration makeCalibration(const FitResult& fit, Unit unit, SelectionInfo selec
   if (c.model.orientation)
     for (const auto& p : c.model.centers) c.nodeRotations.push_back(c.model.evaluateRotation(p));
   return c;
+}
+
+std::string toolVersionString() { return std::string("fieldcal ") + kVersion; }
+
+Provenance makeProvenance(const std::string& path, const std::string& sha256) {
+  Provenance p;
+  p.sourceFile = fileNameOnly(path);
+  p.sourceSha256 = sha256;
+  std::time_t t = std::time(nullptr);
+  if (const char* epoch = std::getenv("SOURCE_DATE_EPOCH"); epoch && *epoch) {
+    char* end = nullptr;
+    const long long v = std::strtoll(epoch, &end, 10);
+    if (end && *end == '\0' && v >= 0) t = std::time_t(v);
+  }
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  p.created = buf;
+  p.toolVersion = toolVersionString();
+  return p;
 }
 
 std::string calibrationToJson(const Calibration& c) {

@@ -36,18 +36,11 @@ double simpleDof(ModelForm f, const FitProblem& problem) {
   return double(problem.size());
 }
 
-// SE of the mean of the per-node differences a - b (both finite where compared).
+// SE of the mean of the per-node differences a - b (where both are finite).
 double pairedStandardError(const std::vector<double>& a, const std::vector<double>& b) {
   std::vector<double> d;
-  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i)
-    if (std::isfinite(a[i]) && std::isfinite(b[i])) d.push_back(a[i] - b[i]);
-  if (d.size() < 2) return 0.0;
-  double mean = 0;
-  for (double v : d) mean += v;
-  mean /= double(d.size());
-  double var = 0;
-  for (double v : d) var += (v - mean) * (v - mean);
-  return std::sqrt(var / double(d.size() - 1) / double(d.size()));
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) d.push_back(a[i] - b[i]);
+  return summarizeErrors(d).se;
 }
 
 // Scores one family by K-fold; its options are tuned on all nodes.

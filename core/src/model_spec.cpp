@@ -186,6 +186,17 @@ class SpecReader {
     if (p.criterion.size() > 64) fail(field + ".criterion", "is too long");
   }
   const json& root() const { return root_; }
+  // A part whose value is a name: `parse` turns it into the value, or nullopt.
+  template <class T, class Parse>
+  const json& namedPart(const json& root, const std::string& field, Parse&& parse, const char* expected,
+                        SpecPart<T>& part) const {
+    const json& p = member(root, field, "");
+    auto v = parse(text(p, "value", field));
+    if (!v) fail(field + ".value", std::string("must be ") + expected);
+    part.value = *v;
+    origin(p, field, part);
+    return p;
+  }
 
  private:
   const json& root_;
@@ -197,13 +208,7 @@ ModelSpec modelSpecFromJson(const json& j, const std::string& source) {
   SpecReader rd(j, source);
   if (!j.is_object()) rd.fail("", "must be an object");
   ModelSpec s;
-  {
-    const json& p = rd.member(j, "form", "");
-    auto f = parseModelForm(rd.text(p, "value", "form"));
-    if (!f) rd.fail("form.value", "must be interpolant, none, rigid or affine");
-    s.form.value = *f;
-    rd.origin(p, "form", s.form);
-  }
+  rd.namedPart(j, "form", parseModelForm, "interpolant, none, rigid or affine", s.form);
   {
     const json& p = rd.member(j, "kernel", "");
     const std::string name = rd.text(p, "value", "kernel");
@@ -213,19 +218,9 @@ ModelSpec modelSpecFromJson(const json& j, const std::string& source) {
     s.kernel.value = *k;
     rd.origin(p, "kernel", s.kernel);
   }
+  rd.namedPart(j, "target", parseTarget, "position or displacement", s.target);
   {
-    const json& p = rd.member(j, "target", "");
-    auto t = parseTarget(rd.text(p, "value", "target"));
-    if (!t) rd.fail("target.value", "must be position or displacement");
-    s.target.value = *t;
-    rd.origin(p, "target", s.target);
-  }
-  {
-    const json& p = rd.member(j, "tail", "");
-    auto t = parsePoly(rd.text(p, "value", "tail"));
-    if (!t) rd.fail("tail.value", "must be none, constant or linear");
-    s.tail.value = *t;
-    rd.origin(p, "tail", s.tail);
+    const json& p = rd.namedPart(j, "tail", parsePoly, "none, constant or linear", s.tail);
     const json& inPlane = rd.member(p, "in_plane", "tail");
     if (!inPlane.is_boolean()) rd.fail("tail.in_plane", "must be true or false");
     s.tailInPlane = inPlane.get<bool>();

@@ -2,15 +2,12 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <ctime>
 #include <limits>
 
 #include "fieldcal/errors.h"
 #include "fieldcal/io_util.h"
 #include "fieldcal/r2_select.h"
 #include "fieldcal/simple_models.h"
-#include "fieldcal/version.h"
 
 namespace fieldcal {
 
@@ -241,28 +238,6 @@ Calibration makeCalibration(const RecommendedFit& fit, Unit unit, Provenance pro
   Calibration c = makeCalibration(fit.fit, unit, fit.record, std::move(provenance));
   c.spec = fit.spec;
   return c;
-}
-
-std::string toolVersionString() { return std::string("fieldcal ") + kVersion; }
-
-Provenance makeProvenance(const std::string& path, const std::string& sha256) {
-  Provenance p;
-  auto slash = path.find_last_of('/');
-  p.sourceFile = slash == std::string::npos ? path : path.substr(slash + 1);
-  p.sourceSha256 = sha256;
-  std::time_t t = std::time(nullptr);
-  if (const char* epoch = std::getenv("SOURCE_DATE_EPOCH"); epoch && *epoch) {
-    char* end = nullptr;
-    const long long v = std::strtoll(epoch, &end, 10);
-    if (end && *end == '\0' && v >= 0) t = std::time_t(v);
-  }
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  p.created = buf;
-  p.toolVersion = toolVersionString();
-  return p;
 }
 
 }  // namespace fieldcal

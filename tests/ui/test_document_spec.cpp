@@ -10,34 +10,20 @@
 #include "document.h"
 #include "fieldcal/recommended_fit.h"
 #include "fieldcal/trust_map.h"
+#include "test_sessions.h"
 #include "test_support.h"
 
 using namespace fieldcal;
 using namespace fieldcal::ui;
+using test::expected;
+using test::load;
+using test::sameModel;
+using test::shown;
 
 class TestDocumentSpec : public QObject {
   Q_OBJECT
 
-  static bool load(Document& doc, bool withTracks = true) {
-    QString error;
-    if (!doc.openSnapshot(test::dataFile("snapshot.csv"), &error)) return false;
-    if (withTracks && !doc.openTracks(test::dataFile("tracks.csv"), &error)) return false;
-    return doc.waitForIdle(20000);
-  }
 
-  // What core recommendFit returns for `spec` on the document's snapshot (no tracks, as
-  // the document passes them only to choose R^2 by tracks).
-  static RecommendedFit expected(const Document& doc, const ModelSpec& spec) {
-    RecommendOptions o;
-    o.units = doc.unitName().toStdString();
-    return recommendFit(*doc.problem(), spec, o);
-  }
-  static const RecommendedFit& shown(const Document& doc) { return *doc.fitState()->recommended; }
-  // The parts of the model (resolvedSpec() keeps the request's folds, 0 for the default).
-  static bool sameModel(const ModelSpec& a, const ModelSpec& b) {
-    return a.form == b.form && a.kernel == b.kernel && a.target == b.target && a.tail == b.tail &&
-           a.tailInPlane == b.tailInPlane && a.r2 == b.r2 && a.smoothing == b.smoothing;
-  }
 
  private slots:
   void r2EditKeepsTheChosenModel() {

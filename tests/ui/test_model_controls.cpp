@@ -22,10 +22,12 @@
 #include "document.h"
 #include "fieldcal/recommended_fit.h"
 #include "main_window.h"
+#include "test_sessions.h"
 #include "test_support.h"
 
 using namespace fieldcal;
 using namespace fieldcal::ui;
+using test::openTestSite;
 
 namespace {
 
@@ -39,11 +41,6 @@ bool openAndSettle(Document& doc, QString* error) {
 class TestModelControls : public QObject {
   Q_OBJECT
 
-  static void openTestSite(MainWindow& w) {
-    QVERIFY(w.openSnapshotFile(test::dataFile("snapshot.csv"), false));
-    QVERIFY(w.openTracksFile(test::dataFile("tracks.csv")));
-    QVERIFY(w.document()->waitForIdle(20000));
-  }
 
  private slots:
   void bestModelButtonAppliesTheCoreChoice() {

@@ -42,11 +42,13 @@
 #include "main_window.h"
 #include "plot_panel.h"
 #include "plot_widget.h"
+#include "test_sessions.h"
 #include "test_support.h"
 #include "window_grab.h"
 
 using namespace fieldcal;
 using namespace fieldcal::ui;
+using test::openTestSite;
 
 // Answers the next modal message box with `button` (polling, so the test never hangs
 // when no box appears); returns the text the box showed through *text.
@@ -71,11 +73,6 @@ void answerNextMessageBox(QMessageBox::StandardButton button, QString* text, boo
 class TestWidgets : public QObject {
   Q_OBJECT
 
-  static void openTestSite(MainWindow& w) {
-    QVERIFY(w.openSnapshotFile(test::dataFile("snapshot.csv"), false));
-    QVERIFY(w.openTracksFile(test::dataFile("tracks.csv")));
-    QVERIFY(w.document()->waitForIdle(20000));
-  }
 
  private slots:
   void sliderRefitsAndUpdatesDeviation() {
