@@ -25,6 +25,7 @@ find_package(nlohmann_json 3.9 REQUIRED)
 find_package(Threads REQUIRED)
 
 add_subdirectory(core)
+add_subdirectory(sim)
 add_subdirectory(app/cli)
 if(FIELDCAL_BUILD_GUI)
   add_subdirectory(ui)

@@ -1,64 +1,92 @@
-# fieldcal::core — the shared correction core. Eigen, nlohmann_json and the standard
+# The shared correction core. Eigen, nlohmann_json and the standard
 # library only: no Qt, no VTK (the layering rule in docs/ARCHITECTURE.md).
 configure_file(include/fieldcal/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/fieldcal/version.h @ONLY)
 
-# The site simulator's sources are listed in their own file (src/sim/sources.cmake).
-set(FIELDCAL_SIM_SOURCES "")
-include(${CMAKE_CURRENT_SOURCE_DIR}/src/sim/sources.cmake OPTIONAL)
-
-add_library(fieldcal_core SHARED
-  src/errors.cpp
-  src/units.cpp
-  src/io_util.cpp
-  src/sha256.cpp
-  src/csv_table.cpp
-  src/snapshot.cpp
-  src/snapshot_problem.cpp
-  src/tracks.cpp
-  src/kernel.cpp
-  src/rotation.cpp
-  src/fit.cpp
-  src/dense_lu.cpp
-  src/corrector.cpp
-  src/calibration.cpp
-  src/r2_select.cpp
-  src/model_spec.cpp
-  src/kfold.cpp
-  src/simple_models.cpp
-  src/model_select.cpp
-  src/recommended_fit.cpp
-  src/quality.cpp
-  src/trust_map.cpp
-  src/evaluate.cpp
-  src/compare.cpp
-  src/c_api.cpp
-  ${FIELDCAL_SIM_SOURCES}
+# One set of objects, compiled once with hidden visibility, serves two libraries:
+#  - fieldcal::core (libfieldcal.so): the supported runtime library that a tracker loop
+#    links. Only what is marked FIELDCAL_EXPORT in the installed headers is visible.
+#  - fieldcal::internal (static): the same code with every in-tree header, for the CLI,
+#    the desktop app, the simulator and the tests, which use more than the supported API.
+add_library(fieldcal_objects OBJECT
+  # base/: errors, units, rotations, file helpers, geometry
+  src/base/errors.cpp
+  src/base/units.cpp
+  src/base/rotation.cpp
+  src/base/io_util.cpp
+  src/base/sha256.cpp
+  src/base/convex_hull.cpp
+  # model/: kernels, the model and its specification, the fit and its solver
+  src/model/kernel.cpp
+  src/model/fit.cpp
+  src/model/dense_lu.cpp
+  src/model/model_spec.cpp
+  src/model/simple_models.cpp
+  # runtime/: the corrector a tracker loop calls
+  src/runtime/corrector.cpp
+  # io/: snapshot and tracks files, the calibration file
+  src/io/csv_table.cpp
+  src/io/snapshot.cpp
+  src/io/snapshot_problem.cpp
+  src/io/tracks.cpp
+  src/io/calibration.cpp
+  # quality/: where to trust a correction, how straight tracks come out, two snapshots
+  src/quality/reading_quality.cpp
+  src/quality/evaluate.cpp
+  src/quality/compare.cpp
+  # select/: cross-validation and the choice of the model
+  src/select/kfold.cpp
+  src/select/r2_select.cpp
+  src/select/model_select.cpp
+  src/select/recommended_fit.cpp
+  src/select/trust_map.cpp
+  # capi/: the C API (fieldcal/fieldcal.h)
+  src/capi/c_api.cpp
 )
-add_library(fieldcal::core ALIAS fieldcal_core)
-set_target_properties(fieldcal_core PROPERTIES
-  OUTPUT_NAME fieldcal
-  VERSION ${PROJECT_VERSION}
-  SOVERSION ${PROJECT_VERSION_MAJOR}
-  CXX_VISIBILITY_PRESET default
-  EXPORT_NAME core)
-target_include_directories(fieldcal_core
-  PUBLIC
-    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-    $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
-    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE src)
-target_link_libraries(fieldcal_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json Threads::Threads ${CMAKE_DL_LIBS})
+set_target_properties(fieldcal_objects PROPERTIES
+  POSITION_INDEPENDENT_CODE ON
+  CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON
+  DEFINE_SYMBOL fieldcal_EXPORTS)
+target_compile_definitions(fieldcal_objects PRIVATE fieldcal_EXPORTS)
+include(GenerateExportHeader)
+generate_export_header(fieldcal_objects BASE_NAME fieldcal
+  EXPORT_MACRO_NAME FIELDCAL_EXPORT
+  EXPORT_FILE_NAME ${CMAKE_CURRENT_BINARY_DIR}/include/fieldcal/fieldcal_export.h)
+set(FIELDCAL_CORE_INCLUDES
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
+target_include_directories(fieldcal_objects PUBLIC ${FIELDCAL_CORE_INCLUDES} PRIVATE src)
+target_link_libraries(fieldcal_objects PUBLIC Eigen3::Eigen
+  PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 # -fopenmp-simd lets `#pragma omp simd reduction` vectorise the corrector's direct sum
 # without -ffast-math (no OpenMP runtime is linked); -fno-math-errno lets sqrt vectorise
 # (the core never reads errno after a math call).
-target_compile_options(fieldcal_core PRIVATE -fopenmp-simd -fno-math-errno)
+target_compile_options(fieldcal_objects PRIVATE -fopenmp-simd -fno-math-errno)
 # Clang reports an `omp simd` loop it could not vectorise as a warning (an error in CI):
 # the general-mu kernel calls pow, and sanitizer/fuzzer builds disable vectorisation.
 # The pragma is a request, so that is expected there.
 if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-  target_compile_options(fieldcal_core PRIVATE -Wno-pass-failed)
+  target_compile_options(fieldcal_objects PRIVATE -Wno-pass-failed)
 endif()
-fieldcal_warnings(fieldcal_core)
+fieldcal_warnings(fieldcal_objects)
+
+add_library(fieldcal_core SHARED $<TARGET_OBJECTS:fieldcal_objects>)
+add_library(fieldcal::core ALIAS fieldcal_core)
+# SONAME policy (docs/ARCHITECTURE.md "Versions and the SONAME"): libfieldcal.so.MAJOR,
+# with MAJOR raised whenever an exported symbol or a public type changes incompatibly.
+set_target_properties(fieldcal_core PROPERTIES
+  OUTPUT_NAME fieldcal
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}
+  EXPORT_NAME core)
+target_include_directories(fieldcal_core PUBLIC ${FIELDCAL_CORE_INCLUDES}
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(fieldcal_core PUBLIC Eigen3::Eigen PRIVATE Threads::Threads)
+
+add_library(fieldcal_internal STATIC $<TARGET_OBJECTS:fieldcal_objects>)
+add_library(fieldcal::internal ALIAS fieldcal_internal)
+target_include_directories(fieldcal_internal PUBLIC ${FIELDCAL_CORE_INCLUDES})
+target_link_libraries(fieldcal_internal PUBLIC Eigen3::Eigen Threads::Threads ${CMAKE_DL_LIBS})
 
 # ---- install: headers, library, CMake package, pkg-config ----
 include(CMakePackageConfigHelpers)
@@ -67,9 +95,26 @@ install(TARGETS fieldcal_core EXPORT fieldcalTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY include/fieldcal DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
-  FILES_MATCHING PATTERN "*.h")
+# Only the supported headers: the C API, and the C++ types a host program needs to load a
+# calibration and correct readings with it. The rest of include/ is for the tools.
+set(FIELDCAL_PUBLIC_HEADERS
+  fieldcal.h
+  base/errors.h
+  base/units.h
+  model/kernel.h
+  model/model.h
+  model/model_spec.h
+  model/selection_record.h
+  runtime/corrector.h
+  io/calibration.h
+  quality/reading_quality.h)
+foreach(h ${FIELDCAL_PUBLIC_HEADERS})
+  get_filename_component(dir ${h} DIRECTORY)
+  install(FILES include/fieldcal/${h} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/fieldcal/${dir})
+endforeach()
+set(FIELDCAL_PUBLIC_HEADERS ${FIELDCAL_PUBLIC_HEADERS} PARENT_SCOPE)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/fieldcal/version.h
+  ${CMAKE_CURRENT_BINARY_DIR}/include/fieldcal/fieldcal_export.h
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/fieldcal)
 install(EXPORT fieldcalTargets NAMESPACE fieldcal:: FILE fieldcalTargets.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fieldcal)

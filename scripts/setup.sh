@@ -12,7 +12,7 @@ PACKAGES=(
   build-essential cmake pkg-config python3
   libeigen3-dev nlohmann-json3-dev libopenblas-dev
   qtbase5-dev libvtk9-qt-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev doxygen
   xvfb xauth
   clang libclang-rt-14-dev
 )

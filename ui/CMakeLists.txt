@@ -2,7 +2,7 @@
 #   fieldcal_ui_model — the document/controller (Qt Core, no widgets) and the scene
 #                       builders that turn core data into vtkPolyData (no window);
 #   fieldcal_ui       — widgets and the main window (Qt Widgets + VTK rendering).
-# Everything computed comes from fieldcal::core; nothing here re-implements its math.
+# Everything computed comes from the core (fieldcal::internal); nothing here re-implements its math.
 find_package(Qt5 5.12 REQUIRED COMPONENTS Core Gui Widgets Concurrent)
 set(FIELDCAL_VTK_COMPONENTS
   CommonCore CommonDataModel CommonColor FiltersCore FiltersGeneral FiltersSources
@@ -25,7 +25,7 @@ add_library(fieldcal_ui_model STATIC
 )
 set_target_properties(fieldcal_ui_model PROPERTIES AUTOMOC ON POSITION_INDEPENDENT_CODE ON)
 target_include_directories(fieldcal_ui_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fieldcal_ui_model PUBLIC fieldcal::core Qt5::Core Qt5::Concurrent
+target_link_libraries(fieldcal_ui_model PUBLIC fieldcal::internal Qt5::Core Qt5::Concurrent
   VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore VTK::FiltersSources VTK::IOXML)
 fieldcal_warnings(fieldcal_ui_model)
 

@@ -22,7 +22,7 @@
 
 #include "document.h"
 #include "panel_text.h"
-#include "fieldcal/evaluate.h"
+#include "fieldcal/quality/evaluate.h"
 
 namespace fieldcal::ui {
 

@@ -11,10 +11,10 @@
 #include <stdexcept>
 
 #include "exports.h"
-#include "fieldcal/corrector.h"
-#include "fieldcal/errors.h"
-#include "fieldcal/evaluate.h"
-#include "fieldcal/snapshot_problem.h"
+#include "fieldcal/runtime/corrector.h"
+#include "fieldcal/base/errors.h"
+#include "fieldcal/quality/evaluate.h"
+#include "fieldcal/io/snapshot_problem.h"
 
 namespace fieldcal::ui {
 

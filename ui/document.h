@@ -14,16 +14,16 @@
 #include <memory>
 #include <optional>
 
-#include "fieldcal/calibration.h"
-#include "fieldcal/compare.h"
-#include "fieldcal/fit.h"
-#include "fieldcal/model_select.h"
-#include "fieldcal/model_spec.h"
-#include "fieldcal/r2_select.h"
-#include "fieldcal/recommended_fit.h"
-#include "fieldcal/snapshot.h"
-#include "fieldcal/tracks.h"
-#include "fieldcal/trust_map.h"
+#include "fieldcal/io/calibration.h"
+#include "fieldcal/quality/compare.h"
+#include "fieldcal/model/fit.h"
+#include "fieldcal/select/model_select.h"
+#include "fieldcal/model/model_spec.h"
+#include "fieldcal/select/r2_select.h"
+#include "fieldcal/select/recommended_fit.h"
+#include "fieldcal/io/snapshot.h"
+#include "fieldcal/io/tracks.h"
+#include "fieldcal/select/trust_map.h"
 #include "fit_state.h"
 
 namespace fieldcal::ui {

@@ -2,9 +2,9 @@
 
 #include <vtkXMLPolyDataWriter.h>
 
-#include "fieldcal/errors.h"
-#include "fieldcal/evaluate.h"
-#include "fieldcal/io_util.h"
+#include "fieldcal/base/errors.h"
+#include "fieldcal/quality/evaluate.h"
+#include "fieldcal/base/io_util.h"
 #include "scene_builders.h"
 
 namespace fieldcal::ui {

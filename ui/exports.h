@@ -4,8 +4,8 @@
 
 #include <string>
 
-#include "fieldcal/snapshot.h"
-#include "fieldcal/tracks.h"
+#include "fieldcal/io/snapshot.h"
+#include "fieldcal/io/tracks.h"
 #include "fit_state.h"
 
 namespace fieldcal::ui {

@@ -12,12 +12,12 @@
 #include <optional>
 #include <vector>
 
-#include "fieldcal/corrector.h"
-#include "fieldcal/evaluate.h"
-#include "fieldcal/fit.h"
-#include "fieldcal/model_spec.h"
-#include "fieldcal/quality.h"
-#include "fieldcal/recommended_fit.h"
+#include "fieldcal/runtime/corrector.h"
+#include "fieldcal/quality/evaluate.h"
+#include "fieldcal/model/fit.h"
+#include "fieldcal/model/model_spec.h"
+#include "fieldcal/quality/reading_quality.h"
+#include "fieldcal/select/recommended_fit.h"
 
 namespace fieldcal::ui {
 

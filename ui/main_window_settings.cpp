@@ -11,7 +11,7 @@
 
 #include "distortion_view.h"
 #include "document.h"
-#include "fieldcal/model_spec.h"
+#include "fieldcal/model/model_spec.h"
 #include "layer_keys.h"
 
 namespace fieldcal::ui {

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "document.h"
-#include "fieldcal/compare.h"
+#include "fieldcal/quality/compare.h"
 #include "plot_widget.h"
 #include "scene_builders.h"
 

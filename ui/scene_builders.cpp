@@ -7,7 +7,7 @@
 #include <vtkContourFilter.h>
 #include <vtkPoints.h>
 
-#include "fieldcal/rotation.h"
+#include "fieldcal/base/rotation.h"
 
 #include <algorithm>
 #include <array>

@@ -10,10 +10,10 @@
 
 #include <vector>
 
-#include "fieldcal/compare.h"
-#include "fieldcal/snapshot.h"
-#include "fieldcal/tracks.h"
-#include "fieldcal/trust_map.h"
+#include "fieldcal/quality/compare.h"
+#include "fieldcal/io/snapshot.h"
+#include "fieldcal/io/tracks.h"
+#include "fieldcal/select/trust_map.h"
 
 namespace fieldcal::ui {
 

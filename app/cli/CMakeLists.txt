@@ -1,4 +1,4 @@
-# fieldcal-cli: thin command-line front end over fieldcal::core.
+# fieldcal-cli: thin command-line front end over the core (fieldcal::internal).
 add_library(fieldcal_cli_lib STATIC
   args.cpp
   cmd_fit.cpp
@@ -14,7 +14,7 @@ add_library(fieldcal_cli_lib STATIC
 # The bench's reference kernel is built for this machine on purpose (see its header).
 set_source_files_properties(baseline_direct_sum.cpp PROPERTIES COMPILE_OPTIONS "-O3;-march=native;-ffast-math")
 target_include_directories(fieldcal_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fieldcal_cli_lib PUBLIC fieldcal::core PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(fieldcal_cli_lib PUBLIC fieldcal::internal fieldcal::sim PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 fieldcal_warnings(fieldcal_cli_lib)
 
 add_executable(fieldcal-cli main.cpp)

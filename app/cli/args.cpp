@@ -1,6 +1,6 @@
 #include "args.h"
 
-#include "fieldcal/io_util.h"
+#include "fieldcal/base/io_util.h"
 
 namespace fieldcal::cli {
 

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "args.h"
-#include "fieldcal/errors.h"
+#include "fieldcal/base/errors.h"
 
 namespace fieldcal::cli {
 

@@ -13,10 +13,10 @@
 #include "baseline_direct_sum.h"
 #include "cli_common.h"
 #include "commands.h"
-#include "fieldcal/corrector.h"
-#include "fieldcal/fit.h"
-#include "fieldcal/r2_select.h"
-#include "fieldcal/snapshot.h"
+#include "fieldcal/runtime/corrector.h"
+#include "fieldcal/model/fit.h"
+#include "fieldcal/select/r2_select.h"
+#include "fieldcal/io/snapshot.h"
 
 namespace fieldcal::cli {
 

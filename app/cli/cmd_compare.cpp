@@ -6,8 +6,8 @@
 
 #include "cli_common.h"
 #include "commands.h"
-#include "fieldcal/compare.h"
-#include "fieldcal/snapshot.h"
+#include "fieldcal/quality/compare.h"
+#include "fieldcal/io/snapshot.h"
 
 namespace fieldcal::cli {
 

@@ -10,9 +10,9 @@
 #include "cli_common.h"
 #include "commands.h"
 #include "correct_stream.h"
-#include "fieldcal/calibration.h"
-#include "fieldcal/corrector.h"
-#include "fieldcal/io_util.h"
+#include "fieldcal/io/calibration.h"
+#include "fieldcal/runtime/corrector.h"
+#include "fieldcal/base/io_util.h"
 
 namespace fieldcal::cli {
 

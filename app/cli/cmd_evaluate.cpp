@@ -5,10 +5,10 @@
 
 #include "cli_common.h"
 #include "commands.h"
-#include "fieldcal/calibration.h"
-#include "fieldcal/corrector.h"
-#include "fieldcal/evaluate.h"
-#include "fieldcal/tracks.h"
+#include "fieldcal/io/calibration.h"
+#include "fieldcal/runtime/corrector.h"
+#include "fieldcal/quality/evaluate.h"
+#include "fieldcal/io/tracks.h"
 
 namespace fieldcal::cli {
 

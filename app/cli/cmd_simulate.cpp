@@ -7,10 +7,10 @@
 
 #include "cli_common.h"
 #include "commands.h"
-#include "fieldcal/io_util.h"
+#include "fieldcal/base/io_util.h"
 #include "fieldcal/sim/site.h"
-#include "fieldcal/snapshot.h"
-#include "fieldcal/tracks.h"
+#include "fieldcal/io/snapshot.h"
+#include "fieldcal/io/tracks.h"
 
 namespace fieldcal::cli {
 

@@ -9,13 +9,13 @@
 
 #include "cli_common.h"
 #include "commands.h"
-#include "fieldcal/calibration.h"
-#include "fieldcal/corrector.h"
-#include "fieldcal/errors.h"
-#include "fieldcal/io_util.h"
-#include "fieldcal/quality.h"
-#include "fieldcal/snapshot.h"
-#include "fieldcal/trust_map.h"
+#include "fieldcal/io/calibration.h"
+#include "fieldcal/runtime/corrector.h"
+#include "fieldcal/base/errors.h"
+#include "fieldcal/base/io_util.h"
+#include "fieldcal/quality/reading_quality.h"
+#include "fieldcal/io/snapshot.h"
+#include "fieldcal/select/trust_map.h"
 
 namespace fieldcal::cli {
 

@@ -11,8 +11,8 @@
 #include <thread>
 #include <vector>
 
-#include "fieldcal/errors.h"
-#include "fieldcal/io_util.h"
+#include "fieldcal/base/errors.h"
+#include "fieldcal/base/io_util.h"
 
 namespace fieldcal::cli {
 

@@ -10,9 +10,9 @@
 #include <string>
 #include <string_view>
 
-#include "fieldcal/corrector.h"
-#include "fieldcal/quality.h"
-#include "fieldcal/units.h"
+#include "fieldcal/runtime/corrector.h"
+#include "fieldcal/quality/reading_quality.h"
+#include "fieldcal/base/units.h"
 
 namespace fieldcal::cli {
 

@@ -8,7 +8,7 @@ add_executable(fieldcal_bench_core bench_core.cpp ${PROJECT_SOURCE_DIR}/app/cli/
 set_source_files_properties(${PROJECT_SOURCE_DIR}/app/cli/baseline_direct_sum.cpp
   TARGET_DIRECTORY fieldcal_bench_core PROPERTIES COMPILE_OPTIONS "-O3;-march=native;-ffast-math")
 target_include_directories(fieldcal_bench_core PRIVATE ${PROJECT_SOURCE_DIR}/tests/common ${PROJECT_SOURCE_DIR}/app/cli)
-target_link_libraries(fieldcal_bench_core PRIVATE fieldcal::core benchmark::benchmark)
+target_link_libraries(fieldcal_bench_core PRIVATE fieldcal::internal benchmark::benchmark)
 fieldcal_warnings(fieldcal_bench_core)
 # Smoke run in the suite: the small sizes only, briefly.
 add_test(NAME bench.core_smoke COMMAND fieldcal_bench_core --benchmark_filter=/144

@@ -6,8 +6,8 @@
 #include <QTemporaryDir>
 
 #include "document.h"
-#include "fieldcal/snapshot.h"
-#include "fieldcal/tracks.h"
+#include "fieldcal/io/snapshot.h"
+#include "fieldcal/io/tracks.h"
 #include "synthetic.h"
 
 using namespace fieldcal;

@@ -8,9 +8,9 @@
 #include <random>
 
 #include "baseline_direct_sum.h"
-#include "fieldcal/corrector.h"
-#include "fieldcal/fit.h"
-#include "fieldcal/r2_select.h"
+#include "fieldcal/runtime/corrector.h"
+#include "fieldcal/model/fit.h"
+#include "fieldcal/select/r2_select.h"
 #include "synthetic.h"
 
 using namespace fieldcal;

@@ -1,7 +1,7 @@
 # Tests that run the real fieldcal-cli binary.
 add_executable(fieldcal_cli_reference_tests test_cli_reference.cpp)
 target_include_directories(fieldcal_cli_reference_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
-target_link_libraries(fieldcal_cli_reference_tests PRIVATE fieldcal::core GTest::gtest_main)
+target_link_libraries(fieldcal_cli_reference_tests PRIVATE fieldcal::internal GTest::gtest_main)
 target_compile_definitions(fieldcal_cli_reference_tests PRIVATE
   FIELDCAL_CLI="$<TARGET_FILE:fieldcal-cli>")
 fieldcal_warnings(fieldcal_cli_reference_tests)

@@ -8,8 +8,8 @@
 #include <sstream>
 
 #include "dense_reference.h"
-#include "fieldcal/io_util.h"
-#include "fieldcal/snapshot.h"
+#include "fieldcal/base/io_util.h"
+#include "fieldcal/io/snapshot.h"
 #include "synthetic.h"
 
 using namespace fieldcal;

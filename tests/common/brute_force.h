@@ -6,7 +6,7 @@
 
 #include <vector>
 
-#include "fieldcal/fit.h"
+#include "fieldcal/model/fit.h"
 
 namespace fieldcal::testing {
 

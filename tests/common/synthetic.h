@@ -7,8 +7,8 @@
 #include <random>
 #include <vector>
 
-#include "fieldcal/snapshot.h"
-#include "fieldcal/tracks.h"
+#include "fieldcal/io/snapshot.h"
+#include "fieldcal/io/tracks.h"
 
 namespace fieldcal::testing {
 

@@ -18,7 +18,7 @@ add_executable(fieldcal_core_tests
 target_include_directories(fieldcal_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
 # The bundled measured snapshots (test_measured_sets.cpp).
 target_compile_definitions(fieldcal_core_tests PRIVATE FIELDCAL_SAMPLES_DIR="${PROJECT_SOURCE_DIR}/resources/samples")
-target_link_libraries(fieldcal_core_tests PRIVATE fieldcal::core GTest::gtest_main Threads::Threads)
+target_link_libraries(fieldcal_core_tests PRIVATE fieldcal::internal GTest::gtest_main Threads::Threads)
 fieldcal_warnings(fieldcal_core_tests)
 gtest_discover_tests(fieldcal_core_tests DISCOVERY_TIMEOUT 60)
 

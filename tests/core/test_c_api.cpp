@@ -4,8 +4,8 @@
 #include <cstdio>
 #include <fstream>
 
-#include "fieldcal/calibration.h"
-#include "fieldcal/corrector.h"
+#include "fieldcal/io/calibration.h"
+#include "fieldcal/runtime/corrector.h"
 #include "fieldcal/fieldcal.h"
 #include "synthetic.h"
 

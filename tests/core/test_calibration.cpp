@@ -6,9 +6,9 @@
 
 #include <cstring>
 
-#include "fieldcal/calibration.h"
-#include "fieldcal/corrector.h"
-#include "fieldcal/errors.h"
+#include "fieldcal/io/calibration.h"
+#include "fieldcal/runtime/corrector.h"
+#include "fieldcal/base/errors.h"
 #include "synthetic.h"
 
 using namespace fieldcal;

@@ -4,8 +4,8 @@
 
 #include <thread>
 
-#include "fieldcal/corrector.h"
-#include "fieldcal/fit.h"
+#include "fieldcal/runtime/corrector.h"
+#include "fieldcal/model/fit.h"
 #include "synthetic.h"
 
 using namespace fieldcal;

@@ -2,9 +2,9 @@
 // must each give a message naming the line (and column) and what was wrong.
 #include <gtest/gtest.h>
 
-#include "fieldcal/errors.h"
-#include "fieldcal/snapshot.h"
-#include "fieldcal/tracks.h"
+#include "fieldcal/base/errors.h"
+#include "fieldcal/io/snapshot.h"
+#include "fieldcal/io/tracks.h"
 #include "synthetic.h"
 
 using namespace fieldcal;

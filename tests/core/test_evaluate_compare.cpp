@@ -1,10 +1,10 @@
 // The paper's line metric and the repeatability statistics, against hand-computed values.
 #include <gtest/gtest.h>
 
-#include "fieldcal/compare.h"
-#include "fieldcal/corrector.h"
-#include "fieldcal/errors.h"
-#include "fieldcal/evaluate.h"
+#include "fieldcal/quality/compare.h"
+#include "fieldcal/runtime/corrector.h"
+#include "fieldcal/base/errors.h"
+#include "fieldcal/quality/evaluate.h"
 #include "synthetic.h"
 
 using namespace fieldcal;

@@ -4,8 +4,8 @@
 
 #include "brute_force.h"
 #include "dense_reference.h"
-#include "fieldcal/errors.h"
-#include "fieldcal/fit.h"
+#include "fieldcal/base/errors.h"
+#include "fieldcal/model/fit.h"
 #include "synthetic.h"
 
 using namespace fieldcal;

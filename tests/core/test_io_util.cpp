@@ -9,8 +9,8 @@
 #include <sys/resource.h>
 #include <sys/stat.h>
 
-#include "fieldcal/errors.h"
-#include "fieldcal/io_util.h"
+#include "fieldcal/base/errors.h"
+#include "fieldcal/base/io_util.h"
 
 using namespace fieldcal;
 

@@ -9,11 +9,11 @@
 #include <set>
 #include <string>
 
-#include "fieldcal/corrector.h"
-#include "fieldcal/kfold.h"
-#include "fieldcal/recommended_fit.h"
-#include "fieldcal/snapshot.h"
-#include "fieldcal/snapshot_problem.h"
+#include "fieldcal/runtime/corrector.h"
+#include "fieldcal/select/kfold.h"
+#include "fieldcal/select/recommended_fit.h"
+#include "fieldcal/io/snapshot.h"
+#include "fieldcal/io/snapshot_problem.h"
 
 using namespace fieldcal;
 

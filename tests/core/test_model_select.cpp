@@ -11,11 +11,11 @@
 #include <set>
 
 #include "brute_force.h"
-#include "fieldcal/errors.h"
-#include "fieldcal/kfold.h"
-#include "fieldcal/model_select.h"
-#include "fieldcal/r2_select.h"
-#include "fieldcal/simple_models.h"
+#include "fieldcal/base/errors.h"
+#include "fieldcal/select/kfold.h"
+#include "fieldcal/select/model_select.h"
+#include "fieldcal/select/r2_select.h"
+#include "fieldcal/model/simple_models.h"
 #include "synthetic.h"
 
 using namespace fieldcal;

@@ -6,11 +6,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "fieldcal/calibration.h"
-#include "fieldcal/corrector.h"
-#include "fieldcal/errors.h"
+#include "fieldcal/io/calibration.h"
+#include "fieldcal/runtime/corrector.h"
+#include "fieldcal/base/errors.h"
 #include "fieldcal/fieldcal.h"
-#include "fieldcal/rotation.h"
+#include "fieldcal/base/rotation.h"
 #include "synthetic.h"
 
 using namespace fieldcal;

@@ -4,10 +4,11 @@
 
 #include <cmath>
 
-#include "fieldcal/corrector.h"
+#include "fieldcal/runtime/corrector.h"
 #include "fieldcal/fieldcal.h"
-#include "fieldcal/calibration.h"
-#include "fieldcal/quality.h"
+#include "fieldcal/io/calibration.h"
+#include "fieldcal/base/convex_hull.h"
+#include "fieldcal/quality/reading_quality.h"
 #include "synthetic.h"
 
 using namespace fieldcal;

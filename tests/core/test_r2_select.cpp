@@ -2,10 +2,10 @@
 // paper's track objective.
 #include <gtest/gtest.h>
 
-#include "fieldcal/corrector.h"
-#include "fieldcal/errors.h"
-#include "fieldcal/evaluate.h"
-#include "fieldcal/r2_select.h"
+#include "fieldcal/runtime/corrector.h"
+#include "fieldcal/base/errors.h"
+#include "fieldcal/quality/evaluate.h"
+#include "fieldcal/select/r2_select.h"
 #include "synthetic.h"
 
 using namespace fieldcal;

@@ -8,12 +8,13 @@
 #include <cstdlib>
 #include <limits>
 
-#include "fieldcal/calibration.h"
-#include "fieldcal/corrector.h"
-#include "fieldcal/errors.h"
+#include "fieldcal/io/calibration.h"
+#include "fieldcal/runtime/corrector.h"
+#include "fieldcal/base/errors.h"
 #include "fieldcal/fieldcal.h"
-#include "fieldcal/quality.h"
-#include "fieldcal/recommended_fit.h"
+#include "fieldcal/quality/reading_quality.h"
+#include "fieldcal/select/r2_select.h"
+#include "fieldcal/select/recommended_fit.h"
 #include "synthetic.h"
 
 using namespace fieldcal;

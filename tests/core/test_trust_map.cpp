@@ -8,9 +8,9 @@
 #include <stdexcept>
 
 #include "brute_force.h"
-#include "fieldcal/corrector.h"
-#include "fieldcal/rotation.h"
-#include "fieldcal/trust_map.h"
+#include "fieldcal/runtime/corrector.h"
+#include "fieldcal/base/rotation.h"
+#include "fieldcal/select/trust_map.h"
 #include "synthetic.h"
 
 using namespace fieldcal;

@@ -9,7 +9,7 @@ set(fieldcal_fuzz_targets snapshot tracks calibration open)
 foreach(t ${fieldcal_fuzz_targets})
   if(FIELDCAL_BUILD_TESTS)
     add_executable(fieldcal_replay_${t} fuzz_${t}.cpp replay_main.cpp)
-    target_link_libraries(fieldcal_replay_${t} PRIVATE fieldcal::core)
+    target_link_libraries(fieldcal_replay_${t} PRIVATE fieldcal::internal)
     fieldcal_warnings(fieldcal_replay_${t})
     add_test(NAME fuzz_replay_${t}
       COMMAND fieldcal_replay_${t} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t}
@@ -20,7 +20,7 @@ foreach(t ${fieldcal_fuzz_targets})
       message(FATAL_ERROR "FIELDCAL_BUILD_FUZZERS needs clang (libFuzzer); see scripts/fuzz.sh")
     endif()
     add_executable(fieldcal_fuzz_${t} fuzz_${t}.cpp)
-    target_link_libraries(fieldcal_fuzz_${t} PRIVATE fieldcal::core)
+    target_link_libraries(fieldcal_fuzz_${t} PRIVATE fieldcal::internal)
     target_compile_options(fieldcal_fuzz_${t} PRIVATE -fsanitize=fuzzer)
     target_link_options(fieldcal_fuzz_${t} PRIVATE -fsanitize=fuzzer)
     fieldcal_warnings(fieldcal_fuzz_${t})
@@ -31,7 +31,7 @@ if(FIELDCAL_BUILD_TESTS)
   # Hostile calibration files through the C API, with time and memory measured.
   add_executable(fieldcal_hostile_tests test_hostile_calibration.cpp)
   target_include_directories(fieldcal_hostile_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
-  target_link_libraries(fieldcal_hostile_tests PRIVATE fieldcal::core nlohmann_json::nlohmann_json
+  target_link_libraries(fieldcal_hostile_tests PRIVATE fieldcal::internal nlohmann_json::nlohmann_json
     GTest::gtest_main)
   fieldcal_warnings(fieldcal_hostile_tests)
   gtest_discover_tests(fieldcal_hostile_tests DISCOVERY_TIMEOUT 60)

@@ -3,8 +3,8 @@
 #include <cstdint>
 #include <string_view>
 
-#include "fieldcal/errors.h"
-#include "fieldcal/tracks.h"
+#include "fieldcal/base/errors.h"
+#include "fieldcal/io/tracks.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::string_view text(reinterpret_cast<const char*>(data), size);

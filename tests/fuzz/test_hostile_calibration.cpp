@@ -13,7 +13,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "fieldcal/calibration.h"
+#include "fieldcal/io/calibration.h"
+#include "fieldcal/model/fit.h"
 #include "fieldcal/fieldcal.h"
 #include "synthetic.h"
 

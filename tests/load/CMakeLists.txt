@@ -4,7 +4,7 @@
 set(FIELDCAL_LOAD_READINGS 10000000 CACHE STRING "Readings corrected by the load test")
 set(FIELDCAL_LOAD_MAX_RSS_MIB 64 CACHE STRING "Peak RSS allowed to fieldcal-cli correct under load")
 add_executable(fieldcal_load_tools load_tools.cpp)
-target_link_libraries(fieldcal_load_tools PRIVATE fieldcal::core)
+target_link_libraries(fieldcal_load_tools PRIVATE fieldcal::internal)
 fieldcal_warnings(fieldcal_load_tools)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME load.ten_million_readings

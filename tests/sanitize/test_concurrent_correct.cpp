@@ -10,8 +10,8 @@
 #include <thread>
 #include <vector>
 
-#include "fieldcal/calibration.h"
-#include "fieldcal/corrector.h"
+#include "fieldcal/io/calibration.h"
+#include "fieldcal/runtime/corrector.h"
 #include "fieldcal/fieldcal.h"
 #include "synthetic.h"
 

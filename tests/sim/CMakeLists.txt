@@ -4,7 +4,7 @@ add_executable(fieldcal_sim_tests
   test_tracker.cpp
   test_site.cpp
 )
-target_link_libraries(fieldcal_sim_tests PRIVATE fieldcal::core GTest::gtest_main)
+target_link_libraries(fieldcal_sim_tests PRIVATE fieldcal::sim GTest::gtest_main)
 fieldcal_warnings(fieldcal_sim_tests)
 gtest_discover_tests(fieldcal_sim_tests DISCOVERY_TIMEOUT 30)
 

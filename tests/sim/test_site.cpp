@@ -6,8 +6,8 @@
 #include <stdexcept>
 
 #include "fieldcal/sim/site.h"
-#include "fieldcal/snapshot.h"
-#include "fieldcal/tracks.h"
+#include "fieldcal/io/snapshot.h"
+#include "fieldcal/io/tracks.h"
 
 using namespace fieldcal;
 using namespace fieldcal::sim;

@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "document.h"
-#include "fieldcal/calibration.h"
-#include "fieldcal/model_spec.h"
+#include "fieldcal/io/calibration.h"
+#include "fieldcal/model/model_spec.h"
 #include "test_support.h"
 
 using namespace fieldcal;

@@ -12,11 +12,11 @@
 #include <fstream>
 
 #include "document.h"
-#include "fieldcal/calibration.h"
-#include "fieldcal/corrector.h"
+#include "fieldcal/io/calibration.h"
+#include "fieldcal/runtime/corrector.h"
 #include "fieldcal/fieldcal.h"
-#include "fieldcal/quality.h"
-#include "fieldcal/trust_map.h"
+#include "fieldcal/quality/reading_quality.h"
+#include "fieldcal/select/trust_map.h"
 #include "test_sessions.h"
 #include "test_support.h"
 

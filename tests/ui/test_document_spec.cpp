@@ -8,8 +8,8 @@
 #include <cmath>
 
 #include "document.h"
-#include "fieldcal/recommended_fit.h"
-#include "fieldcal/trust_map.h"
+#include "fieldcal/select/recommended_fit.h"
+#include "fieldcal/select/trust_map.h"
 #include "test_sessions.h"
 #include "test_support.h"
 

@@ -20,7 +20,7 @@
 
 #include "control_panel.h"
 #include "document.h"
-#include "fieldcal/recommended_fit.h"
+#include "fieldcal/select/recommended_fit.h"
 #include "main_window.h"
 #include "test_sessions.h"
 #include "test_support.h"

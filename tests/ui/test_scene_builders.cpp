@@ -10,14 +10,14 @@
 #include <vtkArrowSource.h>
 #include <vtkGlyph3D.h>
 
-#include "fieldcal/compare.h"
-#include "fieldcal/corrector.h"
-#include "fieldcal/fit.h"
-#include "fieldcal/quality.h"
-#include "fieldcal/rotation.h"
-#include "fieldcal/trust_map.h"
-#include "fieldcal/snapshot.h"
-#include "fieldcal/tracks.h"
+#include "fieldcal/quality/compare.h"
+#include "fieldcal/runtime/corrector.h"
+#include "fieldcal/model/fit.h"
+#include "fieldcal/quality/reading_quality.h"
+#include "fieldcal/base/rotation.h"
+#include "fieldcal/select/trust_map.h"
+#include "fieldcal/io/snapshot.h"
+#include "fieldcal/io/tracks.h"
 #include "scene_builders.h"
 #include "test_support.h"
 

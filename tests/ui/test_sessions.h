@@ -5,7 +5,7 @@
 #include <QtTest/QtTest>
 
 #include "document.h"
-#include "fieldcal/recommended_fit.h"
+#include "fieldcal/select/recommended_fit.h"
 #include "main_window.h"
 #include "test_support.h"
 

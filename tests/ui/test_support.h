@@ -5,7 +5,7 @@
 #include <QDir>
 #include <QString>
 
-#include "fieldcal/model_spec.h"
+#include "fieldcal/model/model_spec.h"
 
 namespace fieldcal {
 // QCOMPARE of two specifications prints them (found by argument-dependent lookup).

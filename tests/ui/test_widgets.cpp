@@ -38,7 +38,7 @@
 #include "control_panel.h"
 #include "distortion_view.h"
 #include "document.h"
-#include "fieldcal/rotation.h"
+#include "fieldcal/base/rotation.h"
 #include "main_window.h"
 #include "plot_panel.h"
 #include "plot_widget.h"

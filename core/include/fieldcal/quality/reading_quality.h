@@ -1,0 +1,44 @@
+// Where to trust a correction (DESIGN §2 "Trust"): a reading far outside the snapshot's
+// hull is an extrapolation; where the measured lattice folds over itself the map from
+// tracker to true space is not one-to-one, and the correction's Jacobian is near singular
+// or flips sign there.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <vector>
+
+#include "fieldcal/runtime/corrector.h"
+
+namespace fieldcal {
+
+struct ReadingQuality {
+  // Distance beyond the convex hull of the measured nodes (0 inside): the largest signed
+  // distance to the hull's face planes, in file units. Exact when the nearest hull
+  // feature is a face, a lower bound near edges and corners.
+  double outsideDistance = 0.0;
+  // det of the correction's Jacobian at the reading (1 for no distortion).
+  double jacobianDet = 1.0;
+  // The correction is not locally one-to-one: det <= kFoldMinDet (near singular or
+  // flipped) or det >= kFoldMaxDet (the measured lattice is squeezed to a fold).
+  bool fold = false;
+};
+
+inline constexpr double kFoldMinDet = 0.2;
+inline constexpr double kFoldMaxDet = 5.0;
+
+class TrustEstimator {
+ public:
+  // Builds the convex hull of the model's centres (O(N * faces)).
+  explicit TrustEstimator(const Corrector& corrector);
+  ReadingQuality assess(const double in[3]) const noexcept;
+  std::size_t hullFaceCount() const { return normals_.size(); }
+
+ private:
+  const Corrector& corrector_;
+  std::vector<Eigen::Vector3d> normals_;  // outward unit normals
+  std::vector<double> offsets_;           // n . x = offset on the face
+  double step_ = 1e-3;                    // finite-difference step for the Jacobian
+};
+
+}  // namespace fieldcal

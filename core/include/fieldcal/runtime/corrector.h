@@ -1,0 +1,56 @@
+// The runtime corrector: evaluates a fitted Model on tracker readings. Immutable after
+// construction, so one instance may be shared by any number of threads; correcting a
+// reading allocates nothing. Centres and coefficients are held as structure-of-arrays,
+// padded to a multiple of 8, so the direct sum vectorises.
+#pragma once
+
+#include <cstddef>
+#include <memory>
+
+#include <Eigen/Core>
+
+#include "fieldcal/model/fit.h"
+
+namespace fieldcal {
+
+// Instruction sets the direct sum is compiled for. Auto picks the best the running CPU
+// supports (checked once at construction), so one binary runs at full speed on AVX2 and
+// AVX-512 machines; the explicit levels exist so tests and benchmarks can pin a path.
+enum class SimdLevel { Auto, Baseline, Avx2, Avx512 };
+const char* simdLevelName(SimdLevel level);
+
+class Corrector {
+ public:
+  explicit Corrector(const Model& model, SimdLevel level = SimdLevel::Auto);
+  // Whether this build and CPU can run `level` (Baseline and Auto always can).
+  static bool supports(SimdLevel level);
+  // The level actually used (never Auto).
+  SimdLevel simdLevel() const noexcept;
+  ~Corrector();
+  Corrector(const Corrector&) = delete;
+  Corrector& operator=(const Corrector&) = delete;
+  Corrector(Corrector&&) noexcept;
+  Corrector& operator=(Corrector&&) noexcept;
+
+  // Corrects one reading: out = f(in). `in` and `out` may alias.
+  void correct(const double in[3], double out[3]) const noexcept;
+  Eigen::Vector3d correct(const Eigen::Vector3d& in) const noexcept;
+  // Corrects a pose: position as correct(), orientation (unit quaternion w,x,y,z,
+  // Hamilton, sensor -> tracker) as G(p) * q. Without an orientation model the
+  // orientation is copied through. The arrays may alias.
+  void correctPose(const double inPos[3], const double inQuat[4], double outPos[3],
+                   double outQuat[4]) const noexcept;
+  bool hasOrientation() const noexcept;
+
+  // Corrects n readings stored as x,y,z triples; `threads` = 0 uses all cores.
+  void correctBatch(const double* in, double* out, std::size_t n, unsigned threads = 1) const;
+
+  std::size_t centerCount() const noexcept;
+  const Model& model() const noexcept;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace fieldcal

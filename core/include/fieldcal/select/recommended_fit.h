@@ -1,0 +1,58 @@
+// The one entry point for "the recommended fit of this snapshot under these fixed parts":
+// what `fieldcal-cli fit` runs and what the desktop app runs, so that both produce the
+// same model, the same record of how it was chosen, and the same calibration file.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fieldcal/base/units.h"
+#include "fieldcal/io/tracks.h"
+#include "fieldcal/model/fit.h"
+#include "fieldcal/model/model_spec.h"
+#include "fieldcal/model/selection_record.h"
+#include "fieldcal/select/model_select.h"
+
+namespace fieldcal {
+
+struct Calibration;  // io/calibration.h: the selection does not depend on the file format
+struct Provenance;
+
+struct RecommendedFit {
+  ModelSpec spec;   // every part resolved, with its origin and criterion
+  FitResult fit;    // the model fitted to all nodes
+  std::optional<ModelSelection> selection;  // when the model was chosen (method auto)
+  SelectionInfo record;                     // what the calibration file records of the choice
+  // One line each for the user: the do-no-harm fallback, the planar tail, the tracks used
+  // to choose. The CLI prints them; the desktop app shows them in its status bar.
+  std::vector<std::string> notes;
+  std::vector<std::string> choosingTracks, heldOutTracks;  // selection by tracks only
+};
+
+struct RecommendOptions {
+  const TrackSet* tracks = nullptr;  // in the snapshot's units; for selection by tracks
+  // Leave-one-out for the record (`loocv_rms`) of a fit whose model was not chosen by
+  // cross-validation; off for the desktop app's live preview (then NaN).
+  bool computeLoocv = true;
+  std::string units;  // the length unit's name, for the notes
+};
+
+// Fits `problem` as `request` asks. Parts with origin User are kept. With method Auto
+// the others are chosen by K-fold cross-validation over the candidate families
+// (model_select.h), or by the straight-line deviation on the 1st, 3rd, ... of the tracks
+// when tracks are given. With Franke, Loocv or Tracks only R^2 is chosen, and with Fixed
+// nothing is: the other parts keep the values of the request whose origin is Chosen (an
+// earlier recommended fit's choice, e.g. the desktop app's model when its R^2 slider
+// moves) and take their defaults where it is Default (hmq, displacement, linear, no
+// smoothing). A simple form (none, rigid, affine) that is the user's, or was chosen and
+// is not to be chosen again, is fitted as it is. Throws FitError when nothing can be
+// fitted or the request is inconsistent (R^2 by tracks without tracks, a fixed R^2
+// without a value, a kernel without the tail it needs).
+RecommendedFit recommendFit(const FitProblem& problem, const ModelSpec& request,
+                            const RecommendOptions& options = {});
+
+// The calibration of a recommended fit (with its spec).
+Calibration makeCalibration(const RecommendedFit& fit, Unit unit, Provenance provenance);
+
+}  // namespace fieldcal

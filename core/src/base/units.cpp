@@ -1,0 +1,47 @@
+#include "fieldcal/base/units.h"
+
+#include <cctype>
+#include <string>
+
+namespace fieldcal {
+
+std::optional<Unit> parseUnit(std::string_view text) {
+  std::string s;
+  for (char c : text)
+    if (!std::isspace(static_cast<unsigned char>(c)))
+      s += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (s == "mm") return Unit::Millimetre;
+  if (s == "cm") return Unit::Centimetre;
+  if (s == "m") return Unit::Metre;
+  if (s == "in" || s == "inch") return Unit::Inch;
+  if (s == "ft" || s == "foot" || s == "feet") return Unit::Foot;
+  return std::nullopt;
+}
+
+const char* unitName(Unit unit) {
+  switch (unit) {
+    case Unit::Millimetre: return "mm";
+    case Unit::Centimetre: return "cm";
+    case Unit::Metre: return "m";
+    case Unit::Inch: return "in";
+    case Unit::Foot: return "ft";
+  }
+  return "cm";
+}
+
+double unitInMetres(Unit unit) {
+  switch (unit) {
+    case Unit::Millimetre: return 0.001;
+    case Unit::Centimetre: return 0.01;
+    case Unit::Metre: return 1.0;
+    case Unit::Inch: return 0.0254;
+    case Unit::Foot: return 0.3048;
+  }
+  return 0.01;
+}
+
+double unitFactor(Unit from, Unit to) {
+  return from == to ? 1.0 : unitInMetres(from) / unitInMetres(to);
+}
+
+}  // namespace fieldcal

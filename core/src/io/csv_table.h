@@ -1,0 +1,78 @@
+// Internal: the CSV dialect shared by the snapshot and tracks readers. Comments start with
+// '#', fields are separated by commas and trimmed of blanks; a field may be double-quoted.
+// A UTF-8 BOM and CRLF line ends are accepted.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <array>
+#include <vector>
+
+#include "fieldcal/base/units.h"
+
+namespace fieldcal::detail {
+
+struct CsvField {
+  std::string text;
+  long column = 0;  // 1-based character column of the field's start
+};
+
+struct CsvRow {
+  long line = 0;
+  std::vector<CsvField> fields;
+};
+
+struct CsvComment {
+  long line = 0;
+  std::string key;    // lower-case, for "# key: value" comments; empty otherwise
+  std::string value;  // trimmed
+  long valueColumn = 0;
+};
+
+struct CsvTable {
+  long headerLine = 0;
+  std::vector<std::string> header;  // trimmed, lower-case
+  std::vector<CsvRow> rows;
+  std::vector<CsvComment> comments;
+};
+
+// Parses a whole table; throws InputError for binary data, unterminated quotes, rows with
+// the wrong number of fields, an empty file or a table without data rows.
+CsvTable parseCsvTable(std::string_view text, const std::string& source);
+
+// Splits one line (without its line end) into fields. Returns false for an unterminated
+// quote, setting errorColumn.
+bool splitCsvLine(std::string_view line, std::vector<CsvField>& out, long& errorColumn);
+
+// Index of a header column, or -1.
+int findColumn(const std::vector<std::string>& header, std::string_view name);
+
+// Parses a finite number from a field; throws InputError naming the field otherwise.
+double fieldNumber(const CsvField& f, long line, const std::string& source,
+                   const std::string& columnName);
+
+}  // namespace fieldcal::detail
+
+#include <Eigen/Geometry>
+#include <optional>
+
+namespace fieldcal::detail {
+
+// Column indices of a quaternion group ("meas_q" -> meas_qw, meas_qx, meas_qy, meas_qz):
+// all four present, none present (nullopt), or an InputError at the header line.
+std::optional<std::array<int, 4>> quaternionColumns(const CsvTable& t, const std::string& prefix,
+                                                    const std::string& source);
+// Reads a unit quaternion; its norm must be within 1e-3 of 1 (it is then normalised).
+Eigen::Quaterniond readQuaternion(const CsvRow& row, const std::array<int, 4>& cols,
+                                  const CsvTable& t, const std::string& source);
+// Reads three numeric columns.
+Eigen::Vector3d readVector(const CsvRow& row, const std::array<int, 3>& cols, const CsvTable& t,
+                           const std::string& source);
+// Required column index, or an InputError naming the missing column at the header line.
+int requireColumn(const CsvTable& t, const std::string& name, const std::string& source);
+// Units from a "# units: X" comment (default cm); InputError for an unknown unit.
+Unit unitsFromComments(const CsvTable& t, const std::string& source);
+// Appends a CSV field, quoting it if needed.
+void appendCsvField(std::string& out, std::string_view field);
+
+}  // namespace fieldcal::detail

@@ -1,0 +1,245 @@
+#include "fieldcal/select/recommended_fit.h"
+
+#include "fieldcal/io/calibration.h"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "fieldcal/base/errors.h"
+#include "fieldcal/base/io_util.h"
+#include "fieldcal/select/r2_select.h"
+#include "fieldcal/model/simple_models.h"
+
+namespace fieldcal {
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string g3(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+// The default of each part that is neither the user's nor chosen earlier (a request may
+// carry the parts an earlier recommended fit chose: they are kept unless method Auto
+// chooses again).
+void applyDefaults(ModelSpec& s) {
+  auto reset = [](auto& part, auto value) {
+    if (part.origin == PartOrigin::Default) part = {value, PartOrigin::Default, ""};
+  };
+  reset(s.form, ModelForm::Interpolant);
+  reset(s.kernel, Kernel::hmq());
+  reset(s.target, Target::Displacement);
+  reset(s.tail, PolyTail::Linear);
+  reset(s.smoothing, 0.0);
+}
+
+SelectionInfo::Candidate recordOf(const ModelCandidate& c) {
+  SelectionInfo::Candidate k;
+  k.model = c.name;
+  k.form = modelFormName(c.form);
+  k.r2 = c.form == ModelForm::Interpolant && c.options.kernel.usesR2() ? c.options.r2 : 0.0;
+  k.smoothing = c.form == ModelForm::Interpolant ? c.options.smoothing : 0.0;
+  k.heldOutMean = c.heldOut.mean;
+  k.heldOutSe = c.heldOut.se;
+  k.heldOutP95 = c.heldOut.p95;
+  k.heldOutMax = c.heldOut.max;
+  k.pairedSe = c.pairedSe;
+  k.loocvMean = c.loocvMean;
+  k.loocvRms = c.loocvRms;
+  k.effectiveDof = c.effectiveDof;
+  k.trackDeviation = c.trackDeviation;
+  return k;
+}
+
+// Resolves the parts of `s` from the chosen candidate of `sel`.
+void resolveFromSelection(ModelSpec& s, const ModelSelection& sel,
+                          const std::vector<CandidateFamily>& families) {
+  const ModelCandidate& c = sel.chosenCandidate();
+  const std::string& how = sel.criterion;
+  if (!s.form.fixed()) s.form.choose(c.form, sel.fellBack ? "do_no_harm" : how);
+  if (c.form != ModelForm::Interpolant) {
+    // The stored model of a simple form (simple_models.h): r with zero coefficients and
+    // the transform in the displacement's tail. Not chosen: they are what the form is.
+    s.kernel = {Kernel::polyharmonic(1), PartOrigin::Default, ""};
+    s.target = {Target::Displacement, PartOrigin::Default, ""};
+    s.tail = {c.form == ModelForm::None ? PolyTail::None : PolyTail::Linear, PartOrigin::Default, ""};
+    s.r2 = {0.0, PartOrigin::Default, ""};
+    if (!s.smoothing.fixed()) s.smoothing = {0.0, PartOrigin::Default, ""};
+    return;
+  }
+  // A part is chosen when the interpolant families differed in it; otherwise it is the
+  // default that the fixed parts left.
+  bool kernels = false, targets = false, tails = false;
+  const FitOptions* first = nullptr;
+  for (const CandidateFamily& f : families) {
+    if (f.form != ModelForm::Interpolant) continue;
+    if (!first) {
+      first = &f.base;
+      continue;
+    }
+    kernels |= f.base.kernel != first->kernel;
+    targets |= f.base.target != first->target;
+    tails |= f.base.poly != first->poly || f.base.tailInPlane != first->tailInPlane;
+  }
+  auto resolve = [&](auto& part, auto value, bool differed) {
+    if (part.fixed()) return;
+    if (differed) part.choose(value, how);
+    else part = {value, PartOrigin::Default, ""};
+  };
+  resolve(s.kernel, c.options.kernel, kernels);
+  resolve(s.target, c.options.target, targets);
+  resolve(s.tail, c.options.poly, tails);
+  s.tailInPlane = c.options.poly == PolyTail::Linear && c.options.tailInPlane;
+  if (!c.options.kernel.usesR2()) s.r2 = {0.0, PartOrigin::Default, ""};
+  else if (!s.r2.fixed()) s.r2.choose(c.options.r2, "loocv_mean_error");
+  if (!s.smoothing.fixed()) {
+    if (c.tuned == "smoothing") s.smoothing.choose(c.options.smoothing, "loocv_mean_error");
+    else s.smoothing = {c.options.smoothing, PartOrigin::Default, ""};
+  }
+}
+
+std::string fallbackNote(const ModelSelection& sel, const std::string& units) {
+  const ModelCandidate& c = sel.chosenCandidate();
+  const std::string u = units.empty() ? "" : " " + units;
+  std::string what = c.form == ModelForm::None    ? "no correction"
+                     : c.form == ModelForm::Rigid ? "a rigid transform"
+                                                  : "an affine transform";
+  std::string line = "do no harm: in " + std::to_string(sel.folds) + "-fold cross-validation no interpolant beat " +
+                     what + " (held-out mean error " + g3(c.score) + u;
+  if (sel.bestInterpolant != ModelSelection::npos) {
+    const ModelCandidate& b = sel.candidates[sel.bestInterpolant];
+    line += "; best interpolant " + b.name + ": " + g3(b.score) + u;
+  }
+  line += "), so the calibration applies " + what + " instead";
+  return line;
+}
+}  // namespace
+
+RecommendedFit recommendFit(const FitProblem& problem, const ModelSpec& request, const RecommendOptions& opts) {
+  RecommendedFit out;
+  ModelSpec s = request;
+  if (s.folds == 0) s.folds = kDefaultFoldCount;
+  if (s.foldSeed == 0) s.foldSeed = kDefaultFoldSeed;
+  if (s.folds < 2) throw FitError("cross-validation needs at least 2 folds");
+  // The user's numbers, whatever form wins: a request is refused, not half applied.
+  if (s.smoothing.origin != PartOrigin::Default && !(std::isfinite(s.smoothing.value) && s.smoothing.value >= 0))
+    throw FitError("smoothing must be a finite number >= 0 (got " + formatDouble(s.smoothing.value) + ")");
+  if (s.r2.fixed() && !(std::isfinite(s.r2.value) && s.r2.value > 0))
+    throw FitError("R^2 must be a positive finite number (got " + formatDouble(s.r2.value) + ")");
+  const TrackSet* tracks = opts.tracks && !opts.tracks->tracks.empty() ? opts.tracks : nullptr;
+  if (s.method == R2Method::Tracks && !tracks) throw FitError("R^2 by tracks needs a tracks file");
+  SelectionInfo& rec = out.record;
+  rec.method = r2MethodName(s.method);
+  rec.objectiveValue = kNaN;
+  rec.loocvRms = kNaN;
+  rec.threshold = kNaN;
+  // A simple form that is the user's, or that an earlier choice made and nothing is to be
+  // chosen now, is fitted as it is.
+  const bool simpleFixed = s.form.value != ModelForm::Interpolant &&
+                           (s.form.fixed() || (s.form.origin == PartOrigin::Chosen && s.method != R2Method::Auto));
+  if (simpleFixed) {
+    applyDefaults(s);
+    out.fit.model = fitSimpleModel(problem, s.form.value);
+    s.kernel = {out.fit.model.kernel, PartOrigin::Default, ""};
+    s.target = {Target::Displacement, PartOrigin::Default, ""};
+    s.tail = {out.fit.model.poly, PartOrigin::Default, ""};
+    s.r2 = {0.0, PartOrigin::Default, ""};
+  } else if (s.method == R2Method::Auto) {
+    const std::vector<CandidateFamily> families = candidateFamilies(problem, s);
+    const Folds folds = makeFolds(problem.size(), s.folds, s.foldSeed);
+    ModelSelection sel;
+    if (tracks) {
+      auto [choose, report] = splitTracks(*tracks);
+      sel = selectModelByTracks(problem, choose, families, folds);
+      for (const auto& t : choose.tracks) out.choosingTracks.push_back(t.name);
+      for (const auto& t : report.tracks) out.heldOutTracks.push_back(t.name);
+    } else {
+      sel = selectModel(problem, families, s.rule, folds);
+    }
+    sel.foldSeed = s.foldSeed;
+    resolveFromSelection(s, sel, families);
+    const ModelCandidate& c = sel.chosenCandidate();
+    if (c.form == ModelForm::Interpolant) out.fit = problem.fit(c.options);
+    else out.fit.model = fitSimpleModel(problem, c.form);
+    rec.objective = sel.criterion;
+    rec.objectiveValue = sel.score;
+    rec.loocvRms = c.loocvRms;
+    rec.criterion = sel.criterion;
+    rec.rule = sel.rule;
+    rec.threshold = sel.threshold;
+    rec.folds = sel.folds;
+    rec.foldSeed = sel.foldSeed;
+    rec.chosen = long(sel.chosen);
+    rec.fellBack = sel.fellBack;
+    for (const ModelCandidate& k : sel.candidates) rec.candidates.push_back(recordOf(k));
+    if (sel.fellBack) {
+      rec.note = fallbackNote(sel, opts.units);
+      out.notes.push_back(rec.note);
+    }
+    if (tracks) {
+      std::string used, held;
+      for (const auto& t : out.choosingTracks) used += (used.empty() ? "" : ",") + t;
+      for (const auto& t : out.heldOutTracks) held += (held.empty() ? "" : ",") + t;
+      out.notes.push_back("model chosen on tracks " + used + "; held out for evaluation: " +
+                          (held.empty() ? std::string("(none)") : held));
+    }
+    out.selection = std::move(sel);
+  } else {
+    applyDefaults(s);
+    if (s.tail.origin == PartOrigin::Default) {
+      if (int(s.tail.value) < s.kernel.value.minimumPolyDegree()) s.tail.value = PolyTail::Linear;
+      s.tailInPlane = s.tail.value == PolyTail::Linear && problem.measuredCoplanar();
+    }
+    FitOptions o = s.fitOptions();
+    if (s.method == R2Method::Fixed) {
+      if (o.kernel.usesR2() && !s.r2.fixed()) throw FitError("a fixed R^2 needs a value");
+    } else if (o.kernel.usesR2()) {
+      const R2Selection r = selectR2(problem, o, s.method, tracks);
+      o.r2 = r.r2;
+      s.r2.choose(r.r2, s.method == R2Method::Franke ? std::string("franke") : r.objectiveName);
+      rec.objective = r.objectiveName;
+      rec.objectiveValue = r.objectiveName.empty() ? kNaN : r.objective;
+    }
+    if (!o.kernel.usesR2()) s.r2 = {0.0, PartOrigin::Default, ""};
+    out.fit = problem.fit(s.fitOptions());
+    if (opts.computeLoocv) {
+      const double loo = loocvObjective(problem, s.fitOptions());
+      rec.loocvRms = std::isfinite(loo) ? loo : kNaN;
+    }
+  }
+  if (out.fit.model.form != ModelForm::Interpolant) {
+    out.fit.diagnostics.maxNodeResidual = out.fit.diagnostics.rmsNodeResidual = kNaN;
+    out.fit.diagnostics.rcond = kNaN;
+  }
+  const bool linearTail = out.fit.model.poly == PolyTail::Linear;
+  if (s.form.value == ModelForm::Affine) s.tailInPlane = problem.planar();
+  if (!linearTail) s.tailInPlane = false;
+  s.planeNormal = s.tailInPlane ? problem.planeNormal() : Eigen::Vector3d::Zero();
+  if (problem.planar() && linearTail) {
+    const Eigen::Vector3d& n = problem.planeNormal();
+    const std::string normal = "(normal " + g3(n.x()) + ", " + g3(n.y()) + ", " + g3(n.z()) + ")";
+    out.notes.push_back(
+        s.tailInPlane
+            ? "the nodes lie in one plane " + normal +
+                  ": the linear tail is fitted in the plane (it has no term along the normal), and "
+                  "readings off the plane are flagged as outside the nodes' hull"
+            : "the nodes lie in one plane " + normal +
+                  ": the linear tail also follows the readings' spread across it (" +
+                  (s.tail.fixed() ? std::string("as asked") : "it predicted held-out nodes better") +
+                  "); readings off the plane are extrapolations and are flagged as outside the "
+                  "nodes' hull");
+  }
+  out.spec = s;
+  return out;
+}
+
+Calibration makeCalibration(const RecommendedFit& fit, Unit unit, Provenance provenance) {
+  Calibration c = makeCalibration(fit.fit, unit, fit.record, std::move(provenance));
+  c.spec = fit.spec;
+  return c;
+}
+
+}  // namespace fieldcal
