@@ -23,12 +23,14 @@ add_library(fieldcal_objects OBJECT
   src/model/simple_models.cpp
   # runtime/: the corrector a tracker loop calls
   src/runtime/corrector.cpp
+  src/runtime/reading_checks.cpp
   # io/: snapshot and tracks files, the calibration file
   src/io/csv_table.cpp
   src/io/snapshot.cpp
   src/io/snapshot_problem.cpp
   src/io/tracks.cpp
   src/io/calibration.cpp
+  src/io/calibration_reader.cpp
   # quality/: where to trust a correction, how straight tracks come out, two snapshots
   src/quality/reading_quality.cpp
   src/quality/evaluate.cpp
@@ -82,6 +84,10 @@ set_target_properties(fieldcal_core PROPERTIES
 target_include_directories(fieldcal_core PUBLIC ${FIELDCAL_CORE_INCLUDES}
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(fieldcal_core PUBLIC Eigen3::Eigen PRIVATE Threads::Threads)
+target_link_options(fieldcal_core PRIVATE
+  -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/libfieldcal.map)
+set_property(TARGET fieldcal_core APPEND PROPERTY LINK_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/libfieldcal.map)
 
 add_library(fieldcal_internal STATIC $<TARGET_OBJECTS:fieldcal_objects>)
 add_library(fieldcal::internal ALIAS fieldcal_internal)

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "fieldcal/model/fit.h"
 #include "fieldcal/io/calibration.h"
 #include "fieldcal/runtime/corrector.h"
 #include "fieldcal/fieldcal.h"

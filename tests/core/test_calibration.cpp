@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "fieldcal/io/calibration.h"
+#include "fieldcal/model/fit.h"
 #include "fieldcal/runtime/corrector.h"
 #include "fieldcal/base/errors.h"
 #include "synthetic.h"

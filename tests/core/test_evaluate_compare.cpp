@@ -1,6 +1,7 @@
 // The paper's line metric and the repeatability statistics, against hand-computed values.
 #include <gtest/gtest.h>
 
+#include "fieldcal/model/fit.h"
 #include "fieldcal/quality/compare.h"
 #include "fieldcal/runtime/corrector.h"
 #include "fieldcal/base/errors.h"

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fieldcal/model/fit.h"
 #include "fieldcal/io/calibration.h"
 #include "fieldcal/runtime/corrector.h"
 #include "fieldcal/base/errors.h"

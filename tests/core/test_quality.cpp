@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "fieldcal/model/fit.h"
 #include "fieldcal/runtime/corrector.h"
 #include "fieldcal/fieldcal.h"
 #include "fieldcal/io/calibration.h"

@@ -10,6 +10,7 @@
 #include <thread>
 #include <vector>
 
+#include "fieldcal/model/fit.h"
 #include "fieldcal/io/calibration.h"
 #include "fieldcal/runtime/corrector.h"
 #include "fieldcal/fieldcal.h"

@@ -1,4 +1,4 @@
-# Tests of the site simulator (issue 3, docs/SIMULATOR.md).
+# Tests of the site simulator (docs/SIMULATOR.md).
 add_executable(fieldcal_sim_tests
   test_dipole.cpp
   test_tracker.cpp
@@ -19,8 +19,8 @@ if(TARGET fieldcal-cli)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/regenerate_samples.cmake)
 endif()
 
-# Issue 3's acceptance check: on the bundled sites, the recommended default fit cuts the
-# largest straight-line deviation at least 4x.
+# The simulator's acceptance check (docs/SIMULATOR.md): on the bundled sites, the
+# recommended default fit cuts the largest straight-line deviation at least 4x.
 if(TARGET fieldcal-cli)
   foreach(site ac dc ac-repeat)
     add_test(NAME sim.bundled_${site}_correction_4x

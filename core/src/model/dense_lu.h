@@ -28,8 +28,6 @@ class DenseLU {
   // The Eigen path keeps a reference into lu_: not copyable or movable.
   DenseLU(const DenseLU&) = delete;
   DenseLU& operator=(const DenseLU&) = delete;
-  // False when a pivot is exactly zero (the matrix is singular).
-  bool nonsingular() const { return info_ == 0; }
   double rcond() const { return rcond_; }
   Eigen::MatrixXd solve(const Eigen::MatrixXd& rhs) const;
   // The inverse, computed in place from the factors (the factors are then gone).

@@ -5,17 +5,19 @@
 #include <stdexcept>
 #include <string>
 
+#include "fieldcal/fieldcal_export.h"
+
 namespace fieldcal {
 
 // Base class of every error the core throws on purpose.
-class Error : public std::runtime_error {
+class FIELDCAL_EXPORT Error : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
 
 // Bad input data: a file (or stream) that cannot be used. what() is formatted like a
 // compiler diagnostic, "file:line:column: reason", with line/column omitted when 0.
-class InputError : public Error {
+class FIELDCAL_EXPORT InputError : public Error {
  public:
   InputError(std::string file, long line, long column, std::string reason);
   const std::string& file() const noexcept { return file_; }
@@ -32,7 +34,7 @@ class InputError : public Error {
 
 // A fit that cannot produce a trustworthy mapping (singular system, duplicate nodes,
 // too few nodes for the polynomial tail, invalid options).
-class FitError : public Error {
+class FIELDCAL_EXPORT FitError : public Error {
  public:
   using Error::Error;
 };

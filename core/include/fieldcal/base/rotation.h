@@ -14,7 +14,7 @@ namespace fieldcal {
 Eigen::Vector3d rotationLog(const Eigen::Quaterniond& q);
 // Unit quaternion of a rotation vector (w >= 0).
 Eigen::Quaterniond rotationExp(const Eigen::Vector3d& v);
-// The orientation error of a reading, G = R_true R_measured^T (DESIGN §2: the rotation
+// The orientation error of a reading, G = R_true R_measured^T (docs/METHOD.md "Orientation": the rotation
 // that takes the measured orientation to the true one), as a rotation vector (axis *
 // angle, radians). The GUI draws these at the nodes.
 Eigen::Vector3d orientationError(const Eigen::Quaterniond& measured, const Eigen::Quaterniond& truth);

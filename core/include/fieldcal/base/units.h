@@ -4,17 +4,19 @@
 #include <optional>
 #include <string_view>
 
+#include "fieldcal/fieldcal_export.h"
+
 namespace fieldcal {
 
 enum class Unit { Millimetre, Centimetre, Metre, Inch, Foot };
 
 // Parses "mm", "cm", "m", "in", "ft" (case-insensitive, surrounding blanks ignored).
-std::optional<Unit> parseUnit(std::string_view text);
+FIELDCAL_EXPORT std::optional<Unit> parseUnit(std::string_view text);
 // The short name used in files: "mm", "cm", "m", "in", "ft".
-const char* unitName(Unit unit);
+FIELDCAL_EXPORT const char* unitName(Unit unit);
 // Size of one unit in metres (exact for the SI units and the international inch/foot).
-double unitInMetres(Unit unit);
+FIELDCAL_EXPORT double unitInMetres(Unit unit);
 // Factor that converts a length from `from` to `to`.
-double unitFactor(Unit from, Unit to);
+FIELDCAL_EXPORT double unitFactor(Unit from, Unit to);
 
 }  // namespace fieldcal

@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "fieldcal/fieldcal_export.h"
 #include "fieldcal/model/model.h"
 #include "fieldcal/model/model_spec.h"
 #include "fieldcal/model/selection_record.h"
@@ -49,26 +50,26 @@ struct Calibration {
 
 // Builds a calibration from a fit: computes node values and bounds from the model.
 // (recommended_fit.h builds one from a RecommendedFit, with its spec.)
-Calibration makeCalibration(const FitResult& fit, Unit unit, SelectionInfo selection,
+FIELDCAL_EXPORT Calibration makeCalibration(const FitResult& fit, Unit unit, SelectionInfo selection,
                             Provenance provenance);
 
 // The tool version recorded in provenance: "fieldcal X.Y.Z" for the CLI and the app.
-std::string toolVersionString();
+FIELDCAL_EXPORT std::string toolVersionString();
 // Provenance of a fit of the snapshot file `path` with bytes hashing to `sha256`: the file
 // name only, and the time now, or SOURCE_DATE_EPOCH when that is set (reproducible
 // builds' convention: identical inputs then give byte-identical calibration files).
-Provenance makeProvenance(const std::string& path, const std::string& sha256);
+FIELDCAL_EXPORT Provenance makeProvenance(const std::string& path, const std::string& sha256);
 
-std::string calibrationToJson(const Calibration& calibration);
+FIELDCAL_EXPORT std::string calibrationToJson(const Calibration& calibration);
 // Atomic: writes a temporary file next to `path` and renames it into place.
-void writeCalibrationFile(const Calibration& calibration, const std::string& path);
+FIELDCAL_EXPORT void writeCalibrationFile(const Calibration& calibration, const std::string& path);
 
 // Validates format, version, sizes, finiteness, and that the mapping reproduces the
 // stored node values. Throws InputError with a clear message.
-Calibration parseCalibration(std::string_view json, const std::string& source);
-Calibration readCalibrationFile(const std::string& path);
+FIELDCAL_EXPORT Calibration parseCalibration(std::string_view json, const std::string& source);
+FIELDCAL_EXPORT Calibration readCalibrationFile(const std::string& path);
 
 // Tolerance used when verifying node values: relative to the size of the snapshot.
-double nodeVerificationTolerance(const Calibration& calibration);
+FIELDCAL_EXPORT double nodeVerificationTolerance(const Calibration& calibration);
 
 }  // namespace fieldcal

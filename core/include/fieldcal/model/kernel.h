@@ -5,6 +5,8 @@
 #include <string>
 #include <string_view>
 
+#include "fieldcal/fieldcal_export.h"
+
 namespace fieldcal {
 
 enum class KernelFamily {
@@ -17,7 +19,7 @@ enum class KernelFamily {
   Polyharmonic,
 };
 
-struct Kernel {
+struct FIELDCAL_EXPORT Kernel {
   KernelFamily family = KernelFamily::Multiquadric;
   double exponent = 0.5;  // mu for the multiquadric family, k for polyharmonic
 

@@ -29,14 +29,14 @@ enum class PolyTail { None = -1, Constant = 0, Linear = 1 };
 // zero kernel coefficients and the transform in the linear tail of the displacement, so
 // every consumer evaluates them with the same formula.
 enum class ModelForm { Interpolant, None, Rigid, Affine };
-const char* modelFormName(ModelForm form);  // "interpolant", "none", "rigid", "affine"
-std::optional<ModelForm> parseModelForm(std::string_view s);
+FIELDCAL_EXPORT const char* modelFormName(ModelForm form);  // "interpolant", "none", "rigid", "affine"
+FIELDCAL_EXPORT std::optional<ModelForm> parseModelForm(std::string_view s);
 
-const char* targetName(Target t);
-std::optional<Target> parseTarget(std::string_view s);
-const char* polyName(PolyTail p);
-std::optional<PolyTail> parsePoly(std::string_view s);
-int polyTermCount(PolyTail p);  // 0, 1 or 4 (the rows of Model::polyCoefficients in use)
+FIELDCAL_EXPORT const char* targetName(Target t);
+FIELDCAL_EXPORT std::optional<Target> parseTarget(std::string_view s);
+FIELDCAL_EXPORT const char* polyName(PolyTail p);
+FIELDCAL_EXPORT std::optional<PolyTail> parsePoly(std::string_view s);
+FIELDCAL_EXPORT int polyTermCount(PolyTail p);  // 0, 1 or 4 (the rows of Model::polyCoefficients in use)
 
 struct FitOptions {
   Kernel kernel = Kernel::hmq();
@@ -49,7 +49,7 @@ struct FitOptions {
   bool tailInPlane = false;
 };
 
-// The orientation error field G(p) = R_true R_measured^T (DESIGN §2), interpolated with
+// The orientation error field G(p) = R_true R_measured^T (docs/METHOD.md "Orientation"), interpolated with
 // the position fit's basis (same kernel, centres, R^2, tail, smoothing) in the chart
 // G = reference * exp(g): g are rotation vectors relative to the nodes' mean error, so the
 // chart's 180-degree cut is far from the data. Corrected orientation: G(p) * R_measured.
@@ -60,7 +60,7 @@ struct OrientationModel {
 };
 
 // Everything needed to evaluate the fitted mapping.
-struct Model {
+struct FIELDCAL_EXPORT Model {
   ModelForm form = ModelForm::Interpolant;
   Kernel kernel;
   double r2 = 0.0;

@@ -15,6 +15,7 @@
 #include <string>
 #include <string_view>
 
+#include "fieldcal/fieldcal_export.h"
 #include "fieldcal/model/kernel.h"
 #include "fieldcal/model/model.h"
 
@@ -30,8 +31,8 @@ enum class PartOrigin {
   Default,  // not chosen by any criterion: the documented default of that part
   Chosen,   // chosen by the recommended fit; SpecPart::criterion says how
 };
-const char* partOriginName(PartOrigin origin);  // "user", "default", "chosen"
-std::optional<PartOrigin> parsePartOrigin(std::string_view s);
+FIELDCAL_EXPORT const char* partOriginName(PartOrigin origin);  // "user", "default", "chosen"
+FIELDCAL_EXPORT std::optional<PartOrigin> parsePartOrigin(std::string_view s);
 
 template <class T>
 struct SpecPart {
@@ -66,9 +67,9 @@ enum class SelectionRule {
   // within one paired standard error of the smallest.
   OneStandardError,
 };
-const char* selectionRuleName(SelectionRule rule);  // "minimum", "one_standard_error"
+FIELDCAL_EXPORT const char* selectionRuleName(SelectionRule rule);  // "minimum", "one_standard_error"
 // Accepts those names and the short forms "min" and "1se".
-std::optional<SelectionRule> parseSelectionRule(std::string_view text);
+FIELDCAL_EXPORT std::optional<SelectionRule> parseSelectionRule(std::string_view text);
 
 struct ModelSpec {
   SpecPart<ModelForm> form{ModelForm::Interpolant, PartOrigin::Default, {}};
@@ -99,26 +100,26 @@ struct ModelSpec {
 };
 
 // The recommended default request: every part chosen by the recommended fit.
-ModelSpec recommendedSpec();
+FIELDCAL_EXPORT ModelSpec recommendedSpec();
 
 // The specification of a stored model whose choice is not recorded (a calibration made
 // without one, or a file written before specifications were): its parts, origin Default.
-ModelSpec specOfModel(const Model& model, R2Method method = R2Method::Fixed);
+FIELDCAL_EXPORT ModelSpec specOfModel(const Model& model, R2Method method = R2Method::Fixed);
 
 // One line for people, e.g. "hmq on the displacement, linear tail, R^2 = 812 cm^2 (R/h =
 // 0.59, chosen by kfold_mean_error), no smoothing" or "no correction (do_no_harm)".
 // `units` names the length unit; `h` the node spacing for R/h (0: not shown).
-std::string describeSpec(const ModelSpec& spec, std::string_view units, double h = 0.0);
+FIELDCAL_EXPORT std::string describeSpec(const ModelSpec& spec, std::string_view units, double h = 0.0);
 
 // "kernel/target/poly" as recorded in calibration files and candidate tables (poly
 // "plane" for the linear tail in the plane); the simple forms are named by their form
 // ("none", "rigid", "affine").
-std::string modelName(const FitOptions& options);
-std::string modelName(const ModelSpec& spec);
+FIELDCAL_EXPORT std::string modelName(const FitOptions& options);
+FIELDCAL_EXPORT std::string modelName(const ModelSpec& spec);
 
 // JSON text of a spec (the "model_spec" object of a calibration file), and back. The
 // parser validates every field and throws InputError naming `source` and the field.
-std::string modelSpecToJson(const ModelSpec& spec);
-ModelSpec parseModelSpec(std::string_view json, const std::string& source);
+FIELDCAL_EXPORT std::string modelSpecToJson(const ModelSpec& spec);
+FIELDCAL_EXPORT ModelSpec parseModelSpec(std::string_view json, const std::string& source);
 
 }  // namespace fieldcal

@@ -1,13 +1,14 @@
-// Where to trust a correction (DESIGN §2 "Trust"): a reading far outside the snapshot's
-// hull is an extrapolation; where the measured lattice folds over itself the map from
-// tracker to true space is not one-to-one, and the correction's Jacobian is near singular
-// or flips sign there.
+// Where to trust a correction (docs/METHOD.md "Where to trust it"): a reading far
+// outside the snapshot's hull is an extrapolation; where the measured lattice folds over
+// itself the map from tracker to true space is not one-to-one, and the correction's
+// Jacobian is near singular or flips sign there.
 #pragma once
 
 #include <Eigen/Core>
 
 #include <vector>
 
+#include "fieldcal/fieldcal_export.h"
 #include "fieldcal/runtime/corrector.h"
 
 namespace fieldcal {
@@ -27,7 +28,7 @@ struct ReadingQuality {
 inline constexpr double kFoldMinDet = 0.2;
 inline constexpr double kFoldMaxDet = 5.0;
 
-class TrustEstimator {
+class FIELDCAL_EXPORT TrustEstimator {
  public:
   // Builds the convex hull of the model's centres (O(N * faces)).
   explicit TrustEstimator(const Corrector& corrector);

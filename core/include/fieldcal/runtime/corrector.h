@@ -9,7 +9,8 @@
 
 #include <Eigen/Core>
 
-#include "fieldcal/model/fit.h"
+#include "fieldcal/fieldcal_export.h"
+#include "fieldcal/model/model.h"
 
 namespace fieldcal {
 
@@ -17,9 +18,9 @@ namespace fieldcal {
 // supports (checked once at construction), so one binary runs at full speed on AVX2 and
 // AVX-512 machines; the explicit levels exist so tests and benchmarks can pin a path.
 enum class SimdLevel { Auto, Baseline, Avx2, Avx512 };
-const char* simdLevelName(SimdLevel level);
+FIELDCAL_EXPORT const char* simdLevelName(SimdLevel level);
 
-class Corrector {
+class FIELDCAL_EXPORT Corrector {
  public:
   explicit Corrector(const Model& model, SimdLevel level = SimdLevel::Auto);
   // Whether this build and CPU can run `level` (Baseline and Auto always can).

@@ -1,4 +1,4 @@
-// Choosing the shape parameter R^2 (DESIGN §2): Franke's rule, leave-one-out
+// Choosing the shape parameter R^2 (docs/METHOD.md "Choosing R²"): Franke's rule, leave-one-out
 // cross-validation (Rippa), the paper's straight-line objective, or the recommended
 // automatic choice.
 #pragma once

@@ -1,0 +1,432 @@
+// Reading a calibration file: the JSON is checked for shape before it is parsed, each
+// section is read by its own function, and the mapping must then reproduce the node
+// values recorded at fit time (docs/FORMATS.md "Calibration file").
+#include "fieldcal/io/calibration.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <limits>
+
+#include "fieldcal/base/errors.h"
+#include "fieldcal/base/io_util.h"
+#include "fieldcal/base/rotation.h"
+#include "fieldcal/runtime/corrector.h"
+#include "model/model_spec_json.h"
+
+namespace fieldcal {
+
+using nlohmann::json;
+
+namespace {
+
+// Shape of a JSON text, found without recursion and before parsing, so a hostile file
+// cannot exhaust the stack or memory: the deepest nesting of arrays/objects, the number of
+// values (an upper bound: separators and openings), and the longest string or number.
+struct JsonShape {
+  int depth = 0;
+  std::size_t values = 0;
+  std::size_t longestToken = 0;
+};
+JsonShape jsonShape(std::string_view text) {
+  JsonShape shape;
+  int depth = 0;
+  std::size_t token = 0;
+  bool inString = false, escape = false;
+  for (char c : text) {
+    if (inString) {
+      ++token;
+      if (escape) escape = false;
+      else if (c == '\\') escape = true;
+      else if (c == '"') inString = false;
+      if (!inString) shape.longestToken = std::max(shape.longestToken, token);
+      continue;
+    }
+    if (c == '"') {
+      inString = true;
+      token = 0;
+      continue;
+    }
+    if (c == '[' || c == '{') {
+      shape.depth = std::max(shape.depth, ++depth);
+      ++shape.values;
+    } else if (c == ']' || c == '}') {
+      --depth;
+    } else if (c == ',') {
+      ++shape.values;
+    }
+    // Anything else outside a string is part of a number or literal (or whitespace, or
+    // junk the parser will refuse): count its run length.
+    bool bare = !(c == '[' || c == '{' || c == ']' || c == '}' || c == ',' || c == ':' ||
+                  c == ' ' || c == '\n' || c == '\r' || c == '\t');
+    token = bare ? token + 1 : 0;
+    if (bare) shape.longestToken = std::max(shape.longestToken, token);
+  }
+  if (inString) shape.longestToken = std::max(shape.longestToken, token);
+  return shape;
+}
+// A calibration holds up to five lists of node_count small arrays (centres, coefficients,
+// node values, and with orientation its coefficients and node quaternions: 21 values a
+// node) plus a few dozen scalars; this bound leaves room and keeps the parsed tree small.
+constexpr std::size_t kMaxJsonValues = 32 * kMaxCalibrationNodes + 65536;
+constexpr std::size_t kMaxJsonToken = 64 * 1024;
+
+class Reader {
+ public:
+  explicit Reader(const std::string& source) : source_(source) {}
+  [[noreturn]] void fail(const std::string& what) const { throw InputError(source_, 0, 0, what); }
+
+  const json& member(const json& obj, const char* key, const std::string& where = "") const {
+    auto it = obj.find(key);
+    if (it == obj.end()) fail("missing key '" + where + key + "'");
+    return *it;
+  }
+  double number(const json& v, const std::string& what) const {
+    if (!v.is_number()) fail("'" + what + "' must be a number");
+    double d = v.get<double>();
+    if (!std::isfinite(d)) fail("'" + what + "' is not finite");
+    return d;
+  }
+  std::string string(const json& v, const std::string& what) const {
+    if (!v.is_string()) fail("'" + what + "' must be a string");
+    return v.get<std::string>();
+  }
+  Eigen::Vector3d vector3(const json& v, const std::string& what) const {
+    if (!v.is_array() || v.size() != 3) fail("'" + what + "' must be an array of 3 numbers");
+    Eigen::Vector3d out;
+    for (size_t k = 0; k < 3; ++k) {
+      if (!v[k].is_number()) fail("'" + what + "' has a value that is not a number");
+      out[long(k)] = v[k].get<double>();
+      if (!std::isfinite(out[long(k)])) fail("'" + what + "' has a non-finite value");
+    }
+    return out;
+  }
+  std::vector<Eigen::Vector3d> vectorList(const json& v, const std::string& what,
+                                          std::size_t expected) const {
+    if (!v.is_array()) fail("'" + what + "' must be an array");
+    if (v.size() != expected)
+      fail("'" + what + "' has " + std::to_string(v.size()) + " entries but node_count is " +
+           std::to_string(expected));
+    std::vector<Eigen::Vector3d> out;
+    out.reserve(expected);
+    for (size_t i = 0; i < v.size(); ++i)
+      out.push_back(vector3(v[i], what + "[" + std::to_string(i) + "]"));
+    return out;
+  }
+
+ private:
+  const std::string& source_;
+};
+
+// The JSON document of `text`, refused before parsing when its shape exceeds the limits,
+// with nlohmann's byte offsets turned into line and column.
+json parseDocument(std::string_view text, const std::string& source) {
+  Reader rd(source);
+  if (text.size() > kMaxCalibrationBytes) rd.fail("file is larger than the calibration size limit");
+  if (text.find('\0') != std::string_view::npos) rd.fail("binary data: not a calibration file");
+  JsonShape shape = jsonShape(text);
+  if (shape.depth > kMaxJsonDepth)
+    rd.fail("JSON nesting deeper than " + std::to_string(kMaxJsonDepth) + ": not a calibration file");
+  if (shape.values > kMaxJsonValues)
+    rd.fail("more than " + std::to_string(kMaxJsonValues) + " JSON values (the limit for " +
+            std::to_string(kMaxCalibrationNodes) + " nodes): not a calibration file");
+  if (shape.longestToken > kMaxJsonToken)
+    rd.fail("a JSON string or number longer than " + std::to_string(kMaxJsonToken) +
+            " bytes: not a calibration file");
+  try {
+    return json::parse(text.begin(), text.end());
+  } catch (const json::parse_error& e) {
+    // nlohmann reports a byte offset; turn it into line and column.
+    std::size_t off = std::min<std::size_t>(e.byte, text.size());
+    long line = 1, col = 1;
+    for (std::size_t i = 0; i + 1 < off; ++i) {
+      if (text[i] == '\n') {
+        ++line;
+        col = 1;
+      } else {
+        ++col;
+      }
+    }
+    std::string msg = e.what();
+    auto colon = msg.rfind(": ");
+    throw InputError(source, line, col,
+                     "invalid JSON" + (colon == std::string::npos ? std::string() : msg.substr(colon)));
+  } catch (const json::exception& e) {
+    // A number beyond double range (1e999) is reported as out_of_range, not parse_error.
+    std::string msg = e.what();
+    auto close = msg.find("] ");
+    throw InputError(source, 0, 0,
+                     "invalid JSON: " + (close == std::string::npos ? msg : msg.substr(close + 2)) +
+                         " (numbers must be finite doubles)");
+  }
+}
+
+void readFormat(const Reader& rd, const json& j) {
+  if (!j.is_object()) rd.fail("not a fieldcal calibration (expected a JSON object)");
+  auto fmt = j.find("format");
+  if (fmt == j.end() || !fmt->is_string() || fmt->get<std::string>() != kCalibrationFormat)
+    rd.fail(std::string("not a fieldcal calibration (\"format\" must be \"") + kCalibrationFormat + "\")");
+  const json& ver = rd.member(j, "version");
+  if (!ver.is_number_integer()) rd.fail("'version' must be an integer");
+  if (ver.get<long long>() != kCalibrationVersion)
+    rd.fail("unsupported calibration version " + ver.dump() + " (this build reads version " +
+            std::to_string(kCalibrationVersion) + "; upgrade fieldcal)");
+}
+
+// Units, kernel, R^2, target, tail and smoothing.
+void readModelParts(const Reader& rd, const json& j, Calibration& c) {
+  Model& m = c.model;
+  auto unit = parseUnit(rd.string(rd.member(j, "units"), "units"));
+  if (!unit) rd.fail("unknown units in 'units'");
+  c.unit = *unit;
+  std::string kname = rd.string(rd.member(j, "kernel"), "kernel");
+  double mu = rd.number(rd.member(j, "mu"), "mu");
+  std::optional<Kernel> kernel = kname == "r" || kname == "r3" ? Kernel::parse(kname)
+                                                               : Kernel::parse(kname, mu);
+  if (!kernel) rd.fail("unknown kernel '" + kname + "' (or mu " + formatDouble(mu) + " does not fit it)");
+  m.kernel = *kernel;
+  m.r2 = rd.number(rd.member(j, "r2"), "r2");
+  if (m.kernel.usesR2() && !(m.r2 > 0)) rd.fail("'r2' must be positive");
+  auto target = parseTarget(rd.string(rd.member(j, "target"), "target"));
+  if (!target) rd.fail("'target' must be \"position\" or \"displacement\"");
+  m.target = *target;
+  const json& poly = rd.member(j, "polynomial");
+  if (!poly.is_object()) rd.fail("'polynomial' must be an object");
+  auto degree = parsePoly(rd.string(rd.member(poly, "degree", "polynomial."), "polynomial.degree"));
+  if (!degree) rd.fail("'polynomial.degree' must be none, constant or linear");
+  m.poly = *degree;
+  const json& pc = rd.member(poly, "coefficients", "polynomial.");
+  if (!pc.is_array() || pc.size() != 4) rd.fail("'polynomial.coefficients' must be 4 arrays of 3 numbers");
+  for (size_t r = 0; r < 4; ++r)
+    m.polyCoefficients.row(long(r)) = rd.vector3(pc[r], "polynomial.coefficients").transpose();
+  for (long r = polyTermCount(m.poly); r < 4; ++r)
+    if (!m.polyCoefficients.row(r).isZero(0))
+      rd.fail("'polynomial.coefficients' has non-zero terms beyond the declared degree");
+  m.smoothing = rd.number(rd.member(j, "smoothing"), "smoothing");
+  if (m.smoothing < 0) rd.fail("'smoothing' must be >= 0");
+}
+
+// The node count, centres, coefficients, node values, bounds and spacing; returns the count.
+std::size_t readNodes(const Reader& rd, const json& j, Calibration& c) {
+  Model& m = c.model;
+  const json& count = rd.member(j, "node_count");
+  if (!count.is_number_unsigned()) rd.fail("'node_count' must be a non-negative integer");
+  std::size_t n = count.get<std::size_t>();
+  if (n < 2) rd.fail("'node_count' must be at least 2");
+  if (n > kMaxCalibrationNodes)
+    rd.fail("'node_count' " + std::to_string(n) + " exceeds the limit of " +
+            std::to_string(kMaxCalibrationNodes) + " nodes");
+  m.centers = rd.vectorList(rd.member(j, "centers"), "centers", n);
+  m.coefficients = rd.vectorList(rd.member(j, "coefficients"), "coefficients", n);
+  c.nodeValues = rd.vectorList(rd.member(j, "node_values"), "node_values", n);
+  const json& bounds = rd.member(j, "bounds");
+  if (!bounds.is_object()) rd.fail("'bounds' must be an object");
+  c.boundsMin = rd.vector3(rd.member(bounds, "min", "bounds."), "bounds.min");
+  c.boundsMax = rd.vector3(rd.member(bounds, "max", "bounds."), "bounds.max");
+  c.meanNodeSpacing = rd.number(rd.member(j, "mean_node_spacing"), "mean_node_spacing");
+  return n;
+}
+
+double optNumber(const Reader& rd, const json& obj, const char* key) {
+  auto it = obj.find(key);
+  if (it == obj.end() || it->is_null()) return std::numeric_limits<double>::quiet_NaN();
+  return rd.number(*it, key);
+}
+std::string optString(const Reader& rd, const json& obj, const char* key) {
+  auto it = obj.find(key);
+  return it == obj.end() ? std::string() : rd.string(*it, key);
+}
+
+SelectionInfo::Candidate readCandidate(const Reader& rd, const json& e) {
+  if (!e.is_object()) rd.fail("'selection.candidates' entries must be objects");
+  SelectionInfo::Candidate k;
+  k.model = optString(rd, e, "model");
+  k.form = e.contains("form") ? optString(rd, e, "form") : std::string("interpolant");
+  if (!parseModelForm(k.form)) rd.fail("'selection.candidates' has an unknown form '" + k.form + "'");
+  k.r2 = optNumber(rd, e, "r2");
+  k.smoothing = e.contains("smoothing") ? optNumber(rd, e, "smoothing") : 0.0;
+  k.heldOutMean = optNumber(rd, e, "held_out_mean");
+  k.heldOutSe = optNumber(rd, e, "held_out_se");
+  k.heldOutP95 = optNumber(rd, e, "held_out_p95");
+  k.heldOutMax = optNumber(rd, e, "held_out_max");
+  k.pairedSe = optNumber(rd, e, "paired_se");
+  k.loocvMean = optNumber(rd, e, "loocv_mean");
+  k.loocvRms = optNumber(rd, e, "loocv_rms");
+  k.effectiveDof = optNumber(rd, e, "effective_dof");
+  k.trackDeviation = optNumber(rd, e, "track_deviation");
+  return k;
+}
+
+// The record of how the model was chosen (optional: older files have less of it).
+void readSelection(const Reader& rd, const json& j, SelectionInfo& sel) {
+  auto s = j.find("selection");
+  if (s == j.end() || !s->is_object()) return;
+  sel.method = optString(rd, *s, "method");
+  sel.objective = optString(rd, *s, "objective");
+  sel.objectiveValue = optNumber(rd, *s, "objective_value");
+  sel.loocvRms = optNumber(rd, *s, "loocv_rms");
+  sel.criterion = optString(rd, *s, "criterion");
+  sel.rule = optString(rd, *s, "rule");
+  sel.threshold = optNumber(rd, *s, "threshold");
+  sel.note = optString(rd, *s, "note");
+  if (auto f = s->find("folds"); f != s->end()) {
+    if (!f->is_number_integer() || f->get<long long>() < 0 || f->get<long long>() > 1000000)
+      rd.fail("'selection.folds' must be a small non-negative integer");
+    sel.folds = int(f->get<long long>());
+  }
+  if (auto f = s->find("fold_seed"); f != s->end()) {
+    if (!f->is_number_unsigned()) rd.fail("'selection.fold_seed' must be a non-negative integer");
+    sel.foldSeed = f->get<std::uint64_t>();
+  }
+  if (auto f = s->find("fell_back"); f != s->end()) {
+    if (!f->is_boolean()) rd.fail("'selection.fell_back' must be true or false");
+    sel.fellBack = f->get<bool>();
+  }
+  if (auto cand = s->find("candidates"); cand != s->end() && cand->is_array()) {
+    if (cand->size() > 64) rd.fail("'selection.candidates' has too many entries");
+    for (const auto& e : *cand) sel.candidates.push_back(readCandidate(rd, e));
+  }
+  if (auto f = s->find("chosen"); f != s->end()) {
+    if (!f->is_number_integer() || f->get<long long>() < -1 ||
+        f->get<long long>() >= static_cast<long long>(sel.candidates.size()))
+      rd.fail("'selection.chosen' must index 'selection.candidates' (or be -1)");
+    sel.chosen = long(f->get<long long>());
+  }
+}
+
+void readDiagnosticsAndProvenance(const Reader& rd, const json& j, Calibration& c) {
+  if (auto d = j.find("diagnostics"); d != j.end() && d->is_object()) {
+    c.diagnostics.maxNodeResidual = optNumber(rd, *d, "max_node_residual");
+    c.diagnostics.rmsNodeResidual = optNumber(rd, *d, "rms_node_residual");
+    c.diagnostics.rcond = optNumber(rd, *d, "rcond");
+  }
+  if (auto p = j.find("provenance"); p != j.end() && p->is_object()) {
+    c.provenance.sourceFile = optString(rd, *p, "source_file");
+    c.provenance.sourceSha256 = optString(rd, *p, "source_sha256");
+    c.provenance.created = optString(rd, *p, "created");
+    c.provenance.toolVersion = optString(rd, *p, "tool_version");
+  }
+}
+
+Eigen::Quaterniond readUnitQuaternion(const Reader& rd, const json& v, const std::string& what) {
+  if (!v.is_array() || v.size() != 4) rd.fail("'" + what + "' must be an array of 4 numbers");
+  double q[4];
+  for (size_t k = 0; k < 4; ++k) q[k] = rd.number(v[k], what);
+  Eigen::Quaterniond out(q[0], q[1], q[2], q[3]);
+  if (std::abs(out.norm() - 1.0) > 1e-6) rd.fail("'" + what + "' is not a unit quaternion");
+  return out;
+}
+
+// The orientation model, when the snapshot had orientations (null otherwise).
+void readOrientation(const Reader& rd, const json& j, std::size_t n, Calibration& c) {
+  auto o = j.find("orientation");
+  if (o == j.end() || o->is_null()) return;
+  if (!o->is_object()) rd.fail("'orientation' must be an object or null");
+  OrientationModel om;
+  om.reference = readUnitQuaternion(rd, rd.member(*o, "reference", "orientation."), "orientation.reference");
+  om.coefficients = rd.vectorList(rd.member(*o, "coefficients", "orientation."), "orientation.coefficients", n);
+  const json& rp = rd.member(*o, "polynomial_coefficients", "orientation.");
+  if (!rp.is_array() || rp.size() != 4) rd.fail("'orientation.polynomial_coefficients' must be 4 arrays of 3 numbers");
+  for (size_t r = 0; r < 4; ++r)
+    om.polyCoefficients.row(long(r)) = rd.vector3(rp[r], "orientation.polynomial_coefficients").transpose();
+  const json& nv = rd.member(*o, "node_values", "orientation.");
+  if (!nv.is_array() || nv.size() != n) rd.fail("'orientation.node_values' must have node_count entries");
+  for (size_t i = 0; i < n; ++i) c.nodeRotations.push_back(readUnitQuaternion(rd, nv[i], "orientation.node_values"));
+  c.model.orientation = std::move(om);
+}
+
+void readModelForm(const Reader& rd, const json& j, Model& m) {
+  // The form: a simple model (none, rigid, affine) holds its transform in the tail of the
+  // displacement alone; anything else in it was not written by fieldcal.
+  if (auto f = j.find("model_form"); f != j.end()) {
+    auto form = parseModelForm(rd.string(*f, "model_form"));
+    if (!form) rd.fail("'model_form' must be interpolant, none, rigid or affine");
+    m.form = *form;
+  }
+  if (m.form != ModelForm::Interpolant) {
+    const std::string name = modelFormName(m.form);
+    for (const auto& a : m.coefficients)
+      if (!a.isZero(0)) rd.fail("a '" + name + "' model must have zero kernel coefficients");
+    if (m.orientation) rd.fail("a '" + name + "' model carries no orientation model");
+    if (m.target != Target::Displacement) rd.fail("a '" + name + "' model must have target displacement");
+    if (m.form == ModelForm::None && !m.polyCoefficients.isZero(0))
+      rd.fail("a 'none' model must have a zero polynomial");
+    if (m.form == ModelForm::Rigid) {
+      const Eigen::Matrix3d R = m.polyCoefficients.bottomRows<3>().transpose() + Eigen::Matrix3d::Identity();
+      if (!((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() <= 1e-9) ||
+          !(R.determinant() > 0))
+        rd.fail("a 'rigid' model's linear part is not a rotation");
+    }
+  }
+}
+
+void verifyNodeValues(const Reader& rd, const Calibration& c, std::size_t n) {
+  const Model& m = c.model;
+  // The mapping must reproduce the values recorded at fit time: this catches altered
+  // coefficients, centres, R^2, kernel or tail, and a loader that would evaluate
+  // differently from the fitter (a table read back with another convention would otherwise
+  // correct silently wrong).
+  Corrector corrector(m);
+  double tol = nodeVerificationTolerance(c);
+  for (std::size_t i = 0; i < n; ++i) {
+    Eigen::Vector3d got = corrector.correct(m.centers[i]);
+    double err = (got - c.nodeValues[i]).norm();
+    if (!(err <= tol))
+      rd.fail("the mapping does not reproduce its node values (node " + std::to_string(i + 1) +
+              " is off by " + formatDouble(err) + " " + unitName(c.unit) +
+              "): coefficients, centres or R^2 were altered, or the file is corrupt");
+  }
+  if (m.orientation) {
+    // Rotation vectors are O(1) rad; rounding of the direct sum stays far below 1e-8 rad.
+    const double angleTol = 1e-8;
+    for (std::size_t i = 0; i < n; ++i) {
+      double err = angleBetween(m.evaluateRotation(m.centers[i]), c.nodeRotations[i]);
+      if (!(err <= angleTol))
+        rd.fail("the orientation mapping does not reproduce its node values (node " + std::to_string(i + 1) +
+                " is off by " + formatDouble(err) + " rad): the file was altered or is corrupt");
+    }
+  }
+}
+
+void readSpec(const Reader& rd, const json& j, const std::string& source, Calibration& c) {
+  const Model& m = c.model;
+  // The specification, checked after the mapping so that an altered model is reported as
+  // such; then it must describe that model.
+  if (auto sp = j.find("model_spec"); sp != j.end() && !sp->is_null()) {
+    c.spec = detail::modelSpecFromJson(*sp, source);
+    const ModelSpec& s = c.spec;
+    const bool same = s.form.value == m.form && s.kernel.value == m.kernel && s.target.value == m.target &&
+                      s.tail.value == m.poly && (!m.kernel.usesR2() || s.r2.value == m.r2) &&
+                      (m.form != ModelForm::Interpolant || s.smoothing.value == m.smoothing);
+    if (!same) rd.fail("'model_spec' does not describe the model stored in the file");
+  } else {
+    // Files written before the specification was recorded: the model's parts, with no
+    // record of who set them.
+    auto method = parseR2Method(c.selection.method);
+    c.spec = specOfModel(m, method ? *method : R2Method::Fixed);
+  }
+}
+
+}  // namespace
+
+Calibration parseCalibration(std::string_view text, const std::string& source) {
+  Reader rd(source);
+  const json j = parseDocument(text, source);
+  readFormat(rd, j);
+  Calibration c;
+  readModelParts(rd, j, c);
+  const std::size_t n = readNodes(rd, j, c);
+  readSelection(rd, j, c.selection);
+  readDiagnosticsAndProvenance(rd, j, c);
+  readOrientation(rd, j, n, c);
+  readModelForm(rd, j, c.model);
+  verifyNodeValues(rd, c, n);
+  readSpec(rd, j, source, c);
+  return c;
+}
+
+Calibration readCalibrationFile(const std::string& path) {
+  return parseCalibration(readFileBytes(path, kMaxCalibrationBytes), path);
+}
+
+}  // namespace fieldcal

@@ -1,0 +1,2 @@
+set(FIELDCAL_PUBLIC_HEADERS
+  model/fit.h)
