@@ -1,6 +1,10 @@
-# The supported public API (the installed headers) is documented: Doxygen runs over them
+# libfieldcal.so exports exactly the supported API (check_exports.sh), and that API (the
+# installed headers) is documented: Doxygen runs over them
 # and every undocumented declaration is a warning, which fails the test. The same
 # configuration builds the HTML reference: `cmake --build build --target docs`.
+add_test(NAME api.exports_only_the_supported_api
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.sh $<TARGET_FILE:fieldcal_core>)
+
 find_package(Doxygen QUIET)
 if(NOT DOXYGEN_FOUND)
   message(STATUS "doxygen not found: the API documentation test is skipped")

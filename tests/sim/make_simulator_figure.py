@@ -6,7 +6,7 @@ Left: |reported - true| at the 144 lattice nodes against the distance from the
 transmitter, AC and DC. Right: top view of the room with the AC snapshot's warped
 lattice at one height. Run from the repository root:
     python3 tests/sim/make_simulator_figure.py
-Object outlines follow core/src/sim/cave.cpp.
+Object outlines follow sim/src/cave.cpp.
 """
 import csv
 import math
