@@ -74,12 +74,15 @@ fieldcal_warnings(fieldcal_objects)
 
 add_library(fieldcal_core SHARED $<TARGET_OBJECTS:fieldcal_objects>)
 add_library(fieldcal::core ALIAS fieldcal_core)
-# SONAME policy (docs/ARCHITECTURE.md "Versions and the SONAME"): libfieldcal.so.MAJOR,
-# with MAJOR raised whenever an exported symbol or a public type changes incompatibly.
+# SONAME policy (docs/ARCHITECTURE.md "Versions and the SONAME"): the SONAME is
+# libfieldcal.so.<ABI>, and the ABI number is raised (with the version node in
+# libfieldcal.map) whenever an exported symbol is removed or changes meaning, or a type in
+# an installed header changes layout. Additions only raise the release version.
+set(FIELDCAL_ABI_VERSION 0)
 set_target_properties(fieldcal_core PROPERTIES
   OUTPUT_NAME fieldcal
   VERSION ${PROJECT_VERSION}
-  SOVERSION ${PROJECT_VERSION_MAJOR}
+  SOVERSION ${FIELDCAL_ABI_VERSION}
   EXPORT_NAME core)
 target_include_directories(fieldcal_core PUBLIC ${FIELDCAL_CORE_INCLUDES}
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
