@@ -1,6 +1,7 @@
+// The recommended fit (recommended_fit.h): validate the request, then one of three paths
+// (a simple form as it is, the model chosen by cross-validation, or only R^2 chosen), then
+// the plane of a planar snapshot.
 #include "fieldcal/select/recommended_fit.h"
-
-#include "fieldcal/io/calibration.h"
 
 #include <cmath>
 #include <cstdio>
@@ -8,6 +9,7 @@
 
 #include "fieldcal/base/errors.h"
 #include "fieldcal/base/io_util.h"
+#include "fieldcal/io/calibration.h"
 #include "fieldcal/select/r2_select.h"
 #include "fieldcal/model/simple_models.h"
 
@@ -116,19 +118,134 @@ std::string fallbackNote(const ModelSelection& sel, const std::string& units) {
   line += "), so the calibration applies " + what + " instead";
   return line;
 }
-}  // namespace
-
-RecommendedFit recommendFit(const FitProblem& problem, const ModelSpec& request, const RecommendOptions& opts) {
-  RecommendedFit out;
+// The request with its fold settings resolved; refuses the user's numbers when they are
+// unusable, whatever form would win: a request is refused, not half applied.
+ModelSpec validatedRequest(const ModelSpec& request) {
   ModelSpec s = request;
   if (s.folds == 0) s.folds = kDefaultFoldCount;
   if (s.foldSeed == 0) s.foldSeed = kDefaultFoldSeed;
   if (s.folds < 2) throw FitError("cross-validation needs at least 2 folds");
-  // The user's numbers, whatever form wins: a request is refused, not half applied.
   if (s.smoothing.origin != PartOrigin::Default && !(std::isfinite(s.smoothing.value) && s.smoothing.value >= 0))
     throw FitError("smoothing must be a finite number >= 0 (got " + formatDouble(s.smoothing.value) + ")");
   if (s.r2.fixed() && !(std::isfinite(s.r2.value) && s.r2.value > 0))
     throw FitError("R^2 must be a positive finite number (got " + formatDouble(s.r2.value) + ")");
+  return s;
+}
+
+// A simple form that is the user's, or that an earlier choice made, fitted as it is.
+void fitSimpleAsIs(const FitProblem& problem, ModelSpec& s, RecommendedFit& out) {
+  applyDefaults(s);
+  out.fit.model = fitSimpleModel(problem, s.form.value);
+  s.kernel = {out.fit.model.kernel, PartOrigin::Default, ""};
+  s.target = {Target::Displacement, PartOrigin::Default, ""};
+  s.tail = {out.fit.model.poly, PartOrigin::Default, ""};
+  s.r2 = {0.0, PartOrigin::Default, ""};
+}
+
+void recordSelection(const ModelSelection& sel, const std::string& units, RecommendedFit& out) {
+  SelectionInfo& rec = out.record;
+  const ModelCandidate& c = sel.chosenCandidate();
+  rec.objective = sel.criterion;
+  rec.objectiveValue = sel.score;
+  rec.loocvRms = c.loocvRms;
+  rec.criterion = sel.criterion;
+  rec.rule = sel.rule;
+  rec.threshold = sel.threshold;
+  rec.folds = sel.folds;
+  rec.foldSeed = sel.foldSeed;
+  rec.chosen = long(sel.chosen);
+  rec.fellBack = sel.fellBack;
+  for (const ModelCandidate& k : sel.candidates) rec.candidates.push_back(recordOf(k));
+  if (sel.fellBack) {
+    rec.note = fallbackNote(sel, units);
+    out.notes.push_back(rec.note);
+  }
+}
+
+// Method Auto: the whole model chosen by K-fold cross-validation over the candidate
+// families, or by the straightness of half the tracks when tracks are given.
+void chooseModel(const FitProblem& problem, ModelSpec& s, const TrackSet* tracks,
+                 const std::string& units, RecommendedFit& out) {
+  const std::vector<CandidateFamily> families = candidateFamilies(problem, s);
+  const Folds folds = makeFolds(problem.size(), s.folds, s.foldSeed);
+  ModelSelection sel;
+  if (tracks) {
+    auto [choose, report] = splitTracks(*tracks);
+    sel = selectModelByTracks(problem, choose, families, folds);
+    for (const auto& t : choose.tracks) out.choosingTracks.push_back(t.name);
+    for (const auto& t : report.tracks) out.heldOutTracks.push_back(t.name);
+  } else {
+    sel = selectModel(problem, families, s.rule, folds);
+  }
+  sel.foldSeed = s.foldSeed;
+  resolveFromSelection(s, sel, families);
+  const ModelCandidate& c = sel.chosenCandidate();
+  if (c.form == ModelForm::Interpolant) out.fit = problem.fit(c.options);
+  else out.fit.model = fitSimpleModel(problem, c.form);
+  recordSelection(sel, units, out);
+  if (tracks) {
+    std::string used, held;
+    for (const auto& t : out.choosingTracks) used += (used.empty() ? "" : ",") + t;
+    for (const auto& t : out.heldOutTracks) held += (held.empty() ? "" : ",") + t;
+    out.notes.push_back("model chosen on tracks " + used + "; held out for evaluation: " +
+                        (held.empty() ? std::string("(none)") : held));
+  }
+  out.selection = std::move(sel);
+}
+
+// Methods Fixed, Franke, Loocv, Tracks: the model's parts as requested (defaults where
+// unset), only R^2 chosen (not at all for Fixed).
+void fitWithR2Method(const FitProblem& problem, ModelSpec& s, const TrackSet* tracks,
+                     bool computeLoocv, RecommendedFit& out) {
+  SelectionInfo& rec = out.record;
+  applyDefaults(s);
+  if (s.tail.origin == PartOrigin::Default) {
+    if (int(s.tail.value) < s.kernel.value.minimumPolyDegree()) s.tail.value = PolyTail::Linear;
+    s.tailInPlane = s.tail.value == PolyTail::Linear && problem.measuredCoplanar();
+  }
+  FitOptions o = s.fitOptions();
+  if (s.method == R2Method::Fixed) {
+    if (o.kernel.usesR2() && !s.r2.fixed()) throw FitError("a fixed R^2 needs a value");
+  } else if (o.kernel.usesR2()) {
+    const R2Selection r = selectR2(problem, o, s.method, tracks);
+    o.r2 = r.r2;
+    s.r2.choose(r.r2, s.method == R2Method::Franke ? std::string("franke") : r.objectiveName);
+    rec.objective = r.objectiveName;
+    rec.objectiveValue = r.objectiveName.empty() ? kNaN : r.objective;
+  }
+  if (!o.kernel.usesR2()) s.r2 = {0.0, PartOrigin::Default, ""};
+  out.fit = problem.fit(s.fitOptions());
+  if (computeLoocv) {
+    const double loo = loocvObjective(problem, s.fitOptions());
+    rec.loocvRms = std::isfinite(loo) ? loo : kNaN;
+  }
+}
+
+// Whether the tail lies in the nodes' plane, and a note saying what that means.
+void resolvePlane(const FitProblem& problem, ModelSpec& s, RecommendedFit& out) {
+  const bool linearTail = out.fit.model.poly == PolyTail::Linear;
+  if (s.form.value == ModelForm::Affine) s.tailInPlane = problem.planar();
+  if (!linearTail) s.tailInPlane = false;
+  s.planeNormal = s.tailInPlane ? problem.planeNormal() : Eigen::Vector3d::Zero();
+  if (!problem.planar() || !linearTail) return;
+  const Eigen::Vector3d& n = problem.planeNormal();
+  const std::string normal = "(normal " + g3(n.x()) + ", " + g3(n.y()) + ", " + g3(n.z()) + ")";
+  out.notes.push_back(
+      s.tailInPlane
+          ? "the nodes lie in one plane " + normal +
+                ": the linear tail is fitted in the plane (it has no term along the normal), and "
+                "readings off the plane are flagged as outside the nodes' hull"
+          : "the nodes lie in one plane " + normal +
+                ": the linear tail also follows the readings' spread across it (" +
+                (s.tail.fixed() ? std::string("as asked") : "it predicted held-out nodes better") +
+                "); readings off the plane are extrapolations and are flagged as outside the "
+                "nodes' hull");
+}
+}  // namespace
+
+RecommendedFit recommendFit(const FitProblem& problem, const ModelSpec& request, const RecommendOptions& opts) {
+  RecommendedFit out;
+  ModelSpec s = validatedRequest(request);
   const TrackSet* tracks = opts.tracks && !opts.tracks->tracks.empty() ? opts.tracks : nullptr;
   if (s.method == R2Method::Tracks && !tracks) throw FitError("R^2 by tracks needs a tracks file");
   SelectionInfo& rec = out.record;
@@ -136,102 +253,16 @@ RecommendedFit recommendFit(const FitProblem& problem, const ModelSpec& request,
   rec.objectiveValue = kNaN;
   rec.loocvRms = kNaN;
   rec.threshold = kNaN;
-  // A simple form that is the user's, or that an earlier choice made and nothing is to be
-  // chosen now, is fitted as it is.
   const bool simpleFixed = s.form.value != ModelForm::Interpolant &&
                            (s.form.fixed() || (s.form.origin == PartOrigin::Chosen && s.method != R2Method::Auto));
-  if (simpleFixed) {
-    applyDefaults(s);
-    out.fit.model = fitSimpleModel(problem, s.form.value);
-    s.kernel = {out.fit.model.kernel, PartOrigin::Default, ""};
-    s.target = {Target::Displacement, PartOrigin::Default, ""};
-    s.tail = {out.fit.model.poly, PartOrigin::Default, ""};
-    s.r2 = {0.0, PartOrigin::Default, ""};
-  } else if (s.method == R2Method::Auto) {
-    const std::vector<CandidateFamily> families = candidateFamilies(problem, s);
-    const Folds folds = makeFolds(problem.size(), s.folds, s.foldSeed);
-    ModelSelection sel;
-    if (tracks) {
-      auto [choose, report] = splitTracks(*tracks);
-      sel = selectModelByTracks(problem, choose, families, folds);
-      for (const auto& t : choose.tracks) out.choosingTracks.push_back(t.name);
-      for (const auto& t : report.tracks) out.heldOutTracks.push_back(t.name);
-    } else {
-      sel = selectModel(problem, families, s.rule, folds);
-    }
-    sel.foldSeed = s.foldSeed;
-    resolveFromSelection(s, sel, families);
-    const ModelCandidate& c = sel.chosenCandidate();
-    if (c.form == ModelForm::Interpolant) out.fit = problem.fit(c.options);
-    else out.fit.model = fitSimpleModel(problem, c.form);
-    rec.objective = sel.criterion;
-    rec.objectiveValue = sel.score;
-    rec.loocvRms = c.loocvRms;
-    rec.criterion = sel.criterion;
-    rec.rule = sel.rule;
-    rec.threshold = sel.threshold;
-    rec.folds = sel.folds;
-    rec.foldSeed = sel.foldSeed;
-    rec.chosen = long(sel.chosen);
-    rec.fellBack = sel.fellBack;
-    for (const ModelCandidate& k : sel.candidates) rec.candidates.push_back(recordOf(k));
-    if (sel.fellBack) {
-      rec.note = fallbackNote(sel, opts.units);
-      out.notes.push_back(rec.note);
-    }
-    if (tracks) {
-      std::string used, held;
-      for (const auto& t : out.choosingTracks) used += (used.empty() ? "" : ",") + t;
-      for (const auto& t : out.heldOutTracks) held += (held.empty() ? "" : ",") + t;
-      out.notes.push_back("model chosen on tracks " + used + "; held out for evaluation: " +
-                          (held.empty() ? std::string("(none)") : held));
-    }
-    out.selection = std::move(sel);
-  } else {
-    applyDefaults(s);
-    if (s.tail.origin == PartOrigin::Default) {
-      if (int(s.tail.value) < s.kernel.value.minimumPolyDegree()) s.tail.value = PolyTail::Linear;
-      s.tailInPlane = s.tail.value == PolyTail::Linear && problem.measuredCoplanar();
-    }
-    FitOptions o = s.fitOptions();
-    if (s.method == R2Method::Fixed) {
-      if (o.kernel.usesR2() && !s.r2.fixed()) throw FitError("a fixed R^2 needs a value");
-    } else if (o.kernel.usesR2()) {
-      const R2Selection r = selectR2(problem, o, s.method, tracks);
-      o.r2 = r.r2;
-      s.r2.choose(r.r2, s.method == R2Method::Franke ? std::string("franke") : r.objectiveName);
-      rec.objective = r.objectiveName;
-      rec.objectiveValue = r.objectiveName.empty() ? kNaN : r.objective;
-    }
-    if (!o.kernel.usesR2()) s.r2 = {0.0, PartOrigin::Default, ""};
-    out.fit = problem.fit(s.fitOptions());
-    if (opts.computeLoocv) {
-      const double loo = loocvObjective(problem, s.fitOptions());
-      rec.loocvRms = std::isfinite(loo) ? loo : kNaN;
-    }
-  }
+  if (simpleFixed) fitSimpleAsIs(problem, s, out);
+  else if (s.method == R2Method::Auto) chooseModel(problem, s, tracks, opts.units, out);
+  else fitWithR2Method(problem, s, tracks, opts.computeLoocv, out);
   if (out.fit.model.form != ModelForm::Interpolant) {
     out.fit.diagnostics.maxNodeResidual = out.fit.diagnostics.rmsNodeResidual = kNaN;
     out.fit.diagnostics.rcond = kNaN;
   }
-  const bool linearTail = out.fit.model.poly == PolyTail::Linear;
-  if (s.form.value == ModelForm::Affine) s.tailInPlane = problem.planar();
-  if (!linearTail) s.tailInPlane = false;
-  s.planeNormal = s.tailInPlane ? problem.planeNormal() : Eigen::Vector3d::Zero();
-  if (problem.planar() && linearTail) {
-    const Eigen::Vector3d& n = problem.planeNormal();
-    const std::string normal = "(normal " + g3(n.x()) + ", " + g3(n.y()) + ", " + g3(n.z()) + ")";
-    out.notes.push_back(
-        s.tailInPlane
-            ? "the nodes lie in one plane " + normal +
-                  ": the linear tail is fitted in the plane (it has no term along the normal), and "
-                  "readings off the plane are flagged as outside the nodes' hull"
-            : "the nodes lie in one plane " + normal +
-                  ": the linear tail also follows the readings' spread across it (" +
-                  (s.tail.fixed() ? std::string("as asked") : "it predicted held-out nodes better") +
-                  "); readings off the plane are extrapolations and are flagged as outside the "
-                  "nodes' hull");
-  }
+  resolvePlane(problem, s, out);
   out.spec = s;
   return out;
 }
