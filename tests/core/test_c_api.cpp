@@ -1,12 +1,15 @@
-// The C API: open/correct/close, error reporting, and that no exception escapes.
+// The C API: open/correct/close, error reporting, the status codes, and that no exception
+// escapes; and the reading checks it shares with `fieldcal-cli correct`.
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <fstream>
+#include <limits>
 
 #include "fieldcal/model/fit.h"
 #include "fieldcal/io/calibration.h"
 #include "fieldcal/runtime/corrector.h"
+#include "fieldcal/runtime/reading_checks.h"
 #include "fieldcal/fieldcal.h"
 #include "synthetic.h"
 
@@ -31,20 +34,80 @@ TEST(CApi, CorrectsExactlyAsTheCorrector) {
   Corrector ref(cal.model);
   for (const auto& q : fieldcal::testing::queryPoints(100)) {
     double in[3] = {q.x(), q.y(), q.z()}, out[3];
-    ASSERT_EQ(fieldcal_correct(c, in, out), 0);
+    ASSERT_EQ(fieldcal_correct(c, in, out), FIELDCAL_OK);
     Eigen::Vector3d e = ref.correct(q);
     EXPECT_EQ(out[0], e.x());
     EXPECT_EQ(out[1], e.y());
     EXPECT_EQ(out[2], e.z());
   }
   double bad[3] = {1, std::nan(""), 3}, out[3];
-  EXPECT_NE(fieldcal_correct(c, bad, out), 0);
-  EXPECT_NE(fieldcal_correct(nullptr, bad, out), 0);
-  EXPECT_NE(fieldcal_correct(c, nullptr, out), 0);
+  EXPECT_EQ(fieldcal_correct(c, bad, out), FIELDCAL_ERROR_INVALID_READING);
+  EXPECT_EQ(fieldcal_correct(nullptr, bad, out), FIELDCAL_ERROR_NULL_ARGUMENT);
+  EXPECT_EQ(fieldcal_correct(c, nullptr, out), FIELDCAL_ERROR_NULL_ARGUMENT);
   double batch[6] = {10, 20, 30, 40, 50, 60}, bout[6];
-  EXPECT_EQ(fieldcal_correct_batch(c, batch, bout, 2), 0);
+  EXPECT_EQ(fieldcal_correct_batch(c, batch, bout, 2), FIELDCAL_OK);
   fieldcal_close(c);
   fieldcal_close(nullptr);
+}
+
+// The status codes are ABI: their values never change. Each is returned where the header
+// says, and a refused reading leaves the outputs alone.
+TEST(CApi, StatusCodesAreNamedAndStable) {
+  static_assert(FIELDCAL_OK == 0 && FIELDCAL_ERROR_NULL_ARGUMENT == 1 &&
+                    FIELDCAL_ERROR_INVALID_READING == 2 && FIELDCAL_ERROR_INTERNAL == 3,
+                "fieldcal_status values are part of the ABI");
+  auto s = fieldcal::testing::latticeSnapshot();
+  FitResult r = FitProblem(s.measuredPoints(), s.truePoints()).fit(FitOptions{});
+  std::string path = tempPath("capi_status.json");
+  writeCalibrationFile(makeCalibration(r, Unit::Centimetre, {}, {}), path);
+  fieldcal_corrector* c = fieldcal_open(path.c_str(), nullptr, 0);
+  ASSERT_NE(c, nullptr);
+  const double inf = std::numeric_limits<double>::infinity();
+  double p[3] = {10, 20, 30}, q[4] = {1, 0, 0, 0}, po[3] = {-1, -1, -1}, qo[4] = {-1, -1, -1, -1};
+  double zero[4] = {0, 0, 0, 0}, nanq[4] = {1, std::nan(""), 0, 0}, infp[3] = {1, inf, 3};
+  EXPECT_EQ(fieldcal_correct_pose(c, p, q, po, qo), FIELDCAL_OK);
+  EXPECT_EQ(fieldcal_correct_pose(c, p, q, nullptr, qo), FIELDCAL_ERROR_NULL_ARGUMENT);
+  double untouched[3] = {-7, -7, -7}, uq[4] = {-7, -7, -7, -7};
+  EXPECT_EQ(fieldcal_correct_pose(c, p, zero, untouched, uq), FIELDCAL_ERROR_INVALID_READING);
+  EXPECT_EQ(fieldcal_correct_pose(c, p, nanq, untouched, uq), FIELDCAL_ERROR_INVALID_READING);
+  EXPECT_EQ(fieldcal_correct_pose(c, infp, q, untouched, uq), FIELDCAL_ERROR_INVALID_READING);
+  EXPECT_EQ(untouched[0], -7);
+  EXPECT_EQ(uq[0], -7);
+  double outside = 0, det = 0;
+  int fold = 0;
+  EXPECT_EQ(fieldcal_quality(c, p, &outside, &det, &fold), FIELDCAL_OK);
+  EXPECT_EQ(fieldcal_quality(c, infp, &outside, &det, &fold), FIELDCAL_ERROR_INVALID_READING);
+  EXPECT_EQ(fieldcal_quality(nullptr, p, &outside, &det, &fold), FIELDCAL_ERROR_NULL_ARGUMENT);
+  // A batch is refused whole when any reading is bad.
+  double batch[6] = {10, 20, 30, 40, std::nan(""), 60}, bout[6] = {-7, -7, -7, -7, -7, -7};
+  EXPECT_EQ(fieldcal_correct_batch(c, batch, bout, 2), FIELDCAL_ERROR_INVALID_READING);
+  EXPECT_EQ(bout[0], -7);
+  EXPECT_EQ(fieldcal_correct_batch(c, nullptr, nullptr, 0), FIELDCAL_OK);
+  EXPECT_EQ(fieldcal_correct_batch(c, nullptr, bout, 1), FIELDCAL_ERROR_NULL_ARGUMENT);
+  fieldcal_close(c);
+}
+
+// The C API and `fieldcal-cli correct` refuse readings by one set of checks.
+TEST(ReadingChecks, OneSetOfChecksWithOneWording) {
+  const double nan = std::nan(""), inf = std::numeric_limits<double>::infinity();
+  const double good[3] = {1, 2, 3}, badY[3] = {1, inf, 3};
+  EXPECT_TRUE(checkPosition(good));
+  ReadingCheck c = checkPosition(badY);
+  EXPECT_EQ(c.problem, ReadingProblem::NonFinitePosition);
+  EXPECT_EQ(c.component, 1);
+  EXPECT_STREQ(readingProblemText(c.problem), "position is not finite");
+  const double unit[4] = {1, 0, 0, 0}, longer[4] = {0, 3, 0, 4}, tiny[4] = {1e-7, 0, 0, 0};
+  const double nanZ[4] = {1, 0, 0, nan};
+  EXPECT_TRUE(checkPose(good, unit));
+  EXPECT_TRUE(checkPose(good, longer));  // any non-zero length: the corrector normalises
+  EXPECT_EQ(checkPose(badY, unit).problem, ReadingProblem::NonFinitePosition);
+  c = checkPose(good, nanZ);
+  EXPECT_EQ(c.problem, ReadingProblem::NonFiniteOrientation);
+  EXPECT_EQ(c.component, 3);
+  c = checkPose(good, tiny);
+  EXPECT_EQ(c.problem, ReadingProblem::ZeroOrientation);
+  EXPECT_STREQ(readingProblemText(c.problem), "orientation quaternion is zero");
+  EXPECT_STREQ(readingProblemText(ReadingProblem::None), "");
 }
 
 TEST(CApi, FailuresReturnNullAndAMessage) {

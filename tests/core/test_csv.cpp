@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "fieldcal/base/errors.h"
+#include "fieldcal/io/csv_reader.h"
 #include "fieldcal/io/snapshot.h"
 #include "fieldcal/io/tracks.h"
 #include "synthetic.h"
@@ -153,5 +154,140 @@ TEST(TracksCsv, MalformedInputs) {
       }
       EXPECT_NE(std::string(e.what()).find(c.fragment), std::string::npos) << e.what();
     }
+  }
+}
+
+// The streaming reader behind parseCsvTable and `fieldcal-cli correct`: one line at a
+// time, the header and the current line only, the same checks and messages.
+TEST(CsvReader, StreamsLineByLine) {
+  CsvReader r("in.csv");
+  EXPECT_EQ(r.next("\xEF\xBB\xBF# units: mm\r"), CsvReader::Kind::Comment);
+  EXPECT_EQ(r.comment().key, "units");
+  EXPECT_EQ(r.comment().value, "mm");
+  EXPECT_TRUE(r.hadCarriageReturn());
+  EXPECT_EQ(r.text(), "# units: mm");  // no BOM, no '\r'
+  EXPECT_EQ(csvUnitsComment(r.comment(), "in.csv"), Unit::Millimetre);
+  EXPECT_EQ(r.next("   "), CsvReader::Kind::Blank);
+  EXPECT_EQ(r.next(" T , X,\"y\",z,note"), CsvReader::Kind::Header);
+  EXPECT_EQ(r.headerLine(), 3);
+  EXPECT_EQ(r.header(), (std::vector<std::string>{"t", "x", "y", "z", "note"}));
+  EXPECT_EQ(r.requireColumn("z"), 3);
+  EXPECT_FALSE(r.quaternionColumns("q"));
+  // A quote inside an unquoted field is an ordinary character; a quoted field keeps its
+  // commas, with "" for a quote.
+  const std::string row = "7, 1.5 ,\"2\",3,12\" ruler";
+  EXPECT_EQ(r.next(row), CsvReader::Kind::Row);
+  EXPECT_EQ(r.lineNumber(), 4);
+  std::vector<CsvSpan> spans;
+  r.readRow(r.text(), r.lineNumber(), spans);
+  ASSERT_EQ(spans.size(), 5u);
+  std::string scratch;
+  EXPECT_EQ(csvFieldValue(row, spans[1], scratch), "1.5");
+  EXPECT_EQ(spans[1].column, 4);
+  EXPECT_EQ(row.substr(spans[1].begin, spans[1].end - spans[1].begin), " 1.5 ");  // raw bytes
+  EXPECT_EQ(csvFieldValue(row, spans[2], scratch), "2");
+  EXPECT_EQ(spans[2].column, 9);
+  EXPECT_EQ(csvFieldValue(row, spans[4], scratch), "12\" ruler");
+  const std::string quoted = "1,2,3,4,\"a \"\"b\"\", c\"";
+  EXPECT_EQ(r.next(quoted), CsvReader::Kind::Row);
+  r.readRow(r.text(), r.lineNumber(), spans);
+  ASSERT_EQ(spans.size(), 5u);
+  EXPECT_EQ(csvFieldValue(quoted, spans[4], scratch), "a \"b\", c");
+  EXPECT_EQ(r.next("# a comment between rows"), CsvReader::Kind::Comment);
+  EXPECT_TRUE(r.comment().key.empty());
+  r.finish();
+  // Memory does not grow with the input: a million rows leave nothing behind.
+  for (int i = 0; i < 1000000; ++i) ASSERT_EQ(r.next("1,2,3,4,5"), CsvReader::Kind::Row);
+  EXPECT_EQ(r.lineNumber(), 1000006);
+  EXPECT_EQ(r.header().size(), 5u);
+}
+
+TEST(CsvReader, RefusesWhatTheTableReaderRefusesInTheSameWords) {
+  struct Case {
+    const char* name;
+    std::vector<std::string> lines;
+    long line, column;
+    const char* what;
+  };
+  const std::vector<Case> cases = {
+      {"short row", {"x,y,z", "1,2"}, 2, 4, "expected 3 fields, got 2"},
+      {"long row", {"x,y,z", "1,2,3,4"}, 2, 7, "expected 3 fields, got 4"},
+      {"open quote", {"x,y,z", "1,\"2,3"}, 2, 3, "unterminated quoted field"},
+      {"open quote in header", {"x,\"y,z"}, 1, 3, "unterminated quoted field"},
+      {"empty name", {"x,,z"}, 1, 3, "empty column name in header"},
+      {"duplicate name", {"x,y,X"}, 1, 5, "duplicate column 'x' in header"},
+      {"unknown units", {"# units: parsecs"}, 1, 10, "unknown units 'parsecs' (expected mm, cm, m, in or ft)"},
+      {"partial quaternion", {"x,y,z,qw,qx"}, 1, 0, "missing column 'qy' (orientation needs qw,qx,qy,qz)"},
+      {"missing column", {"a,b,c"}, 1, 0, "missing required column 'x'"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    CsvReader r("in.csv");
+    std::vector<CsvSpan> spans;
+    try {
+      for (const auto& l : c.lines) {
+        CsvReader::Kind k = r.next(l);
+        if (k == CsvReader::Kind::Row) r.readRow(r.text(), r.lineNumber(), spans);
+        if (k == CsvReader::Kind::Comment) csvUnitsComment(r.comment(), r.source());
+        if (k == CsvReader::Kind::Header) {
+          r.quaternionColumns("q");
+          r.requireColumn("x");
+        }
+      }
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), "in.csv");
+      EXPECT_EQ(e.line(), c.line) << e.what();
+      EXPECT_EQ(e.column(), c.column) << e.what();
+      EXPECT_EQ(e.reason(), c.what);
+    }
+    // The table reader says the same of the same text (when it is a table at all).
+    std::string text;
+    for (const auto& l : c.lines) text += l + "\n";
+    if (std::string(c.name) != "unknown units" && std::string(c.name) != "partial quaternion" &&
+        std::string(c.name) != "missing column") {
+      try {
+        parseSnapshot(text, "in.csv");
+        ADD_FAILURE() << "the table reader accepted it";
+      } catch (const InputError& e) {
+        EXPECT_EQ(e.line(), c.line) << e.what();
+        EXPECT_EQ(e.column(), c.column) << e.what();
+        EXPECT_EQ(e.reason(), c.what);
+      }
+    }
+  }
+  // Numbers, the rows a worker thread checks without throwing, the end of the input.
+  EXPECT_EQ(csvNumberProblem("1e-3", "x"), "");
+  EXPECT_EQ(csvNumberProblem("", "x"), "empty value in column 'x'");
+  EXPECT_EQ(csvNumberProblem("five", "y"), "expected a number in column 'y', got 'five'");
+  EXPECT_EQ(csvNumberProblem("-inf", "z"), "non-finite value in column 'z': '-inf'");
+  EXPECT_EQ(csvNumberProblem("1e999", "z"), "number out of range in column 'z': '1e999'");
+  CsvReader r("in.csv");
+  r.next("x,y,z");
+  std::vector<CsvSpan> spans;
+  CsvProblem p;
+  EXPECT_FALSE(r.splitRow("1,2", 9, spans, p));
+  EXPECT_EQ(p.line, 9);
+  EXPECT_EQ(p.column, 4);
+  EXPECT_EQ(p.what, "expected 3 fields, got 2");
+  EXPECT_TRUE(r.splitRow("1,2,3", 10, spans, p));
+  try {
+    r.checkText(std::string("1,2,3\n4,\0", 9), 12);
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 13);
+    EXPECT_EQ(e.reason(), "binary data (NUL byte): not a CSV text file");
+  }
+  CsvReader empty("e.csv");
+  empty.next("");
+  EXPECT_THROW(empty.finish(), InputError);
+  CsvReader comments("c.csv");
+  comments.next("# only a comment");
+  try {
+    comments.finish();
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 1);
+    EXPECT_EQ(e.reason(), "no header row (only comments)");
   }
 }

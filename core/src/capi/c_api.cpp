@@ -1,7 +1,8 @@
-// The C API: a thin, exception-proof shell over Corrector and the calibration loader.
+// The C API: a thin, exception-proof shell over Corrector and the calibration loader. The
+// readings are checked by the core's reading checks (runtime/reading_checks.h), the ones
+// `fieldcal-cli correct` applies, and a refused reading is FIELDCAL_ERROR_INVALID_READING.
 #include "fieldcal/fieldcal.h"
 
-#include <cmath>
 #include <cstring>
 #include <exception>
 #include <memory>
@@ -11,6 +12,7 @@
 
 #include "fieldcal/io/calibration.h"
 #include "fieldcal/runtime/corrector.h"
+#include "fieldcal/runtime/reading_checks.h"
 #include "fieldcal/quality/reading_quality.h"
 #include "fieldcal/version.h"
 
@@ -54,42 +56,35 @@ fieldcal_corrector* fieldcal_open(const char* path, char* err, size_t errlen) {
 }
 
 int fieldcal_correct(const fieldcal_corrector* c, const double in[3], double out[3]) {
-  if (!c || !in || !out) return 1;
-  if (!(std::isfinite(in[0]) && std::isfinite(in[1]) && std::isfinite(in[2]))) return 2;
+  if (!c || !in || !out) return FIELDCAL_ERROR_NULL_ARGUMENT;
+  if (!fieldcal::checkPosition(in)) return FIELDCAL_ERROR_INVALID_READING;
   c->corrector.correct(in, out);
-  return 0;
+  return FIELDCAL_OK;
 }
 
 int fieldcal_correct_pose(const fieldcal_corrector* c, const double in_pos[3], const double in_quat[4],
                           double out_pos[3], double out_quat[4]) {
-  if (!c || !in_pos || !in_quat || !out_pos || !out_quat) return 1;
-  for (int k = 0; k < 3; ++k)
-    if (!std::isfinite(in_pos[k])) return 2;
-  double n2 = 0;
-  for (int k = 0; k < 4; ++k) {
-    if (!std::isfinite(in_quat[k])) return 2;
-    n2 += in_quat[k] * in_quat[k];
-  }
-  if (!(n2 > 1e-12)) return 2;
+  if (!c || !in_pos || !in_quat || !out_pos || !out_quat) return FIELDCAL_ERROR_NULL_ARGUMENT;
+  if (!fieldcal::checkPose(in_pos, in_quat)) return FIELDCAL_ERROR_INVALID_READING;
   c->corrector.correctPose(in_pos, in_quat, out_pos, out_quat);
-  return 0;
+  return FIELDCAL_OK;
 }
 
 int fieldcal_quality(const fieldcal_corrector* c, const double in[3], double* outside,
                      double* jacobian_det, int* fold) {
-  if (!c || !in) return 1;
-  if (!(std::isfinite(in[0]) && std::isfinite(in[1]) && std::isfinite(in[2]))) return 2;
+  if (!c || !in) return FIELDCAL_ERROR_NULL_ARGUMENT;
+  if (!fieldcal::checkPosition(in)) return FIELDCAL_ERROR_INVALID_READING;
   auto* m = const_cast<fieldcal_corrector*>(c);  // the lazily built hull is logically const
   try {
     std::call_once(m->trustOnce, [m] { m->trust = std::make_unique<fieldcal::TrustEstimator>(m->corrector); });
   } catch (...) {
-    return 3;
+    return FIELDCAL_ERROR_INTERNAL;
   }
   fieldcal::ReadingQuality q = m->trust->assess(in);
   if (outside) *outside = q.outsideDistance;
   if (jacobian_det) *jacobian_det = q.jacobianDet;
   if (fold) *fold = q.fold ? 1 : 0;
-  return 0;
+  return FIELDCAL_OK;
 }
 
 int fieldcal_has_orientation(const fieldcal_corrector* c) {
@@ -97,15 +92,15 @@ int fieldcal_has_orientation(const fieldcal_corrector* c) {
 }
 
 int fieldcal_correct_batch(const fieldcal_corrector* c, const double* in, double* out, size_t n) {
-  if (!c || (n > 0 && (!in || !out))) return 1;
-  for (size_t i = 0; i < 3 * n; ++i)
-    if (!std::isfinite(in[i])) return 2;
+  if (!c || (n > 0 && (!in || !out))) return FIELDCAL_ERROR_NULL_ARGUMENT;
+  for (size_t i = 0; i < n; ++i)
+    if (!fieldcal::checkPosition(in + 3 * i)) return FIELDCAL_ERROR_INVALID_READING;
   try {
     c->corrector.correctBatch(in, out, n, 0);
   } catch (...) {
-    return 3;
+    return FIELDCAL_ERROR_INTERNAL;
   }
-  return 0;
+  return FIELDCAL_OK;
 }
 
 size_t fieldcal_center_count(const fieldcal_corrector* c) { return c ? c->corrector.centerCount() : 0; }

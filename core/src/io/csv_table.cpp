@@ -1,14 +1,16 @@
+// The CSV dialect (fieldcal/io/csv_reader.h) and the whole tables built with it (csv_table.h).
 #include "io/csv_table.h"
 
 #include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 
 #include "fieldcal/base/errors.h"
 #include "fieldcal/base/io_util.h"
 
-namespace fieldcal::detail {
+namespace fieldcal {
 namespace {
 
 std::string_view trim(std::string_view s, long* lead = nullptr) {
@@ -25,164 +27,283 @@ std::string lower(std::string_view s) {
   return out;
 }
 
+int findIn(const std::vector<std::string>& header, std::string_view name) {
+  auto it = std::find(header.begin(), header.end(), name);
+  return it == header.end() ? -1 : int(it - header.begin());
+}
+
+int requireColumnIn(const std::vector<std::string>& header, long headerLine, const std::string& name,
+                    const std::string& source) {
+  int c = findIn(header, name);
+  if (c < 0) throw InputError(source, headerLine, 0, "missing required column '" + name + "'");
+  return c;
+}
+
+std::optional<std::array<int, 4>> quaternionColumnsIn(const std::vector<std::string>& header,
+                                                      long headerLine, const std::string& prefix,
+                                                      const std::string& source) {
+  static const char* parts[4] = {"w", "x", "y", "z"};
+  std::array<int, 4> cols{};
+  int found = 0;
+  for (int k = 0; k < 4; ++k) {
+    cols[size_t(k)] = findIn(header, prefix + parts[k]);
+    if (cols[size_t(k)] >= 0) ++found;
+  }
+  if (found == 0) return std::nullopt;
+  if (found != 4) {
+    for (int k = 0; k < 4; ++k)
+      if (cols[size_t(k)] < 0)
+        throw InputError(source, headerLine, 0,
+                         "missing column '" + prefix + parts[k] + "' (orientation needs " + prefix +
+                             "w," + prefix + "x," + prefix + "y," + prefix + "z)");
+  }
+  return cols;
+}
+
 }  // namespace
 
-bool splitCsvLine(std::string_view line, std::vector<CsvField>& out, long& errorColumn) {
+bool splitCsvSpans(std::string_view line, std::vector<CsvSpan>& out, long& errorColumn) {
   out.clear();
   size_t i = 0;
   for (;;) {
-    size_t start = i;
+    const size_t start = i;
     while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
-    CsvField f;
+    CsvSpan f;
+    f.begin = start;
     if (i < line.size() && line[i] == '"') {
       f.column = long(i) + 1;
-      ++i;
+      f.textBegin = ++i;
       bool closed = false;
       while (i < line.size()) {
         if (line[i] == '"') {
           if (i + 1 < line.size() && line[i + 1] == '"') {
-            f.text += '"';
+            f.escaped = true;
             i += 2;
             continue;
           }
+          f.textEnd = i++;
           closed = true;
-          ++i;
           break;
         }
-        f.text += line[i++];
+        ++i;
       }
       if (!closed) {
         errorColumn = f.column;
         return false;
       }
-      while (i < line.size() && line[i] != ',') ++i;  // blanks after the quote
+      while (i < line.size() && line[i] != ',') ++i;  // what follows the quote is ignored
     } else {
       size_t e = line.find(',', i);
       if (e == std::string_view::npos) e = line.size();
       long lead = 0;
       std::string_view t = trim(line.substr(start, e - start), &lead);
-      f.text = std::string(t);
-      f.column = long(start) + lead + 1;
+      f.textBegin = start + size_t(lead);
+      f.textEnd = f.textBegin + t.size();
+      f.column = long(f.textBegin) + 1;
       i = e;
     }
-    out.push_back(std::move(f));
+    f.end = i;
+    out.push_back(f);
     if (i >= line.size()) break;
     ++i;  // the comma
   }
   return true;
 }
 
+std::string_view csvFieldValue(std::string_view line, const CsvSpan& span, std::string& scratch) {
+  std::string_view v = line.substr(span.textBegin, span.textEnd - span.textBegin);
+  if (!span.escaped) return v;
+  scratch.clear();
+  for (size_t i = 0; i < v.size(); ++i) {
+    scratch += v[i];
+    if (v[i] == '"') ++i;  // '""' is one quote
+  }
+  return scratch;
+}
+
+std::string csvNumberProblem(std::string_view value, const std::string& columnName) {
+  double v = 0;
+  if (parseDouble(value, v)) return {};
+  if (value.empty()) return "empty value in column '" + columnName + "'";
+  // Distinguish the common failures so the user knows what to fix.
+  double raw = 0;
+  const char* b = value.data();
+  const char* e = b + value.size();
+  if (*b == '+') ++b;
+  auto res = std::from_chars(b, e, raw);
+  std::string shown = value.size() > 40 ? std::string(value.substr(0, 40)) + "..." : std::string(value);
+  if (res.ec == std::errc::result_out_of_range)
+    return "number out of range in column '" + columnName + "': '" + shown + "'";
+  if (res.ec == std::errc() && res.ptr == e && !std::isfinite(raw))
+    return "non-finite value in column '" + columnName + "': '" + shown + "'";
+  return "expected a number in column '" + columnName + "', got '" + shown + "'";
+}
+
+std::optional<Unit> csvUnitsComment(const CsvComment& c, const std::string& source) {
+  if (c.key != "units" && c.key != "unit") return std::nullopt;
+  auto u = parseUnit(c.value);
+  if (!u)
+    throw InputError(source, c.line, c.valueColumn,
+                     "unknown units '" + c.value + "' (expected mm, cm, m, in or ft)");
+  return u;
+}
+
+CsvReader::CsvReader(std::string source) : source_(std::move(source)) {}
+
+CsvReader::Kind CsvReader::next(std::string_view line) {
+  ++line_;
+  if (line_ == 1 && line.size() >= 3 && std::memcmp(line.data(), "\xEF\xBB\xBF", 3) == 0)
+    line.remove_prefix(3);
+  cr_ = !line.empty() && line.back() == '\r';
+  if (cr_) line.remove_suffix(1);
+  text_ = line;
+  long lead = 0;
+  std::string_view t = trim(line, &lead);
+  if (t.empty()) return Kind::Blank;
+  lastContentLine_ = line_;
+  if (t[0] == '#') {
+    comment_ = CsvComment{};
+    comment_.line = line_;
+    std::string_view body = t.substr(1);
+    auto colon = body.find(':');
+    if (colon != std::string_view::npos) {
+      std::string_view key = trim(body.substr(0, colon));
+      bool simpleKey = !key.empty() && std::all_of(key.begin(), key.end(), [](char ch) {
+        return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == ' ';
+      });
+      if (simpleKey) {
+        comment_.key = lower(key);
+        long vlead = 0;
+        comment_.value = std::string(trim(body.substr(colon + 1), &vlead));
+        comment_.valueColumn = lead + 1 + long(colon) + 1 + vlead + 1;
+      }
+    }
+    if (comment_.key.empty()) comment_.value = std::string(trim(body));
+    return Kind::Comment;
+  }
+  if (!hasHeader()) {
+    readHeader();
+    return Kind::Header;
+  }
+  return Kind::Row;
+}
+
+void CsvReader::readHeader() {
+  long errCol = 0;
+  if (!splitCsvSpans(text_, spans_, errCol))
+    throw InputError(source_, line_, errCol, "unterminated quoted field");
+  for (const CsvSpan& sp : spans_) {
+    std::string name = lower(csvFieldValue(text_, sp, scratch_));
+    if (name.empty()) throw InputError(source_, line_, sp.column, "empty column name in header");
+    if (findColumn(name) >= 0)
+      throw InputError(source_, line_, sp.column, "duplicate column '" + name + "' in header");
+    header_.push_back(std::move(name));
+  }
+  headerLine_ = line_;
+}
+
+int CsvReader::findColumn(std::string_view name) const { return findIn(header_, name); }
+
+int CsvReader::requireColumn(const std::string& name) const {
+  return requireColumnIn(header_, headerLine_, name, source_);
+}
+
+std::optional<std::array<int, 4>> CsvReader::quaternionColumns(const std::string& prefix) const {
+  return quaternionColumnsIn(header_, headerLine_, prefix, source_);
+}
+
+bool CsvReader::splitRow(std::string_view text, long line, std::vector<CsvSpan>& spans,
+                         CsvProblem& problem) const {
+  long errCol = 0;
+  if (!splitCsvSpans(text, spans, errCol)) {
+    problem = {line, errCol, "unterminated quoted field"};
+    return false;
+  }
+  if (spans.size() != header_.size()) {
+    long col = spans.size() > header_.size() ? spans[header_.size()].column : long(text.size()) + 1;
+    problem = {line, col,
+               "expected " + std::to_string(header_.size()) + " fields, got " + std::to_string(spans.size())};
+    return false;
+  }
+  return true;
+}
+
+void CsvReader::readRow(std::string_view text, long line, std::vector<CsvSpan>& spans) const {
+  CsvProblem p;
+  if (!splitRow(text, line, spans, p)) throw InputError(source_, p.line, p.column, p.what);
+}
+
+void CsvReader::checkText(std::string_view data, long firstLine) const {
+  size_t pos = data.find('\0');
+  if (pos == std::string_view::npos) return;
+  long line = firstLine + long(std::count(data.begin(), data.begin() + long(pos), '\n'));
+  throw InputError(source_, line, 0, "binary data (NUL byte): not a CSV text file");
+}
+
+void CsvReader::finish() const {
+  if (lastContentLine_ == 0) throw InputError(source_, 0, 0, "file is empty (expected a header row)");
+  if (!hasHeader()) throw InputError(source_, lastContentLine_, 0, "no header row (only comments)");
+}
+
+}  // namespace fieldcal
+
+namespace fieldcal::detail {
+
+bool splitCsvLine(std::string_view line, std::vector<CsvField>& out, long& errorColumn) {
+  std::vector<CsvSpan> spans;
+  out.clear();
+  if (!splitCsvSpans(line, spans, errorColumn)) return false;
+  std::string scratch;
+  for (const CsvSpan& sp : spans) out.push_back({std::string(csvFieldValue(line, sp, scratch)), sp.column});
+  return true;
+}
+
 int findColumn(const std::vector<std::string>& header, std::string_view name) {
-  auto it = std::find(header.begin(), header.end(), name);
-  return it == header.end() ? -1 : int(it - header.begin());
+  return findIn(header, name);
 }
 
 double fieldNumber(const CsvField& f, long line, const std::string& source,
                    const std::string& columnName) {
   double v = 0;
   if (parseDouble(f.text, v)) return v;
-  std::string what;
-  if (f.text.empty()) {
-    what = "empty value in column '" + columnName + "'";
-  } else {
-    // Distinguish the common failures so the user knows what to fix.
-    double raw = 0;
-    const char* b = f.text.data();
-    const char* e = b + f.text.size();
-    if (*b == '+') ++b;
-    auto res = std::from_chars(b, e, raw);
-    std::string shown = f.text.size() > 40 ? f.text.substr(0, 40) + "..." : f.text;
-    if (res.ec == std::errc::result_out_of_range)
-      what = "number out of range in column '" + columnName + "': '" + shown + "'";
-    else if (res.ec == std::errc() && res.ptr == e && !std::isfinite(raw))
-      what = "non-finite value in column '" + columnName + "': '" + shown + "'";
-    else
-      what = "expected a number in column '" + columnName + "', got '" + shown + "'";
-  }
-  throw InputError(source, line, f.column, what);
+  throw InputError(source, line, f.column, csvNumberProblem(f.text, columnName));
 }
 
 CsvTable parseCsvTable(std::string_view text, const std::string& source) {
   CsvTable table;
-  if (text.size() >= 3 && static_cast<unsigned char>(text[0]) == 0xEF &&
-      static_cast<unsigned char>(text[1]) == 0xBB && static_cast<unsigned char>(text[2]) == 0xBF)
-    text.remove_prefix(3);
-  if (text.find('\0') != std::string_view::npos) {
-    size_t pos = text.find('\0');
-    long line = 1 + long(std::count(text.begin(), text.begin() + long(pos), '\n'));
-    throw InputError(source, line, 0, "binary data (NUL byte): not a CSV text file");
-  }
-  long lineNo = 0;
+  CsvReader reader(source);
+  // The whole text first: a binary file is called binary, not its first odd line.
+  reader.checkText(text, 1);
+  std::vector<CsvSpan> spans;
+  std::string scratch;
   size_t pos = 0;
-  std::vector<CsvField> fields;
-  bool sawAnything = false;
-  long lastContentLine = 0;
-  while (pos <= text.size()) {
+  while (pos < text.size()) {
     size_t nl = text.find('\n', pos);
     if (nl == std::string_view::npos) nl = text.size();
     std::string_view line = text.substr(pos, nl - pos);
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    ++lineNo;
-    bool last = nl >= text.size();
     pos = nl + 1;
-    long lead = 0;
-    std::string_view t = trim(line, &lead);
-    if (t.empty()) {
-      if (last) break;
-      continue;
-    }
-    sawAnything = true;
-    lastContentLine = lineNo;
-    if (t[0] == '#') {
-      CsvComment c;
-      c.line = lineNo;
-      std::string_view body = t.substr(1);
-      auto colon = body.find(':');
-      if (colon != std::string_view::npos) {
-        std::string_view key = trim(body.substr(0, colon));
-        bool simpleKey = !key.empty() && std::all_of(key.begin(), key.end(), [](char ch) {
-          return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == ' ';
-        });
-        if (simpleKey) {
-          c.key = lower(key);
-          long vlead = 0;
-          std::string_view rest = body.substr(colon + 1);
-          c.value = std::string(trim(rest, &vlead));
-          c.valueColumn = lead + 1 + long(colon) + 1 + vlead + 1;
-        }
+    switch (reader.next(line)) {
+      case CsvReader::Kind::Blank:
+        break;
+      case CsvReader::Kind::Comment:
+        table.comments.push_back(reader.comment());
+        break;
+      case CsvReader::Kind::Header:
+        table.headerLine = reader.headerLine();
+        table.header = reader.header();
+        break;
+      case CsvReader::Kind::Row: {
+        reader.readRow(reader.text(), reader.lineNumber(), spans);
+        CsvRow row{reader.lineNumber(), {}};
+        row.fields.reserve(spans.size());
+        for (const CsvSpan& sp : spans)
+          row.fields.push_back({std::string(csvFieldValue(reader.text(), sp, scratch)), sp.column});
+        table.rows.push_back(std::move(row));
+        break;
       }
-      if (c.key.empty()) c.value = std::string(trim(body));
-      table.comments.push_back(std::move(c));
-      if (last) break;
-      continue;
     }
-    long errCol = 0;
-    if (!splitCsvLine(line, fields, errCol))
-      throw InputError(source, lineNo, errCol, "unterminated quoted field");
-    if (table.header.empty()) {
-      table.headerLine = lineNo;
-      for (auto& f : fields) {
-        if (f.text.empty()) throw InputError(source, lineNo, f.column, "empty column name in header");
-        std::string name = lower(f.text);
-        if (findColumn(table.header, name) >= 0)
-          throw InputError(source, lineNo, f.column, "duplicate column '" + name + "' in header");
-        table.header.push_back(std::move(name));
-      }
-    } else {
-      if (fields.size() != table.header.size()) {
-        long col = fields.size() > table.header.size() ? fields[table.header.size()].column
-                                                       : long(line.size()) + 1;
-        throw InputError(source, lineNo, col,
-                         "expected " + std::to_string(table.header.size()) + " fields, got " +
-                             std::to_string(fields.size()));
-      }
-      table.rows.push_back(CsvRow{lineNo, fields});
-    }
-    if (last) break;
   }
-  if (!sawAnything) throw InputError(source, 0, 0, "file is empty (expected a header row)");
-  if (table.header.empty())
-    throw InputError(source, lastContentLine, 0, "no header row (only comments)");
+  reader.finish();
   if (table.rows.empty()) throw InputError(source, table.headerLine, 0, "header but no data rows");
   return table;
 }
@@ -193,22 +314,7 @@ namespace fieldcal::detail {
 
 std::optional<std::array<int, 4>> quaternionColumns(const CsvTable& t, const std::string& prefix,
                                                     const std::string& source) {
-  static const char* parts[4] = {"w", "x", "y", "z"};
-  std::array<int, 4> cols{};
-  int found = 0;
-  for (int k = 0; k < 4; ++k) {
-    cols[size_t(k)] = findColumn(t.header, prefix + parts[k]);
-    if (cols[size_t(k)] >= 0) ++found;
-  }
-  if (found == 0) return std::nullopt;
-  if (found != 4) {
-    for (int k = 0; k < 4; ++k)
-      if (cols[size_t(k)] < 0)
-        throw InputError(source, t.headerLine, 0,
-                         "missing column '" + prefix + parts[k] + "' (orientation needs " + prefix +
-                             "w," + prefix + "x," + prefix + "y," + prefix + "z)");
-  }
-  return cols;
+  return quaternionColumnsIn(t.header, t.headerLine, prefix, source);
 }
 
 Eigen::Quaterniond readQuaternion(const CsvRow& row, const std::array<int, 4>& cols,
@@ -234,21 +340,13 @@ Eigen::Vector3d readVector(const CsvRow& row, const std::array<int, 3>& cols, co
 }
 
 int requireColumn(const CsvTable& t, const std::string& name, const std::string& source) {
-  int c = findColumn(t.header, name);
-  if (c < 0) throw InputError(source, t.headerLine, 0, "missing required column '" + name + "'");
-  return c;
+  return requireColumnIn(t.header, t.headerLine, name, source);
 }
 
 Unit unitsFromComments(const CsvTable& t, const std::string& source) {
   Unit unit = Unit::Centimetre;
-  for (const auto& c : t.comments) {
-    if (c.key != "units" && c.key != "unit") continue;
-    auto u = parseUnit(c.value);
-    if (!u)
-      throw InputError(source, c.line, c.valueColumn,
-                       "unknown units '" + c.value + "' (expected mm, cm, m, in or ft)");
-    unit = *u;
-  }
+  for (const auto& c : t.comments)
+    if (auto u = csvUnitsComment(c, source)) unit = *u;
   return unit;
 }
 

@@ -1,6 +1,5 @@
-// Internal: the CSV dialect shared by the snapshot and tracks readers. Comments start with
-// '#', fields are separated by commas and trimmed of blanks; a field may be double-quoted.
-// A UTF-8 BOM and CRLF line ends are accepted.
+// Internal: whole CSV tables for the snapshot and tracks readers, read with the one CSV
+// dialect of fieldcal/io/csv_reader.h (which `fieldcal-cli correct` streams with).
 #pragma once
 
 #include <string>
@@ -9,6 +8,7 @@
 #include <vector>
 
 #include "fieldcal/base/units.h"
+#include "fieldcal/io/csv_reader.h"
 
 namespace fieldcal::detail {
 
@@ -22,12 +22,7 @@ struct CsvRow {
   std::vector<CsvField> fields;
 };
 
-struct CsvComment {
-  long line = 0;
-  std::string key;    // lower-case, for "# key: value" comments; empty otherwise
-  std::string value;  // trimmed
-  long valueColumn = 0;
-};
+using ::fieldcal::CsvComment;
 
 struct CsvTable {
   long headerLine = 0;
@@ -36,8 +31,8 @@ struct CsvTable {
   std::vector<CsvComment> comments;
 };
 
-// Parses a whole table; throws InputError for binary data, unterminated quotes, rows with
-// the wrong number of fields, an empty file or a table without data rows.
+// Parses a whole table with CsvReader; throws InputError for binary data, unterminated
+// quotes, rows with the wrong number of fields, an empty file or a table without data rows.
 CsvTable parseCsvTable(std::string_view text, const std::string& source);
 
 // Splits one line (without its line end) into fields. Returns false for an unterminated
