@@ -1,6 +1,9 @@
 # fieldcal-cli: thin command-line front end over the core (fieldcal::internal).
+# CLI11 (header-only; Debian libcli11-dev) parses every subcommand's command line.
+find_package(CLI11 CONFIG REQUIRED)
+
 add_library(fieldcal_cli_lib STATIC
-  args.cpp
+  command_line.cpp
   cmd_fit.cpp
   cmd_correct.cpp
   correct_stream.cpp
@@ -8,13 +11,10 @@ add_library(fieldcal_cli_lib STATIC
   cmd_compare.cpp
   cmd_trustmap.cpp
   cmd_simulate.cpp
-  cmd_bench.cpp
-  baseline_direct_sum.cpp
 )
-# The bench's reference kernel is built for this machine on purpose (see its header).
-set_source_files_properties(baseline_direct_sum.cpp PROPERTIES COMPILE_OPTIONS "-O3;-march=native;-ffast-math")
 target_include_directories(fieldcal_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fieldcal_cli_lib PUBLIC fieldcal::internal fieldcal::sim PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(fieldcal_cli_lib PUBLIC fieldcal::internal fieldcal::sim CLI11::CLI11
+  PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 fieldcal_warnings(fieldcal_cli_lib)
 
 add_executable(fieldcal-cli main.cpp)

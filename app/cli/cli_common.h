@@ -6,7 +6,7 @@
 #include <exception>
 #include <string>
 
-#include "args.h"
+#include "command_line.h"
 #include "fieldcal/base/errors.h"
 
 namespace fieldcal::cli {
@@ -27,13 +27,6 @@ int guarded(const char* name, const char* usageText, Body&& body) {
     std::fprintf(stderr, "%s: error: %s\n", name, e.what());
     return 1;
   }
-}
-
-// Prints the usage text and returns 0 when --help was given.
-inline bool printHelpIfAsked(const Args& args, const char* usageText) {
-  if (!args.wantsHelp()) return false;
-  std::fputs(usageText, stdout);
-  return true;
 }
 
 }  // namespace fieldcal::cli

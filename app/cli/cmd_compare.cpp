@@ -26,20 +26,26 @@ const char* kUsage =
 
 int cmdCompare(int argc, char** argv) {
   return guarded("fieldcal-cli compare", kUsage, [&]() -> int {
-    Args args(argc, argv, kFirstOption, {{"json", false, ""}, {"bins", true, ""}});
-    if (printHelpIfAsked(args, kUsage)) return 0;
-    if (args.positionals().size() != 2) throw UsageError("expected A.csv B.csv");
-    long bins = args.integer("bins").value_or(20);
+    std::vector<std::string> files;
+    OptionText binsText;
+    bool json = false;
+    CommandLine cl(kUsage);
+    cl.positionals(files);
+    cl.flag("--json", json);
+    cl.option("--bins", binsText);
+    if (!cl.parse(argc, argv, kFirstOption)) return 0;
+    if (files.size() != 2) throw UsageError("expected A.csv B.csv");
+    long bins = integerOption("bins", binsText).value_or(20);
     if (bins < 1 || bins > 1000) throw UsageError("--bins must be between 1 and 1000");
-    Snapshot a = readSnapshotFile(args.positionals()[0]);
-    Snapshot b = readSnapshotFile(args.positionals()[1]);
+    Snapshot a = readSnapshotFile(files[0]);
+    Snapshot b = readSnapshotFile(files[1]);
     SnapshotComparison cmp = compareSnapshots(a, b);
     std::vector<double> d;
     for (const auto& p : cmp.pairs) d.push_back(p.distance);
     Histogram h = makeHistogram(d, int(bins));
     const char* u = unitName(cmp.unit);
     const auto& s = cmp.stats;
-    if (args.flag("json")) {
+    if (json) {
       nlohmann::json j = {{"units", u},
                           {"matched_by", cmp.matchedBy},
                           {"pairs", cmp.pairs.size()},

@@ -49,18 +49,23 @@ bool writeAll(int fd, std::string_view data) {
 
 int cmdCorrect(int argc, char** argv) {
   return guarded("fieldcal-cli correct", kUsage, [&]() -> int {
-    Args args(argc, argv, kFirstOption,
-              {{"output", true, "o"}, {"on-error", true, ""}, {"threads", true, ""},
-               {"quality", false, ""}});
-    if (printHelpIfAsked(args, kUsage)) return 0;
-    const auto& pos = args.positionals();
+    std::vector<std::string> pos;
+    OptionText output, onError, threads;
+    bool quality = false;
+    CommandLine cl(kUsage);
+    cl.positionals(pos);
+    cl.option("-o,--output", output);
+    cl.option("--on-error", onError);
+    cl.option("--threads", threads);
+    cl.flag("--quality", quality);
+    if (!cl.parse(argc, argv, kFirstOption)) return 0;
     if (pos.empty() || pos.size() > 2) throw UsageError("expected CAL.json [IN.csv|-]");
     CorrectOptions opt;
-    std::string onError = args.valueOr("on-error", "stop");
-    if (onError == "stop") opt.onBadLine = OnBadLine::Stop;
-    else if (onError == "skip") opt.onBadLine = OnBadLine::Skip;
+    const std::string onErrorText = onError.value_or("stop");
+    if (onErrorText == "stop") opt.onBadLine = OnBadLine::Stop;
+    else if (onErrorText == "skip") opt.onBadLine = OnBadLine::Skip;
     else throw UsageError("--on-error must be stop or skip");
-    if (auto t = args.integer("threads")) {
+    if (auto t = integerOption("threads", threads)) {
       if (*t < 0 || *t > 1024) throw UsageError("--threads must be between 0 and 1024");
       opt.threads = unsigned(*t);
     }
@@ -69,7 +74,7 @@ int cmdCorrect(int argc, char** argv) {
     Corrector corrector(cal.model);
     opt.calibrationUnit = cal.unit;
     std::optional<TrustEstimator> trust;
-    if (args.flag("quality")) {
+    if (quality) {
       trust.emplace(corrector);
       opt.quality = &*trust;
     }
@@ -94,8 +99,8 @@ int cmdCorrect(int argc, char** argv) {
     std::signal(SIGPIPE, SIG_IGN);  // a closed output pipe is an EPIPE, handled quietly
     bool closed = false;
     CorrectStats stats;
-    if (auto out = args.value("output")) {
-      AtomicFile file(*out);
+    if (output) {
+      AtomicFile file(*output);
       OutputSink sink = [&](std::string_view d) {
         file.write(d);
         return true;

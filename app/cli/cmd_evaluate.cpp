@@ -30,16 +30,20 @@ nlohmann::json statsJson(const DeviationStats& s) {
 
 int cmdEvaluate(int argc, char** argv) {
   return guarded("fieldcal-cli evaluate", kUsage, [&]() -> int {
-    Args args(argc, argv, kFirstOption, {{"json", false, ""}});
-    if (printHelpIfAsked(args, kUsage)) return 0;
-    if (args.positionals().size() != 2) throw UsageError("expected CAL.json TRACKS.csv");
-    Calibration cal = readCalibrationFile(args.positionals()[0]);
-    TrackSet tracks = readTracksFile(args.positionals()[1]);
+    std::vector<std::string> files;
+    bool json = false;
+    CommandLine cl(kUsage);
+    cl.positionals(files);
+    cl.flag("--json", json);
+    if (!cl.parse(argc, argv, kFirstOption)) return 0;
+    if (files.size() != 2) throw UsageError("expected CAL.json TRACKS.csv");
+    Calibration cal = readCalibrationFile(files[0]);
+    TrackSet tracks = readTracksFile(files[1]);
     convertUnits(tracks, cal.unit);
     Corrector corrector(cal.model);
     TrackEvaluation ev = evaluateTracks(&corrector, tracks);
     const char* u = unitName(cal.unit);
-    if (args.flag("json")) {
+    if (json) {
       nlohmann::json lines = nlohmann::json::array();
       for (const auto& l : ev.lines) {
         nlohmann::json line = {{"track", l.name},

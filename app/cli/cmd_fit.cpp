@@ -18,7 +18,6 @@
 #include "fieldcal/io/snapshot.h"
 #include "fieldcal/io/snapshot_problem.h"
 #include "fieldcal/io/tracks.h"
-#include "fieldcal/version.h"
 
 namespace fieldcal::cli {
 
@@ -68,13 +67,47 @@ const char* kUsage =
 
 namespace {
 
-// The command line's options as a model specification (model_spec.h): what is named is
-// the user's, the rest is chosen by the recommended fit.
-ModelSpec specFromArgs(const Args& args) {
-  ModelSpec spec = recommendedSpec();
-  std::optional<double> mu = args.number("mu");
-  if (args.has("kernel") || mu) {
-    std::string kernelName = args.valueOr("kernel", "mq");
+// ---- parse: the command line as a model specification and the fit's options ----
+
+// What `fit` was asked to do.
+struct FitRequest {
+  std::string snapshotPath, output;
+  OptionText tracksPath;
+  ModelSpec spec;  // what is named is the user's, the rest is chosen (model_spec.h)
+  bool json = false;
+};
+
+// The command line's words, before they are checked.
+struct FitFlags {
+  std::vector<std::string> files;
+  OptionText output, model, kernel, mu, r2, tracks, target, poly, smoothing, rule, folds, foldSeed;
+  bool json = false;
+};
+
+bool readFitFlags(int argc, char** argv, FitFlags& f) {
+  CommandLine cl(kUsage);
+  cl.positionals(f.files);
+  cl.option("-o,--output", f.output);
+  cl.option("--model", f.model);
+  cl.option("--kernel", f.kernel);
+  cl.option("--mu", f.mu);
+  cl.option("--r2", f.r2);
+  cl.option("--tracks", f.tracks);
+  cl.option("--target", f.target);
+  cl.option("--poly", f.poly);
+  cl.option("--smoothing", f.smoothing);
+  cl.option("--selection-rule", f.rule);
+  cl.option("--folds", f.folds);
+  cl.option("--fold-seed", f.foldSeed);
+  cl.flag("--json", f.json);
+  return cl.parse(argc, argv, kFirstOption);
+}
+
+// --kernel, --mu, --model, --target, --poly, --smoothing: the parts of the model.
+void fixModelParts(const FitFlags& f, ModelSpec& spec) {
+  std::optional<double> mu = numberOption("mu", f.mu);
+  if (f.kernel || mu) {
+    std::string kernelName = f.kernel.value_or("mq");
     auto kernel = Kernel::parse(kernelName, mu);
     if (!kernel)
       throw UsageError("invalid --kernel '" + kernelName + "'" +
@@ -83,43 +116,47 @@ ModelSpec specFromArgs(const Args& args) {
                            : " (expected hmq, rmq, mq with --mu, r or r3)"));
     spec.kernel.fix(*kernel);
   }
-  if (auto m = args.value("model"); m && *m != "auto") {
-    auto f = parseModelForm(*m);
-    if (!f) throw UsageError("invalid --model '" + *m + "' (expected auto, interpolant, none, rigid or affine)");
-    spec.form.fix(*f);
+  if (f.model && *f.model != "auto") {
+    auto form = parseModelForm(*f.model);
+    if (!form) throw UsageError("invalid --model '" + *f.model + "' (expected auto, interpolant, none, rigid or affine)");
+    spec.form.fix(*form);
   }
-  if (auto t = args.value("target")) {
-    auto p = parseTarget(*t);
-    if (!p) throw UsageError("invalid --target '" + *t + "' (expected position or displacement)");
-    spec.target.fix(*p);
+  if (f.target) {
+    auto t = parseTarget(*f.target);
+    if (!t) throw UsageError("invalid --target '" + *f.target + "' (expected position or displacement)");
+    spec.target.fix(*t);
   }
-  if (auto t = args.value("poly")) {
-    auto p = *t == "plane" ? std::optional<PolyTail>(PolyTail::Linear) : parsePoly(*t);
-    if (!p) throw UsageError("invalid --poly '" + *t + "' (expected none, constant, linear or plane)");
+  if (f.poly) {
+    auto p = *f.poly == "plane" ? std::optional<PolyTail>(PolyTail::Linear) : parsePoly(*f.poly);
+    if (!p) throw UsageError("invalid --poly '" + *f.poly + "' (expected none, constant, linear or plane)");
     spec.tail.fix(*p);
-    spec.tailInPlane = *t == "plane";
+    spec.tailInPlane = *f.poly == "plane";
   }
-  if (auto s = args.number("smoothing")) {
-    if (*s < 0) throw UsageError("--smoothing must be >= 0");
-    spec.smoothing.fix(*s);
+  if (auto l = numberOption("smoothing", f.smoothing)) {
+    if (*l < 0) throw UsageError("--smoothing must be >= 0");
+    spec.smoothing.fix(*l);
   }
-  if (auto r = args.value("selection-rule")) {
-    auto p = parseSelectionRule(*r);
-    if (!p) throw UsageError("invalid --selection-rule '" + *r + "' (expected minimum or 1se)");
-    spec.rule = *p;
+}
+
+// --selection-rule, --folds, --fold-seed, --r2: how the rest is chosen.
+void fixSelection(const FitFlags& f, ModelSpec& spec) {
+  if (f.rule) {
+    auto r = parseSelectionRule(*f.rule);
+    if (!r) throw UsageError("invalid --selection-rule '" + *f.rule + "' (expected minimum or 1se)");
+    spec.rule = *r;
   }
-  if (auto k = args.integer("folds")) {
+  if (auto k = integerOption("folds", f.folds)) {
     if (*k < 2 || *k > 1000) throw UsageError("--folds must be from 2 to 1000");
     spec.folds = int(*k);
   }
-  if (auto v = args.value("fold-seed")) {
+  if (const OptionText& v = f.foldSeed) {
     std::uint64_t seed = 0;
     if (v->empty() || v->size() > 19 || v->find_first_not_of("0123456789") != std::string::npos ||
         (seed = std::stoull(*v)) == 0)
       throw UsageError("--fold-seed must be a positive integer");
     spec.foldSeed = seed;
   }
-  std::string r2Text = args.valueOr("r2", "auto");
+  const std::string r2Text = f.r2.value_or("auto");
   if (auto m = parseR2Method(r2Text)) {
     spec.method = *m;
   } else {
@@ -129,130 +166,166 @@ ModelSpec specFromArgs(const Args& args) {
     spec.method = R2Method::Fixed;
     spec.r2.fix(v);
   }
-  if (spec.form.fixed() && spec.form.value != ModelForm::Interpolant &&
-      (spec.kernel.fixed() || spec.target.fixed() || spec.tail.fixed() || args.has("r2")))
-    throw UsageError(std::string("--model ") + modelFormName(spec.form.value) +
-                     " has no kernel, target, tail or R^2 to set");
-  return spec;
 }
 
+// Returns false for --help (printed).
+bool parseFit(int argc, char** argv, FitRequest& req) {
+  FitFlags f;
+  if (!readFitFlags(argc, argv, f)) return false;
+  if (f.files.size() != 1) throw UsageError("expected one SNAPSHOT.csv");
+  if (!f.output || f.output->empty()) throw UsageError("missing -o CAL.json");
+  req.snapshotPath = f.files[0];
+  req.output = *f.output;
+  req.tracksPath = f.tracks;
+  req.json = f.json;
+  ModelSpec& spec = req.spec = recommendedSpec();
+  fixModelParts(f, spec);
+  fixSelection(f, spec);
+  if (spec.form.fixed() && spec.form.value != ModelForm::Interpolant &&
+      (spec.kernel.fixed() || spec.target.fixed() || spec.tail.fixed() || f.r2))
+    throw UsageError(std::string("--model ") + modelFormName(spec.form.value) +
+                     " has no kernel, target, tail or R^2 to set");
+  if (spec.method == R2Method::Tracks && !f.tracks) throw UsageError("--r2 tracks needs --tracks TRACKS.csv");
+  if (f.rule && f.tracks)
+    throw UsageError("--selection-rule applies to the cross-validated choice; with --tracks the "
+                     "smallest track deviation chooses");
+  return true;
+}
+
+// ---- choose: the recommended fit of the core (recommended_fit.h) ----
+
+struct FitRun {
+  Snapshot snapshot;
+  std::optional<TrackSet> tracks;
+  FitProblem problem;
+  RecommendedFit result;
+  double seconds = 0;
+};
+
+FitRun chooseFit(const FitRequest& req) {
+  Snapshot snap = readSnapshotFile(req.snapshotPath);
+  std::optional<TrackSet> tracks;
+  if (req.tracksPath) {
+    tracks = readTracksFile(*req.tracksPath);
+    convertUnits(*tracks, snap.unit);
+  }
+  auto t0 = std::chrono::steady_clock::now();
+  // With orientations the orientation error is fitted too; planar nodes get the tail
+  // in their plane (fit.h).
+  FitProblem problem = makeFitProblem(snap);
+  RecommendOptions options;
+  options.tracks = tracks ? &*tracks : nullptr;
+  options.units = unitName(snap.unit);
+  RecommendedFit result = recommendFit(problem, req.spec, options);
+  double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return FitRun{std::move(snap), std::move(tracks), std::move(problem), std::move(result), seconds};
+}
+
+// ---- print: the summary, as JSON or as text ----
+
 nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+nlohmann::json candidatesJson(const SelectionInfo& info) {
+  nlohmann::json cands = nlohmann::json::array();
+  for (const auto& c : info.candidates)
+    cands.push_back({{"model", c.model}, {"form", c.form}, {"r2", c.r2}, {"smoothing", c.smoothing},
+                     {"held_out_mean", num(c.heldOutMean)}, {"held_out_se", num(c.heldOutSe)},
+                     {"held_out_p95", num(c.heldOutP95)}, {"held_out_max", num(c.heldOutMax)},
+                     {"paired_se", num(c.pairedSe)}, {"loocv_mean", num(c.loocvMean)},
+                     {"loocv_rms", num(c.loocvRms)}, {"effective_dof", num(c.effectiveDof)},
+                     {"track_deviation", num(c.trackDeviation)}});
+  return cands;
+}
+
+void printFitJson(const FitRequest& req, const FitRun& run) {
+  const ModelSpec& spec = run.result.spec;
+  const FitOptions opt = spec.fitOptions();
+  const SelectionInfo& info = run.result.record;
+  const FitResult& fit = run.result.fit;
+  const char* u = unitName(run.snapshot.unit);
+  const double h = run.problem.meanNearestNeighbour();
+  nlohmann::json j = {{"output", req.output},
+                      {"nodes", run.problem.size()},
+                      {"units", u},
+                      {"model_form", modelFormName(spec.form.value)},
+                      {"model", modelName(spec)},
+                      {"description", describeSpec(spec, u, h)},
+                      {"kernel", opt.kernel.name()},
+                      {"mu", opt.kernel.exponent},
+                      {"target", targetName(opt.target)},
+                      {"poly", polyName(opt.poly)},
+                      {"tail_in_plane", spec.tailInPlane},
+                      {"smoothing", opt.smoothing},
+                      {"r2", opt.r2},
+                      {"r_over_h", std::sqrt(opt.r2) / h},
+                      {"r2_method", info.method},
+                      {"mean_node_spacing", h},
+                      {"loocv_rms", num(info.loocvRms)},
+                      {"max_node_residual", num(fit.diagnostics.maxNodeResidual)},
+                      {"rcond", num(fit.diagnostics.rcond)},
+                      {"fell_back", info.fellBack},
+                      {"notes", run.result.notes},
+                      {"spec", nlohmann::json::parse(modelSpecToJson(spec))},
+                      {"seconds", run.seconds}};
+  j["candidates"] = candidatesJson(info);
+  if (!info.criterion.empty()) {
+    j["criterion"] = info.criterion;
+    j["selection_rule"] = info.rule;
+    j["threshold"] = num(info.threshold);
+    j["folds"] = info.folds;
+    j["fold_seed"] = info.foldSeed;
+    j["chosen_candidate"] = info.chosen;
+  }
+  std::printf("%s\n", j.dump(2).c_str());
+}
+
+void printCandidateTable(const SelectionInfo& info, bool withTracks) {
+  std::printf("  model selection by %s (%d folds, seed %llu), rule %s:\n", info.criterion.c_str(),
+              info.folds, static_cast<unsigned long long>(info.foldSeed), info.rule.c_str());
+  std::printf("    %-26s %-10s %-10s %-9s %-8s %-9s %-9s %-6s%s\n", "model", "R^2", "smoothing",
+              "held-out", "+-se", "p95", "max", "dof", withTracks ? " tracks" : "");
+  for (std::size_t i = 0; i < info.candidates.size(); ++i) {
+    const auto& c = info.candidates[i];
+    std::printf("    %-26s %-10.4g %-10.4g %-9.4g %-8.2g %-9.4g %-9.4g %-6.1f", c.model.c_str(), c.r2,
+                c.smoothing, c.heldOutMean, c.heldOutSe, c.heldOutP95, c.heldOutMax, c.effectiveDof);
+    if (withTracks) std::printf(" %-7.4g", c.trackDeviation);
+    std::printf("%s\n", long(i) == info.chosen ? "  <- chosen" : "");
+  }
+}
+
+void printFitText(const FitRequest& req, const FitRun& run) {
+  const ModelSpec& spec = run.result.spec;
+  const SelectionInfo& info = run.result.record;
+  const FitResult& fit = run.result.fit;
+  const char* u = unitName(run.snapshot.unit);
+  const double h = run.problem.meanNearestNeighbour();
+  for (const std::string& note : run.result.notes) std::fprintf(stderr, "fieldcal-cli fit: %s\n", note.c_str());
+  std::printf("fit %s: %zu nodes, units %s, mean node spacing h = %.4g %s\n", req.snapshotPath.c_str(),
+              run.problem.size(), u, h, u);
+  std::printf("  model: %s\n", describeSpec(spec, u, h).c_str());
+  if (!info.candidates.empty()) printCandidateTable(info, run.tracks.has_value());
+  for (const std::string& note : run.result.notes) std::printf("  note: %s\n", note.c_str());
+  if (spec.form.value == ModelForm::Interpolant)
+    std::printf("  leave-one-out RMS error %.4g %s; node residual %.3g; rcond %.3g\n", info.loocvRms, u,
+                fit.diagnostics.maxNodeResidual, fit.diagnostics.rcond);
+  if (fit.model.orientation) std::printf("  orientation error field fitted too (same basis)\n");
+  else if (run.problem.hasOrientations())
+    std::printf("  orientations pass through uncorrected (%s)\n", modelFormName(spec.form.value));
+  std::printf("  wrote %s (%.3f s)\n", req.output.c_str(), run.seconds);
+}
 
 }  // namespace
 
 int cmdFit(int argc, char** argv) {
   return guarded("fieldcal-cli fit", kUsage, [&]() -> int {
-    Args args(argc, argv, kFirstOption,
-              {{"output", true, "o"}, {"model", true, ""}, {"kernel", true, ""}, {"mu", true, ""},
-               {"r2", true, ""}, {"tracks", true, ""}, {"target", true, ""}, {"poly", true, ""},
-               {"smoothing", true, ""}, {"selection-rule", true, ""}, {"folds", true, ""},
-               {"fold-seed", true, ""}, {"json", false, ""}});
-    if (printHelpIfAsked(args, kUsage)) return 0;
-    if (args.positionals().size() != 1) throw UsageError("expected one SNAPSHOT.csv");
-    auto output = args.value("output");
-    if (!output || output->empty()) throw UsageError("missing -o CAL.json");
-    const ModelSpec request = specFromArgs(args);
-
-    const std::string& path = args.positionals()[0];
-    Snapshot snap = readSnapshotFile(path);
-    std::optional<TrackSet> tracks;
-    if (auto t = args.value("tracks")) {
-      tracks = readTracksFile(*t);
-      convertUnits(*tracks, snap.unit);
-    }
-    if (request.method == R2Method::Tracks && !tracks) throw UsageError("--r2 tracks needs --tracks TRACKS.csv");
-    if (args.has("selection-rule") && tracks)
-      throw UsageError("--selection-rule applies to the cross-validated choice; with --tracks the "
-                       "smallest track deviation chooses");
-
-    const char* u = unitName(snap.unit);
-    auto t0 = std::chrono::steady_clock::now();
-    // With orientations the orientation error is fitted too; planar nodes get the tail
-    // in their plane (fit.h).
-    FitProblem problem = makeFitProblem(snap);
-    RecommendOptions options;
-    options.tracks = tracks ? &*tracks : nullptr;
-    options.units = u;
-    const RecommendedFit result = recommendFit(problem, request, options);
-    double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
-    Calibration cal = makeCalibration(result, snap.unit, makeProvenance(path, snap.sha256));
-    writeCalibrationFile(cal, *output);
-
-    const ModelSpec& spec = result.spec;
-    const FitOptions opt = spec.fitOptions();
-    const SelectionInfo& info = result.record;
-    const FitResult& fit = result.fit;
-    double h = problem.meanNearestNeighbour();
-    if (args.flag("json")) {
-      nlohmann::json j = {{"output", *output},
-                          {"nodes", problem.size()},
-                          {"units", u},
-                          {"model_form", modelFormName(spec.form.value)},
-                          {"model", modelName(spec)},
-                          {"description", describeSpec(spec, u, h)},
-                          {"kernel", opt.kernel.name()},
-                          {"mu", opt.kernel.exponent},
-                          {"target", targetName(opt.target)},
-                          {"poly", polyName(opt.poly)},
-                          {"tail_in_plane", spec.tailInPlane},
-                          {"smoothing", opt.smoothing},
-                          {"r2", opt.r2},
-                          {"r_over_h", std::sqrt(opt.r2) / h},
-                          {"r2_method", info.method},
-                          {"mean_node_spacing", h},
-                          {"loocv_rms", num(info.loocvRms)},
-                          {"max_node_residual", num(fit.diagnostics.maxNodeResidual)},
-                          {"rcond", num(fit.diagnostics.rcond)},
-                          {"fell_back", info.fellBack},
-                          {"notes", result.notes},
-                          {"spec", nlohmann::json::parse(modelSpecToJson(spec))},
-                          {"seconds", seconds}};
-      nlohmann::json cands = nlohmann::json::array();
-      for (const auto& c : info.candidates)
-        cands.push_back({{"model", c.model}, {"form", c.form}, {"r2", c.r2}, {"smoothing", c.smoothing},
-                         {"held_out_mean", num(c.heldOutMean)}, {"held_out_se", num(c.heldOutSe)},
-                         {"held_out_p95", num(c.heldOutP95)}, {"held_out_max", num(c.heldOutMax)},
-                         {"paired_se", num(c.pairedSe)}, {"loocv_mean", num(c.loocvMean)},
-                         {"loocv_rms", num(c.loocvRms)}, {"effective_dof", num(c.effectiveDof)},
-                         {"track_deviation", num(c.trackDeviation)}});
-      j["candidates"] = cands;
-      if (!info.criterion.empty()) {
-        j["criterion"] = info.criterion;
-        j["selection_rule"] = info.rule;
-        j["threshold"] = num(info.threshold);
-        j["folds"] = info.folds;
-        j["fold_seed"] = info.foldSeed;
-        j["chosen_candidate"] = info.chosen;
-      }
-      std::printf("%s\n", j.dump(2).c_str());
-    } else {
-      for (const std::string& note : result.notes) std::fprintf(stderr, "fieldcal-cli fit: %s\n", note.c_str());
-      std::printf("fit %s: %zu nodes, units %s, mean node spacing h = %.4g %s\n", path.c_str(),
-                  problem.size(), u, h, u);
-      std::printf("  model: %s\n", describeSpec(spec, u, h).c_str());
-      if (!info.candidates.empty()) {
-        std::printf("  model selection by %s (%d folds, seed %llu), rule %s:\n", info.criterion.c_str(),
-                    info.folds, static_cast<unsigned long long>(info.foldSeed), info.rule.c_str());
-        std::printf("    %-26s %-10s %-10s %-9s %-8s %-9s %-9s %-6s%s\n", "model", "R^2", "smoothing",
-                    "held-out", "+-se", "p95", "max", "dof", tracks ? " tracks" : "");
-        for (std::size_t i = 0; i < info.candidates.size(); ++i) {
-          const auto& c = info.candidates[i];
-          std::printf("    %-26s %-10.4g %-10.4g %-9.4g %-8.2g %-9.4g %-9.4g %-6.1f", c.model.c_str(), c.r2,
-                      c.smoothing, c.heldOutMean, c.heldOutSe, c.heldOutP95, c.heldOutMax, c.effectiveDof);
-          if (tracks) std::printf(" %-7.4g", c.trackDeviation);
-          std::printf("%s\n", long(i) == info.chosen ? "  <- chosen" : "");
-        }
-      }
-      for (const std::string& note : result.notes) std::printf("  note: %s\n", note.c_str());
-      if (spec.form.value == ModelForm::Interpolant)
-        std::printf("  leave-one-out RMS error %.4g %s; node residual %.3g; rcond %.3g\n", info.loocvRms, u,
-                    fit.diagnostics.maxNodeResidual, fit.diagnostics.rcond);
-      if (fit.model.orientation) std::printf("  orientation error field fitted too (same basis)\n");
-      else if (problem.hasOrientations()) std::printf("  orientations pass through uncorrected (%s)\n",
-                                                      modelFormName(spec.form.value));
-      std::printf("  wrote %s (%.3f s)\n", output->c_str(), seconds);
-    }
+    FitRequest req;
+    if (!parseFit(argc, argv, req)) return 0;
+    const FitRun run = chooseFit(req);
+    writeCalibrationFile(makeCalibration(run.result, run.snapshot.unit,
+                                         makeProvenance(req.snapshotPath, run.snapshot.sha256)),
+                         req.output);
+    if (req.json) printFitJson(req, run);
+    else printFitText(req, run);
     return 0;
   });
 }

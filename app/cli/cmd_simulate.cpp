@@ -72,48 +72,49 @@ std::string canonicalCommand(const sim::SiteOptions& o) {
 
 int cmdSimulate(int argc, char** argv) {
   return guarded("fieldcal-cli simulate", kUsage, [&]() -> int {
-    Args args(argc, argv, kFirstOption,
-              {{"profile", true, ""},
-               {"seed", true, ""},
-               {"output", true, "o"},
-               {"lattice", true, ""},
-               {"samples", true, ""},
-               {"placement-sd", true, ""},
-               {"noise", true, ""},
-               {"tracks", true, ""},
-               {"track-points", true, ""},
-               {"no-metal", false, ""},
-               {"room", true, ""}});
-    if (printHelpIfAsked(args, kUsage)) return 0;
-    if (!args.positionals().empty())
-      throw UsageError("unexpected argument '" + args.positionals()[0] + "'");
+    std::vector<std::string> extra;
+    OptionText profile, seedText, out, lattice, samplesText, placementSd, noise, tracksText, pointsText, roomText;
+    bool noMetal = false;
+    CommandLine cl(kUsage);
+    cl.positionals(extra);
+    cl.option("--profile", profile);
+    cl.option("--seed", seedText);
+    cl.option("-o,--output", out);
+    cl.option("--lattice", lattice);
+    cl.option("--samples", samplesText);
+    cl.option("--placement-sd", placementSd);
+    cl.option("--noise", noise);
+    cl.option("--tracks", tracksText);
+    cl.option("--track-points", pointsText);
+    cl.flag("--no-metal", noMetal);
+    cl.option("--room", roomText);
+    if (!cl.parse(argc, argv, kFirstOption)) return 0;
+    if (!extra.empty()) throw UsageError("unexpected argument '" + extra[0] + "'");
     sim::SiteOptions o;
-    const auto profile = args.value("profile");
     if (!profile) throw UsageError("--profile ac|dc is required");
     if (!sim::parseProfile(*profile, o.profile)) throw UsageError("--profile must be ac or dc");
-    const auto out = args.value("output");
     if (!out || out->empty()) throw UsageError("-o DIR is required");
-    const long seed = args.integer("seed").value_or(1);
+    const long seed = integerOption("seed", seedText).value_or(1);
     if (seed < 0) throw UsageError("--seed must be >= 0");
     o.seed = static_cast<std::uint64_t>(seed);
-    if (args.has("lattice")) o.lattice = parseLattice(*args.value("lattice"));
-    const long samples = args.integer("samples").value_or(o.samples);
+    if (lattice) o.lattice = parseLattice(*lattice);
+    const long samples = integerOption("samples", samplesText).value_or(o.samples);
     if (samples < 1 || samples > 100000) throw UsageError("--samples must be between 1 and 100000");
     o.samples = static_cast<int>(samples);
-    o.placementSd = args.number("placement-sd").value_or(o.placementSd);
+    o.placementSd = numberOption("placement-sd", placementSd).value_or(o.placementSd);
     if (o.placementSd < 0.0 || o.placementSd > 50.0)
       throw UsageError("--placement-sd must be between 0 and 50 cm");
-    o.noise = args.number("noise").value_or(o.noise);
+    o.noise = numberOption("noise", noise).value_or(o.noise);
     if (o.noise < 0.0 || o.noise > 0.1) throw UsageError("--noise must be between 0 and 0.1");
-    const long tracks = args.integer("tracks").value_or(o.tracksPerAxis);
+    const long tracks = integerOption("tracks", tracksText).value_or(o.tracksPerAxis);
     if (tracks < 0 || tracks > 100) throw UsageError("--tracks must be between 0 and 100");
     o.tracksPerAxis = static_cast<int>(tracks);
-    const long points = args.integer("track-points").value_or(o.trackPoints);
+    const long points = integerOption("track-points", pointsText).value_or(o.trackPoints);
     if (points < 2 || points > 100000)
       throw UsageError("--track-points must be between 2 and 100000");
     o.trackPoints = static_cast<int>(points);
-    o.metal = !args.flag("no-metal");
-    const long room = args.integer("room").value_or(0);
+    o.metal = !noMetal;
+    const long room = integerOption("room", roomText).value_or(0);
     if (room < 0) throw UsageError("--room must be >= 0");
     o.arrangement = static_cast<std::uint64_t>(room);
 

@@ -1,6 +1,7 @@
-// fieldcal-cli trustmap: where to trust a calibration (issue 6 §3), as a slice through
-// tracker space: the estimated correction error (leave-one-out at the nodes, spread by
-// inverse-distance weighting), the distance beyond the nodes' hull and the fold flag.
+// fieldcal-cli trustmap: where to trust a calibration (docs/METHOD.md "The trust map"),
+// as a slice through tracker space: the estimated correction error (leave-one-out at the
+// nodes, spread by inverse-distance weighting), the distance beyond the nodes' hull and the
+// fold flag.
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -68,21 +69,28 @@ void checkSameNodes(const Calibration& cal, const Snapshot& snap, const std::str
 
 int cmdTrustmap(int argc, char** argv) {
   return guarded("fieldcal-cli trustmap", kUsage, [&]() -> int {
-    Args args(argc, argv, kFirstOption,
-              {{"output", true, "o"}, {"axis", true, ""}, {"at", true, ""}, {"position", true, ""},
-               {"cells", true, ""}, {"json", false, ""}});
-    if (printHelpIfAsked(args, kUsage)) return 0;
-    if (args.positionals().size() != 2) throw UsageError("expected CAL.json SNAPSHOT.csv");
-    auto output = args.value("output");
+    std::vector<std::string> files;
+    OptionText output, axisText, at, position, cellsText;
+    bool json = false;
+    CommandLine cl(kUsage);
+    cl.positionals(files);
+    cl.option("-o,--output", output);
+    cl.option("--axis", axisText);
+    cl.option("--at", at);
+    cl.option("--position", position);
+    cl.option("--cells", cellsText);
+    cl.flag("--json", json);
+    if (!cl.parse(argc, argv, kFirstOption)) return 0;
+    if (files.size() != 2) throw UsageError("expected CAL.json SNAPSHOT.csv");
     if (!output || output->empty()) throw UsageError("missing -o MAP.csv");
-    const int axis = parseAxis(args.valueOr("axis", "z"));
-    const double fraction = args.number("at").value_or(0.5);
+    const int axis = parseAxis(axisText.value_or("z"));
+    const double fraction = numberOption("at", at).value_or(0.5);
     if (!(fraction >= 0.0 && fraction <= 1.0)) throw UsageError("--at must be between 0 and 1");
-    if (args.has("at") && args.has("position")) throw UsageError("give --at or --position, not both");
-    const long cells = args.integer("cells").value_or(64);
+    if (at && position) throw UsageError("give --at or --position, not both");
+    const long cells = integerOption("cells", cellsText).value_or(64);
     if (cells < 2 || cells > 2000) throw UsageError("--cells must be between 2 and 2000");
 
-    const std::string calPath = args.positionals()[0], snapPath = args.positionals()[1];
+    const std::string calPath = files[0], snapPath = files[1];
     Calibration cal = readCalibrationFile(calPath);
     Snapshot snap = readSnapshotFile(snapPath);
     convertUnits(snap, cal.unit);
@@ -95,7 +103,7 @@ int cmdTrustmap(int argc, char** argv) {
     Corrector corrector(cal.model);
     TrustEstimator trust(corrector);
     SliceSpec spec = defaultSliceSpec(problem, axis, fraction, int(cells));
-    if (auto v = args.number("position")) spec.position = *v;
+    if (auto v = numberOption("position", position)) spec.position = *v;
     TrustSlice slice = computeTrustSlice(errors, trust, spec);
 
     std::string csv = "# fieldcal trust map of " + calPath + ": slice " +
@@ -132,7 +140,7 @@ int cmdTrustmap(int argc, char** argv) {
 
     const char* u = unitName(cal.unit);
     const std::size_t n = slice.estimatedError.size();
-    if (args.flag("json")) {
+    if (json) {
       nlohmann::json j = {{"output", *output},
                           {"units", u},
                           {"axis", std::string(1, "xyz"[axis])},

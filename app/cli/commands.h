@@ -9,7 +9,6 @@ int cmdCorrect(int argc, char** argv);
 int cmdEvaluate(int argc, char** argv);
 int cmdCompare(int argc, char** argv);
 int cmdSimulate(int argc, char** argv);
-int cmdBench(int argc, char** argv);
 int cmdTrustmap(int argc, char** argv);
 
 // argv[0] is the program, argv[1] the subcommand; options start at argv[2].

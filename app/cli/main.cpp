@@ -1,10 +1,11 @@
-// fieldcal-cli: dispatches to the subcommands in cmd_*.cpp.
+// fieldcal-cli: dispatches to the subcommands in cmd_*.cpp, which parse their options with
+// CLI11 (command_line.h).
 #include <cstdio>
 #include <cstring>
 #include <string>
 
 #include "commands.h"
-#include "fieldcal/version.h"
+#include "fieldcal/io/calibration.h"
 
 namespace {
 struct Command {
@@ -20,14 +21,13 @@ const Command kCommands[] = {
     {"compare", fieldcal::cli::cmdCompare, "repeatability statistics of two snapshots"},
     {"trustmap", fieldcal::cli::cmdTrustmap, "estimated error, hull and folds on a slice: where to trust it"},
     {"simulate", fieldcal::cli::cmdSimulate, "write a physically simulated site (snapshot + tracks)"},
-    {"bench", fieldcal::cli::cmdBench, "time fitting and correction beside a direct-sum baseline"},
 };
 
 void usage(FILE* out) {
   std::fprintf(out,
-               "fieldcal-cli %s: distortion correction for electromagnetic trackers\n\n"
+               "fieldcal-cli (%s): distortion correction for electromagnetic trackers\n\n"
                "usage: fieldcal-cli SUBCOMMAND [OPTIONS]   (fieldcal-cli SUBCOMMAND --help)\n\n",
-               fieldcal::kVersion);
+               fieldcal::toolVersionString().c_str());
   for (const auto& c : kCommands) std::fprintf(out, "  %-10s %s\n", c.name, c.summary);
 }
 }  // namespace
@@ -43,7 +43,8 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (sub == "--version" || sub == "version") {
-    std::printf("fieldcal-cli %s\n", fieldcal::kVersion);
+    // The string the calibration files record as their tool_version, and the app shows.
+    std::printf("%s\n", fieldcal::toolVersionString().c_str());
     return 0;
   }
   for (const auto& c : kCommands)

@@ -3,14 +3,14 @@
 
 For each N, writes one synthetic snapshot (a jittered lattice over a 240 cm cave with a
 smooth warp), then times on exactly those nodes and the same R^2:
-  - fieldcal: `fieldcal-cli bench --snapshot FILE --r2 R2 --json` (fit = one LU solve,
+  - fieldcal: `fieldcal-bench --snapshot FILE --r2 R2 --json` (fit = one LU solve,
     correct = one reading at a time through the real corrector, batch on 1 thread);
   - SciPy: RBFInterpolator(P, Q - P, kernel="multiquadric", epsilon=1/R, degree=1) —
     the same interpolant up to SciPy's sign/scale convention for the multiquadric
     (-sqrt(1 + (r/R)^2) = -sqrt(r^2 + R^2)/R): fit = the constructor, batch = one call on
     M points, single = calls on one point each.
 and prints the ratios. Needs python3-scipy (Debian); run with the Debian python3:
-    /usr/bin/python3 tests/bench/compare_scipy.py build/app/cli/fieldcal-cli [N ...]
+    /usr/bin/python3 tests/bench/compare_scipy.py build/tests/bench/fieldcal-bench [N ...]
 Single-threaded BLAS for both unless FIELDCAL_BENCH_THREADS is set.
 """
 import json
@@ -55,7 +55,7 @@ def best(f, repeats=3):
 
 
 def main():
-    cli = sys.argv[1]
+    bench = sys.argv[1]
     sizes = [int(a) for a in sys.argv[2:]] or [144, 500, 1000, 4000]
     rng = np.random.default_rng(5)
     print("threads per library: %s" % threads)
@@ -74,7 +74,7 @@ def main():
                 for a, b in zip(true, meas):
                     f.write("%r,%r,%r,%r,%r,%r\n" % (*a, *b))
             points = 20000 if n <= 1000 else 4000
-            out = subprocess.run([cli, "bench", "--snapshot", path, "--r2", repr(r2),
+            out = subprocess.run([bench, "--snapshot", path, "--r2", repr(r2),
                                   "--points", str(points), "--json"],
                                  check=True, capture_output=True, text=True).stdout
             fc = json.loads(out)

@@ -21,6 +21,3 @@ add_test(NAME consumer.c_api_installed
           ${CMAKE_CURRENT_BINARY_DIR}/work-consumer $<TARGET_FILE:fieldcal-cli>)
 set_tests_properties(consumer.c_api_installed PROPERTIES TIMEOUT 300)
 
-# bench runs end to end and prints the contract's JSON keys (no timing thresholds).
-add_test(NAME cli.bench_json
-  COMMAND ${BASH} -c "$<TARGET_FILE:fieldcal-cli> bench --centers 64 --points 2000 --json | python3 -c 'import json,sys; d=json.load(sys.stdin); assert all(k in d for k in (\"centers\",\"points\",\"ns_per_point\",\"threads\",\"fit_ms\")) and d[\"baseline_max_rel_diff\"] < 1e-9, d'")

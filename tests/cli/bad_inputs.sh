@@ -66,10 +66,25 @@ expect_error "calibration is a directory" "is a directory" "$CLI" correct adir i
 # Bad rows in correct's input, and the output file left intact.
 echo "previous output" > keep.csv
 printf 'x,y,z\n1,2,3\n4,five,6\n' > bad_row.csv
-expect_error "correct bad row" "bad_row.csv:3:3: expected a finite number in column 'y'" "$CLI" correct cal.json bad_row.csv -o keep.csv
+expect_error "correct bad row" "bad_row.csv:3:3: expected a number in column 'y', got 'five'" "$CLI" correct cal.json bad_row.csv -o keep.csv
 checks=$((checks + 1)); [ "$(cat keep.csv)" = "previous output" ] || fail "correct clobbered keep.csv"
 printf 'a,b,c\n1,2,3\n' > no_xyz.csv
-expect_error "correct without x,y,z" "no_xyz.csv:1: missing column 'x'" "$CLI" correct cal.json no_xyz.csv
+expect_error "correct without x,y,z" "no_xyz.csv:1: missing required column 'x'" "$CLI" correct cal.json no_xyz.csv
+# correct reads with the snapshot reader's CSV dialect, so it refuses what fit refuses, in
+# the same words at the same line and column.
+printf 'x,y,z\n1,2,3\n4,5\n' > short_xyz.csv
+expect_error "correct short row" "short_xyz.csv:3:4: expected 3 fields, got 2" "$CLI" correct cal.json short_xyz.csv
+printf 'x,y,z\n1,"2,3\n' > open_quote.csv
+expect_error "correct unterminated quote" "open_quote.csv:2:3: unterminated quoted field" "$CLI" correct cal.json open_quote.csv
+printf 'x,y,x\n1,2,3\n' > dup_x.csv
+expect_error "correct duplicate column" "dup_x.csv:1:5: duplicate column 'x' in header" "$CLI" correct cal.json dup_x.csv
+printf '# units: parsecs\nx,y,z\n1,2,3\n' > parsecs.csv
+expect_error "correct unknown units" "parsecs.csv:1:10: unknown units 'parsecs'" "$CLI" correct cal.json parsecs.csv
+printf 'x,y,z\n1,2,inf\n' > inf_xyz.csv
+expect_error "correct non-finite" "inf_xyz.csv:2:5: non-finite value in column 'z'" "$CLI" correct cal.json inf_xyz.csv
+expect_error "correct binary" "garbage.csv" "$CLI" correct cal.json garbage.csv
+expect_error "correct binary is called binary" "binary data" "$CLI" correct cal.json garbage.csv
+expect_error "correct empty input" "empty.csv: file is empty" "$CLI" correct cal.json empty.csv
 expect_error "evaluate missing tracks" "nope.csv: cannot open" "$CLI" evaluate cal.json nope.csv
 expect_error "compare bad B" "words.csv:10:7" "$CLI" compare good.csv words.csv
 
@@ -77,8 +92,20 @@ expect_error "compare bad B" "words.csv:10:7" "$CLI" compare good.csv words.csv
 "$CLI" fit good.csv > /dev/null 2>&1; rc=$?; checks=$((checks + 1)); [ $rc -eq 2 ] || fail "fit without -o: exit $rc, expected 2"
 "$CLI" fit good.csv -o x.json --r2 banana > /dev/null 2>&1; rc=$?; checks=$((checks + 1)); [ $rc -eq 2 ] || fail "bad --r2: exit $rc"
 "$CLI" fit good.csv -o x.json --frobnicate > /dev/null 2>&1; rc=$?; checks=$((checks + 1)); [ $rc -eq 2 ] || fail "unknown option: exit $rc"
+expect_error "unknown option named" "fieldcal-cli fit: unknown option '--frobnicate'" "$CLI" fit good.csv -o x.json --frobnicate
+expect_error "option without its value" "option --r2 needs a value" "$CLI" fit good.csv -o x.json --r2
+expect_error "flag given a value" "option --json takes no value" "$CLI" fit good.csv -o x.json --json=yes
+expect_error "bad number" "--bins needs an integer, got 'many'" "$CLI" compare good.csv good.csv --bins many
+expect_error "extra argument" "unexpected argument 'extra'" "$CLI" simulate --profile ac -o sim extra
+checks=$((checks + 1)); [ ! -e x.json ] || fail "no file written on a usage error"
 "$CLI" nosuch > /dev/null 2>&1; rc=$?; checks=$((checks + 1)); [ $rc -eq 2 ] || fail "unknown subcommand: exit $rc"
-for sub in fit correct evaluate compare; do
+for sub in fit correct evaluate compare trustmap simulate; do
   checks=$((checks + 1)); "$CLI" $sub --help | grep -q "usage: fieldcal-cli $sub" || fail "$sub --help"
+  checks=$((checks + 1)); "$CLI" $sub -h | grep -q "usage: fieldcal-cli $sub" || fail "$sub -h"
 done
+# The version is the one the calibration files record as their tool_version.
+checks=$((checks + 1))
+want=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["provenance"]["tool_version"])' cal.json)
+[ "$("$CLI" --version)" = "$want" ] || fail "--version prints '$("$CLI" --version)', the files record '$want'"
+checks=$((checks + 1)); [[ "$want" == "fieldcal "* ]] || fail "tool_version is '$want'"
 finish

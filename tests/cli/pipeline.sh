@@ -106,6 +106,21 @@ worst = max(max(abs(float(r["y"]) - 100), abs(float(r["z"]) - 120)) for r in row
 print("worst corrected deviation on the readings line: %.4f cm" % worst)
 assert worst < 1.0
 PY
+# A quote inside an unquoted field is an ordinary character (the CSV dialect of the
+# snapshot reader): `12" ruler` passes through untouched, and the reading is corrected as
+# the same reading without the note.
+python3 - <<'PY'
+rows = [l.rstrip("\n").split(",") for l in open("readings.csv")][1:4]
+with open("ruler.csv", "w") as f, open("ruler_plain.csv", "w") as g:
+    f.write("x,y,z,note\n"); g.write("x,y,z\n")
+    for r in rows:
+        f.write("%s,%s,%s,12\" ruler\n" % (r[1], r[2], r[3])); g.write("%s,%s,%s\n" % (r[1], r[2], r[3]))
+PY
+expect_ok "correct a pass-through field with a quote" "$CLI" correct cal.json ruler.csv -o ruler_out.csv
+checks=$((checks + 1)); [ "$(grep -c ',12" ruler$' ruler_out.csv)" -eq 3 ] || fail "12\" ruler passes through: $(cat ruler_out.csv)"
+checks=$((checks + 1))
+"$CLI" correct cal.json ruler_plain.csv > ruler_plain_out.csv
+[ "$(tail -n +2 ruler_out.csv | sed 's/,12" ruler$//')" = "$(tail -n +2 ruler_plain_out.csv)" ] || fail "the note changes the correction"
 # stdin and stdout, and the same numbers as from a file.
 checks=$((checks + 1)); "$CLI" correct cal.json - < readings.csv | cmp -s - corrected.csv || fail "stdin path differs from file path"
 checks=$((checks + 1)); "$CLI" correct cal.json < readings.csv | cmp -s - corrected.csv || fail "implicit stdin differs"
@@ -145,7 +160,6 @@ d = json.load(sys.stdin)["overall"]["angle_deg"]
 print("orientation error along the tracks: max %.2f -> %.2f deg, rms %.2f -> %.2f" % (
     d["before"]["max"], d["after"]["max"], d["before"]["rms"], d["after"]["rms"]))
 assert d["after"]["rms"] < d["before"]["rms"] / 5' || fail "orientation error drops 5x (rms)"
-checks=$((checks + 1))
 python3 - "$SAMPLE/snapshot.csv" > nodes_pose.csv <<'PY'
 import csv, sys
 rows = [r for r in csv.DictReader(l for l in open(sys.argv[1]) if not l.startswith("#"))]
@@ -157,6 +171,7 @@ PY
 # Exactness at the nodes is a property of interpolation: the default may smooth, so fix an
 # interpolating model (r3, no smoothing) for this check.
 expect_ok "fit sample, interpolating" "$CLI" fit "$SAMPLE/snapshot.csv" -o pose_exact.json --kernel r3 --smoothing 0
+checks=$((checks + 1))
 "$CLI" correct pose_exact.json nodes_pose.csv | python3 -c '
 import csv, math, sys
 worst = 0

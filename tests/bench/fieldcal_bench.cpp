@@ -1,5 +1,7 @@
-// fieldcal-cli bench: times the real corrector (the code path of `correct` and the C API)
-// and the fit on synthetic data, beside the plain vectorised direct-sum baseline.
+// fieldcal-bench, a developer tool (built with the tests, not installed): times the real
+// corrector (the code path of `fieldcal-cli correct` and the C API) and the fit on
+// synthetic data, beside the plain vectorised direct-sum baseline of baseline_direct_sum.h.
+// It was `fieldcal-cli bench`; the options and the output are the same.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -12,17 +14,17 @@
 
 #include "baseline_direct_sum.h"
 #include "cli_common.h"
-#include "commands.h"
 #include "fieldcal/runtime/corrector.h"
 #include "fieldcal/model/fit.h"
 #include "fieldcal/select/r2_select.h"
 #include "fieldcal/io/snapshot.h"
 
-namespace fieldcal::cli {
+using namespace fieldcal;
+using namespace fieldcal::cli;
 
 namespace {
 const char* kUsage =
-    "usage: fieldcal-cli bench [--centers N] [--points M] [--threads T] [--json]\n"
+    "usage: fieldcal-bench [--centers N] [--points M] [--threads T] [--json]\n"
     "\n"
     "Times, on a synthetic site with N nodes (default 144) and M readings (default 200000):\n"
     "fitting (one LU solve) and one leave-one-out evaluation; correcting readings one at a\n"
@@ -84,24 +86,33 @@ void syntheticSite(int n, std::vector<Eigen::Vector3d>& meas, std::vector<Eigen:
 }
 }  // namespace
 
-int cmdBench(int argc, char** argv) {
-  return guarded("fieldcal-cli bench", kUsage, [&]() -> int {
-    Args args(argc, argv, kFirstOption,
-              {{"centers", true, ""}, {"points", true, ""}, {"threads", true, ""}, {"json", false, ""}, {"simd", true, ""},
-               {"snapshot", true, ""}, {"r2", true, ""}});
-    if (printHelpIfAsked(args, kUsage)) return 0;
-    if (!args.positionals().empty()) throw UsageError("bench takes no positional arguments");
-    long n = args.integer("centers").value_or(144);
-    long m = args.integer("points").value_or(200000);
-    long threads = args.integer("threads").value_or(1);
+int main(int argc, char** argv) {
+  return guarded("fieldcal-bench", kUsage, [&]() -> int {
+    std::vector<std::string> extra;
+    OptionText centers, points, threadsText, simd, snapshot, r2;
+    bool json = false;
+    CommandLine cl(kUsage);
+    cl.positionals(extra);
+    cl.option("--centers", centers);
+    cl.option("--points", points);
+    cl.option("--threads", threadsText);
+    cl.flag("--json", json);
+    cl.option("--simd", simd);
+    cl.option("--snapshot", snapshot);
+    cl.option("--r2", r2);
+    if (!cl.parse(argc, argv, 1)) return 0;
+    if (!extra.empty()) throw UsageError("bench takes no positional arguments");
+    long n = integerOption("centers", centers).value_or(144);
+    long m = integerOption("points", points).value_or(200000);
+    long threads = integerOption("threads", threadsText).value_or(1);
     if (n < 8 || n > 20000) throw UsageError("--centers must be between 8 and 20000");
     if (m < 1 || m > 100000000) throw UsageError("--points must be between 1 and 1e8");
     if (threads < 0 || threads > 1024) throw UsageError("--threads must be between 0 and 1024");
     unsigned usedThreads = threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : unsigned(threads);
 
     std::vector<Eigen::Vector3d> meas, truth;
-    if (auto snapPath = args.value("snapshot")) {
-      Snapshot snap = readSnapshotFile(*snapPath);
+    if (snapshot) {
+      Snapshot snap = readSnapshotFile(*snapshot);
       meas = snap.measuredPoints();
       truth = snap.truePoints();
       n = long(meas.size());
@@ -120,13 +131,13 @@ int cmdBench(int argc, char** argv) {
     FitProblem problem(meas, truth);
     FitOptions opt;
     double h = problem.meanNearestNeighbour();
-    opt.r2 = args.number("r2").value_or(h * h);
+    opt.r2 = numberOption("r2", r2).value_or(h * h);
     if (!(opt.r2 > 0)) throw UsageError("--r2 must be positive");
     FitResult fit = problem.fit(opt);
     double fitMs = 1e3 * timeBest([&] { (void)problem.fit(opt); }, repeats, minSeconds);
     double looMs = n <= 5000 ? 1e3 * timeBest([&] { (void)problem.leaveOneOut(opt); }, repeats, minSeconds) : -1;
 
-    std::string simdName = args.valueOr("simd", "auto");
+    std::string simdName = simd.value_or("auto");
     SimdLevel level = SimdLevel::Auto;
     if (simdName == "baseline") level = SimdLevel::Baseline;
     else if (simdName == "avx2") level = SimdLevel::Avx2;
@@ -173,7 +184,7 @@ int cmdBench(int argc, char** argv) {
 
     double nsSingle = 1e9 * single / double(m), nsBatch = 1e9 * batch / double(m);
     double nsBase = 1e9 * baseline / double(m);
-    if (args.flag("json")) {
+    if (json) {
       nlohmann::json j = {{"centers", n},
                           {"points", m},
                           {"threads", usedThreads},
@@ -201,5 +212,3 @@ int cmdBench(int argc, char** argv) {
     return 0;
   });
 }
-
-}  // namespace fieldcal::cli
