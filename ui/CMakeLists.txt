@@ -35,6 +35,7 @@ add_library(fieldcal_ui STATIC
   plot_widget.cpp
   plot_widget.h
   control_panel.cpp
+  control_panel_boxes.cpp
   control_panel_models.cpp
   control_panel_spec.cpp
   control_panel.h

@@ -10,17 +10,27 @@
 
 #include <QWidget>
 
+#include "fieldcal/model/model_spec.h"
+
 class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
+class QFormLayout;
+class QGridLayout;
+class QGroupBox;
 class QLabel;
 class QPushButton;
 class QSlider;
 class QTableWidget;
 
+namespace fieldcal {
+struct DeviationStats;
+}
+
 namespace fieldcal::ui {
 
 class Document;
+struct FitState;
 
 class ControlPanel : public QWidget {
   Q_OBJECT
@@ -41,7 +51,10 @@ class ControlPanel : public QWidget {
   QLabel* fitStatusLabel() const { return status_; }
   QLabel* nodeLabel() const { return node_; }
   QLabel* selectionLabel() const { return selection_; }
-  QPushButton* methodButton(const QString& method) const;
+  // The button that chooses R^2 by `method` (Franke, Loocv, Tracks, Auto; null for
+  // Fixed), and "Best model", which chooses the whole model.
+  QPushButton* methodButton(R2Method method) const;
+  QPushButton* bestModelButton() const { return model_; }
   // The parts of the model. Form: auto, interpolant, none, rigid, affine (item data:
   // -1 auto, else the ModelForm); tail: none, constant, linear, linear in plane.
   QComboBox* formBox() const { return form_; }
@@ -79,6 +92,28 @@ class ControlPanel : public QWidget {
   void syncTrustControls();
 
  private:
+  // The constructor's parts (control_panel_boxes.cpp): one builder per group box, top
+  // to bottom, each creating its widgets; then the connections.
+  QGroupBox* buildFitBox();
+  void addR2Rows(QGroupBox* box, QGridLayout* grid);
+  QFormLayout* buildPartsForm(QGroupBox* box);
+  void createPartBoxes(QGroupBox* box);
+  QGridLayout* buildMethodButtons(QGroupBox* box);
+  QGroupBox* buildModelBox();
+  void buildModelTable(QGroupBox* box);
+  QGroupBox* buildTrustBox();
+  QGroupBox* buildDeviationBox();
+  QGroupBox* buildNodeBox();
+  void connectControls();
+  void connectDocument();
+  void showRunningChoice();  // on fitStarted: what the running fit chooses
+  // showFit's parts: the model and the fit, the trust warnings, the deviation table.
+  void showFitSummary(const FitState* state, const QString& unit);
+  void showTrustWarnings(const FitState* state, const QString& unit);
+  void showDeviation(const FitState* state, const QString& unit);
+  void setDeviationRow(int row, const QString& name, const QString& axis, const DeviationStats& before,
+                       const DeviationStats& after);
+
   Document* doc_;
   QSlider* slider_;
   QDoubleSpinBox* spin_;

@@ -58,16 +58,16 @@ class TestModelControls : public QObject {
     QCOMPARE(doc.options().kernel.family, KernelFamily::Polyharmonic);
     QCOMPARE(doc.options().poly, PolyTail::Linear);
     QVERIFY(!panel.r2Slider()->isEnabled());
-    QVERIFY(!panel.methodButton(QStringLiteral("loocv"))->isEnabled());
+    QVERIFY(!panel.methodButton(R2Method::Loocv)->isEnabled());
     QVERIFY(doc.fitState()->ok());
     // Best model frees it again: the default request and the core's choice for it.
-    QTest::mouseClick(panel.methodButton(QStringLiteral("model")), Qt::LeftButton);
+    QTest::mouseClick(panel.bestModelButton(), Qt::LeftButton);
     QCOMPARE(doc.spec(), recommendedSpec());
     QVERIFY(doc.waitForIdle(20000));
     const RecommendedFit core = recommendFit(*doc.problem(), recommendedSpec(), {});
     QCOMPARE(modelName(doc.options()), modelName(core.spec.fitOptions()));
     QCOMPARE(panel.r2Slider()->isEnabled(), core.spec.kernel.value.usesR2());
-    QCOMPARE(panel.methodButton(QStringLiteral("loocv"))->isEnabled(), core.spec.kernel.value.usesR2());
+    QCOMPARE(panel.methodButton(R2Method::Loocv)->isEnabled(), core.spec.kernel.value.usesR2());
     // The boxes show the chosen parts, and say they were chosen.
     QCOMPARE(panel.kernelBox()->currentData().toString(), QString::fromStdString(core.spec.kernel.value.name()));
     QCOMPARE(panel.formBox()->currentIndex(), 0);  // auto

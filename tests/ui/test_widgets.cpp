@@ -121,7 +121,7 @@ class TestWidgets : public QObject {
     QCOMPARE(panel.r2Slider()->value(), panel.r2ToSlider(900.0));
 
     // The automatic buttons ask the core to choose R^2.
-    QTest::mouseClick(panel.methodButton(QStringLiteral("franke")), Qt::LeftButton);
+    QTest::mouseClick(panel.methodButton(R2Method::Franke), Qt::LeftButton);
     QCOMPARE(doc.spec().method, R2Method::Franke);
     QVERIFY(doc.waitForIdle());
     QCOMPARE(doc.options().r2, frankeR2(*doc.problem()));
