@@ -31,6 +31,7 @@ fieldcal_warnings(fieldcal_ui_model)
 
 add_library(fieldcal_ui STATIC
   distortion_view.cpp
+  distortion_view_layers.cpp
   distortion_view.h
   plot_widget.cpp
   plot_widget.h

@@ -15,6 +15,7 @@
 #include <vtkSmartPointer.h>
 
 #include <array>
+#include <vector>
 
 class vtkActor;
 class vtkActor2D;
@@ -25,6 +26,7 @@ class vtkGlyph3D;
 class vtkLookupTable;
 class vtkPointPicker;
 class vtkPolyDataMapper;
+class vtkProp;
 class vtkRenderer;
 class vtkScalarBarActor;
 
@@ -56,7 +58,7 @@ class DistortionView : public QVTKOpenGLNativeWidget {
   Document* document() const { return document_; }
 
   void setLayerVisible(Layer layer, bool visible);
-  bool layerVisible(Layer layer) const { return visible_[static_cast<std::size_t>(layer)]; }
+  bool layerVisible(Layer layer) const;
 
   vtkRenderer* renderer() const;
   vtkGenericOpenGLRenderWindow* vtkWindow() const;
@@ -91,13 +93,70 @@ class DistortionView : public QVTKOpenGLNativeWidget {
   void mouseReleaseEvent(QMouseEvent* event) override;
 
  private:
+  // One layer of the scene, as 3D Slicer's displayable managers keep one per kind of
+  // node: which layer it is (kLayerKeys[layer] names it in the settings and on the
+  // command line), the props it draws and its colour bar, how they are made (once, by
+  // the constructor), filled from the document and shown, and the user's toggle.
+  struct Site;  // the snapshot being shown and its extent (distortion_view_layers.cpp)
+  struct SceneLayer {
+    int layer;  // a Layer, or kPickMarker
+    void (DistortionView::*create)(SceneLayer&);  // makes the props and the bar
+    void (DistortionView::*fill)(const Site*);    // from the document; site null without nodes
+    void (DistortionView::*show)(bool toggled);   // sets the props' visibility
+    std::vector<vtkProp*> props;                  // drawn in this order
+    vtkScalarBarActor* bar = nullptr;             // drawn over the scene, or none
+    bool visible = true;                          // the user's toggle (kLayerDefaultVisible)
+  };
+  // The picked node's marker is drawn like a layer but has no key and no toggle.
+  static constexpr int kPickMarker = LayerCount;
+  static std::vector<SceneLayer> layerTable();
+  SceneLayer& sceneLayer(int layer);
+  const SceneLayer& sceneLayer(int layer) const;
+
+  void setUpRenderer();
   void applyVisibility();
+  void showLegend();
   void requestRender();
   void placeColourBars();
+  void createLegend();
+  void createPicker();
+
+  // Per layer (distortion_view_layers.cpp), in drawing order.
+  void createAxes(SceneLayer& l);
+  void fillAxes(const Site* site);
+  void showAxes(bool toggled);
+  void createTrueLattice(SceneLayer& l);
+  void fillTrueLattice(const Site* site);
+  void showTrueLattice(bool toggled);
+  void createMeasuredLattice(SceneLayer& l);
+  void fillMeasuredLattice(const Site* site);
+  void showMeasuredLattice(bool toggled);
+  void createErrorVectors(SceneLayer& l);
+  void fillErrorVectors(const Site* site);
+  void showErrorVectors(bool toggled);
+  void createTracks(SceneLayer& l);
+  void fillTracks(const Site* site);
+  void showTracks(bool toggled);
+  void createComparison(SceneLayer& l);
+  void fillComparison(const Site* site);
+  void showComparison(bool toggled);
+  void createTransmitter(SceneLayer& l);
+  void fillTransmitter(const Site* site);
+  void showTransmitter(bool toggled);
+  void createPickMarker(SceneLayer& l);
+  void fillPickMarker(const Site* site);
+  void showPickMarker(bool toggled);
+  void createOrientationErrors(SceneLayer& l);
+  void fillOrientationErrors(const Site* site);
+  void showOrientationErrors(bool toggled);
+  void createTrustMap(SceneLayer& l);
+  void fillTrustMap(const Site* site);
+  void showTrustMap(bool toggled);
 
   Document* document_ = nullptr;
   vtkSmartPointer<vtkGenericOpenGLRenderWindow> window_;
   vtkSmartPointer<vtkRenderer> renderer_;
+  std::vector<SceneLayer> layers_;  // layerTable(): every Layer once and the pick marker
   vtkSmartPointer<vtkActor> measured_, true_, arrows_, rawTracks_, correctedTracks_, trueTracks_;
   vtkSmartPointer<vtkActor> otherLattice_, links_, diffNodes_, transmitter_, highlight_, untrusted_;
   vtkSmartPointer<vtkActor> orientation_, trustSurface_, trustHull_, trustFold_, trustFoldSamples_;
@@ -110,7 +169,6 @@ class DistortionView : public QVTKOpenGLNativeWidget {
   vtkSmartPointer<vtkScalarBarActor> errorBar_, diffBar_, orientBar_, trustBar_;
   vtkSmartPointer<vtkCubeAxesActor> axes_;
   vtkSmartPointer<vtkPointPicker> picker_;
-  std::array<bool, LayerCount> visible_{};
   double dash_ = 1.0;
   int picked_ = -1;
   QPoint pressPos_;
