@@ -44,6 +44,7 @@ add_library(fieldcal_ui STATIC
   plot_panel.cpp
   plot_panel.h
   main_window.cpp
+  main_window_menus.cpp
   main_window_settings.cpp
   layer_keys.h
   main_window.h

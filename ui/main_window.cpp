@@ -11,24 +11,20 @@
 #include <QFileInfo>
 #include <QLabel>
 #include <QMenu>
-#include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
 #include <QScrollArea>
 #include <QSettings>
 #include <QStatusBar>
 #include <QTextStream>
-#include <QToolBar>
 
 #include <algorithm>
 #include <cstdio>
-#include <iterator>
 
 #include "control_panel.h"
 #include "distortion_view.h"
 #include "document.h"
 #include "layer_keys.h"
-#include "fieldcal/version.h"
 #include "plot_panel.h"
 #include "sample_data.h"
 #include "window_grab.h"
@@ -62,13 +58,6 @@ QString displayName(const QString& path) {
   return fi.absoluteDir().dirName() + QLatin1Char('/') + fi.fileName();
 }
 
-const char* const kLayerNames[] = {"Measured lattice", "True lattice", "Error vectors", "Tracks",
-                                   "Comparison", "Axes and grid", "Transmitter",
-                                   "Orientation errors", "Trust map"};
-static_assert(std::size(kLayerNames) == DistortionView::LayerCount, "a name for every layer");
-static_assert(std::size(kLayerKeys) == DistortionView::LayerCount, "a key for every layer");
-static_assert(std::size(kLayerDefaultVisible) == DistortionView::LayerCount, "a default for every layer");
-
 }  // namespace
 
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
@@ -83,26 +72,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   view_->setDocument(doc_);
   view_->setMinimumSize(320, 240);
   setCentralWidget(view_);
-
-  panel_ = new ControlPanel(doc_, this);
-  panel_->setObjectName(QStringLiteral("controlPanel"));
-  auto* panelScroll = new QScrollArea(this);
-  panelScroll->setWidget(panel_);
-  panelScroll->setWidgetResizable(true);
-  panelScroll->setFrameShape(QFrame::NoFrame);
-  auto* panelDock = new QDockWidget(tr("Calibration"), this);
-  panelDock->setObjectName(QStringLiteral("calibrationDock"));
-  panelDock->setWidget(panelScroll);
-  panelDock->setMinimumWidth(470);  // the model table's seven columns
-  addDockWidget(Qt::RightDockWidgetArea, panelDock);
-
-  plots_ = new PlotPanel(doc_, this);
-  plots_->setObjectName(QStringLiteral("plotPanel"));
-  auto* plotDock = new QDockWidget(tr("Plots"), this);
-  plotDock->setObjectName(QStringLiteral("plotDock"));
-  plotDock->setWidget(plots_);
-  plots_->setMinimumHeight(230);
-  addDockWidget(Qt::BottomDockWidgetArea, plotDock);
+  QDockWidget* panelDock = createPanelDock();
+  QDockWidget* plotDock = createPlotDock();
   // The calibration dock runs the full height so the deviation table has room.
   setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
 
@@ -116,6 +87,41 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   viewMenu_->addAction(panelDock->toggleViewAction());
   viewMenu_->addAction(plotDock->toggleViewAction());
 
+  connectDocument();
+  setUpSessionSaving();
+  resize(1280, 860);
+  updateTitle();
+  updateActions();
+  updateStatus();
+}
+
+QDockWidget* MainWindow::createPanelDock() {
+  panel_ = new ControlPanel(doc_, this);
+  panel_->setObjectName(QStringLiteral("controlPanel"));
+  auto* panelScroll = new QScrollArea(this);
+  panelScroll->setWidget(panel_);
+  panelScroll->setWidgetResizable(true);
+  panelScroll->setFrameShape(QFrame::NoFrame);
+  auto* panelDock = new QDockWidget(tr("Calibration"), this);
+  panelDock->setObjectName(QStringLiteral("calibrationDock"));
+  panelDock->setWidget(panelScroll);
+  panelDock->setMinimumWidth(470);  // the model table's seven columns
+  addDockWidget(Qt::RightDockWidgetArea, panelDock);
+  return panelDock;
+}
+
+QDockWidget* MainWindow::createPlotDock() {
+  plots_ = new PlotPanel(doc_, this);
+  plots_->setObjectName(QStringLiteral("plotPanel"));
+  auto* plotDock = new QDockWidget(tr("Plots"), this);
+  plotDock->setObjectName(QStringLiteral("plotDock"));
+  plotDock->setWidget(plots_);
+  plots_->setMinimumHeight(230);
+  addDockWidget(Qt::BottomDockWidgetArea, plotDock);
+  return plotDock;
+}
+
+void MainWindow::connectDocument() {
   connect(doc_, &Document::snapshotChanged, this, [this] { updateTitle(); updateActions(); updateStatus(); showFitNotes(); });
   connect(doc_, &Document::tracksChanged, this, &MainWindow::updateActions);
   connect(doc_, &Document::comparisonChanged, this, &MainWindow::updateActions);
@@ -130,22 +136,26 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     layerActions_[DistortionView::TrustMap]->setChecked(doc_->trustMapEnabled());
   });
   connect(view_, &DistortionView::nodePicked, panel_, &ControlPanel::showNode);
-  connect(view_, &DistortionView::nodePicked, this, [this](int index) {
-    const Snapshot* s = doc_->snapshot();
-    if (!s) return;
-    const SnapshotNode& n = s->nodes[static_cast<std::size_t>(index)];
-    const QString u = doc_->unitName();
-    auto v = [](const Eigen::Vector3d& p) {
-      return QStringLiteral("(%1, %2, %3)").arg(p.x(), 0, 'f', 2).arg(p.y(), 0, 'f', 2).arg(p.z(), 0, 'f', 2);
-    };
-    statusBar()->showMessage(tr("Node %1: true %2, measured %3, error %4 %5")
-                                 .arg(index).arg(v(n.truePos), v(n.measPos))
-                                 .arg((n.truePos - n.measPos).norm(), 0, 'f', 2).arg(u));
-  });
+  connect(view_, &DistortionView::nodePicked, this, &MainWindow::showPickedNode);
+}
 
-  // Crash-safe session: the open files and the fit options are written to the settings
-  // shortly after every change, not only on a clean exit, so a killed or crashed window
-  // comes back as it was (restoreSession).
+void MainWindow::showPickedNode(int index) {
+  const Snapshot* s = doc_->snapshot();
+  if (!s) return;
+  const SnapshotNode& n = s->nodes[static_cast<std::size_t>(index)];
+  const QString u = doc_->unitName();
+  auto v = [](const Eigen::Vector3d& p) {
+    return QStringLiteral("(%1, %2, %3)").arg(p.x(), 0, 'f', 2).arg(p.y(), 0, 'f', 2).arg(p.z(), 0, 'f', 2);
+  };
+  statusBar()->showMessage(tr("Node %1: true %2, measured %3, error %4 %5")
+                               .arg(index).arg(v(n.truePos), v(n.measPos))
+                               .arg((n.truePos - n.measPos).norm(), 0, 'f', 2).arg(u));
+}
+
+// Crash-safe session: the open files and the fit options are written to the settings
+// shortly after every change, not only on a clean exit, so a killed or crashed window
+// comes back as it was (restoreSession).
+void MainWindow::setUpSessionSaving() {
   sessionTimer_ = new QTimer(this);
   sessionTimer_->setSingleShot(true);
   sessionTimer_->setInterval(300);
@@ -155,154 +165,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(doc_, &Document::tracksChanged, this, scheduleSave);
   connect(doc_, &Document::comparisonChanged, this, scheduleSave);
   connect(doc_, &Document::specChanged, this, scheduleSave);
-
-  resize(1280, 860);
-  updateTitle();
-  updateActions();
-  updateStatus();
 }
 
 MainWindow::~MainWindow() = default;
-
-void MainWindow::createActions() {
-  openAct_ = new QAction(QIcon::fromTheme(QStringLiteral("document-open")), tr("&Open Snapshot…"), this);
-  openAct_->setShortcut(QKeySequence::Open);
-  openAct_->setStatusTip(tr("Open a snapshot CSV (and the tracks.csv beside it, if any)"));
-  connect(openAct_, &QAction::triggered, this, [this] {
-    if (!maybeSave()) return;
-    const QString path = askOpenPath(tr("Open Snapshot"));
-    if (!path.isEmpty()) openSnapshotFile(path);
-  });
-  openTracksAct_ = new QAction(tr("Open &Tracks…"), this);
-  openTracksAct_->setShortcut(QKeySequence(tr("Ctrl+T")));
-  connect(openTracksAct_, &QAction::triggered, this, [this] {
-    const QString path = askOpenPath(tr("Open Tracks"));
-    if (!path.isEmpty()) openTracksFile(path);
-  });
-  openCompareAct_ = new QAction(tr("Open &Comparison Snapshot…"), this);
-  openCompareAct_->setShortcut(QKeySequence(tr("Ctrl+Shift+O")));
-  connect(openCompareAct_, &QAction::triggered, this, [this] {
-    const QString path = askOpenPath(tr("Open Comparison Snapshot"));
-    if (!path.isEmpty()) openComparisonFile(path);
-  });
-  closeCompareAct_ = new QAction(tr("Close Comparison"), this);
-  connect(closeCompareAct_, &QAction::triggered, doc_, &Document::closeComparison);
-  sampleMenu_ = new QMenu(tr("Open &Sample Site"), this);
-  sampleMenu_->setObjectName(QStringLiteral("sampleMenu"));
-  bool measured = false;
-  for (const SampleSite& site : sampleSites()) {
-    if (site.measured && !measured) sampleMenu_->addSection(tr("Measured"));
-    measured = site.measured;
-    QAction* a = sampleMenu_->addAction(QStringLiteral("%1 — %2").arg(site.name, site.title));
-    a->setObjectName(QStringLiteral("sample_") + site.name);
-    const QString dir = findSampleSite(site.name);
-    a->setEnabled(!dir.isEmpty());
-    a->setStatusTip(dir.isEmpty() ? tr("not installed (looked in %1)").arg(sampleSearchPaths().join(QStringLiteral(", ")))
-                                  : dir + QStringLiteral("/snapshot.csv"));
-    const QString name = site.name;
-    connect(a, &QAction::triggered, this, [this, name] {
-      if (maybeSave()) openSample(name);
-    });
-  }
-
-  exportCalAct_ = new QAction(QIcon::fromTheme(QStringLiteral("document-save")), tr("&Export Calibration…"), this);
-  exportCalAct_->setShortcut(QKeySequence::Save);
-  exportCalAct_->setStatusTip(tr("Write the calibration file the runtime library and fieldcal-cli load"));
-  connect(exportCalAct_, &QAction::triggered, this, [this] {
-    const QString path = askSavePath(tr("Export Calibration"), QStringLiteral("calibration.json"), tr("Calibration (*.json)"));
-    if (!path.isEmpty()) exportCalibration(path);
-  });
-  exportShotAct_ = new QAction(tr("Export Screens&hot…"), this);
-  exportShotAct_->setShortcut(QKeySequence(tr("Ctrl+Shift+S")));
-  connect(exportShotAct_, &QAction::triggered, this, [this] {
-    const QString path = askSavePath(tr("Export Screenshot of the 3D View"), QStringLiteral("distortion.png"), tr("PNG image (*.png)"));
-    if (!path.isEmpty()) exportViewScreenshot(path);
-  });
-  exportWindowShotAct_ = new QAction(tr("Export &Window Screenshot…"), this);
-  connect(exportWindowShotAct_, &QAction::triggered, this, [this] {
-    const QString path = askSavePath(tr("Export Screenshot of the Window"), QStringLiteral("fieldcal.png"), tr("PNG image (*.png)"));
-    if (!path.isEmpty()) exportWindowScreenshot(path);
-  });
-  exportTracksAct_ = new QAction(tr("Export Corrected T&racks…"), this);
-  connect(exportTracksAct_, &QAction::triggered, this, [this] {
-    const QString path = askSavePath(tr("Export Corrected Tracks"), QStringLiteral("tracks-corrected.csv"), tr("CSV (*.csv)"));
-    if (!path.isEmpty()) exportCorrectedTracks(path);
-  });
-  exportVtpAct_ = new QAction(tr("Export Lattice as &VTP…"), this);
-  connect(exportVtpAct_, &QAction::triggered, this, [this] {
-    const QString path = askSavePath(tr("Export VTK PolyData"), QStringLiteral("lattice.vtp"), tr("VTK PolyData (*.vtp)"));
-    if (!path.isEmpty()) exportPolyData(path);
-  });
-  quitAct_ = new QAction(QIcon::fromTheme(QStringLiteral("application-exit")), tr("&Quit"), this);
-  quitAct_->setShortcut(QKeySequence::Quit);
-  quitAct_->setMenuRole(QAction::QuitRole);
-  connect(quitAct_, &QAction::triggered, this, &QWidget::close);
-
-  resetCameraAct_ = new QAction(QIcon::fromTheme(QStringLiteral("zoom-fit-best")), tr("&Reset Camera"), this);
-  resetCameraAct_->setShortcut(QKeySequence(tr("R")));
-  connect(resetCameraAct_, &QAction::triggered, view_, &DistortionView::resetCamera);
-  for (int i = 0; i < DistortionView::LayerCount; ++i) {
-    auto* a = new QAction(tr(kLayerNames[i]), this);
-    a->setCheckable(true);
-    a->setChecked(kLayerDefaultVisible[i]);
-    a->setShortcut(QKeySequence(QStringLiteral("Ctrl+%1").arg(i + 1)));
-    connect(a, &QAction::toggled, this, [this, i](bool on) {
-      view_->setLayerVisible(static_cast<DistortionView::Layer>(i), on);
-    });
-    layerActions_[static_cast<std::size_t>(i)] = a;
-  }
-  aboutAct_ = new QAction(tr("&About fieldcal"), this);
-  aboutAct_->setMenuRole(QAction::AboutRole);
-  connect(aboutAct_, &QAction::triggered, this, [this] {
-    QMessageBox::about(this, tr("About fieldcal"),
-                       tr("<b>fieldcal %1</b><p>Corrects the distortion of electromagnetic position "
-                          "trackers with Hardy's multiquadric interpolation (Zachmann, "
-                          "<i>Distortion Correction of Magnetic Fields for Position Tracking</i>).</p>"
-                          "<p>Open a snapshot, choose R², export the calibration.</p>")
-                           .arg(QString::fromLatin1(kVersion)));
-  });
-}
-
-void MainWindow::createMenus() {
-  QMenu* file = menuBar()->addMenu(tr("&File"));
-  file->addAction(openAct_);
-  file->addAction(openTracksAct_);
-  file->addAction(openCompareAct_);
-  file->addAction(closeCompareAct_);
-  recentMenu_ = file->addMenu(tr("Open &Recent"));
-  file->addMenu(sampleMenu_);
-  file->addSeparator();
-  file->addAction(exportCalAct_);
-  file->addAction(exportShotAct_);
-  file->addAction(exportWindowShotAct_);
-  file->addAction(exportTracksAct_);
-  file->addAction(exportVtpAct_);
-  file->addSeparator();
-  file->addAction(quitAct_);
-
-  viewMenu_ = menuBar()->addMenu(tr("&View"));
-  for (QAction* a : layerActions_) viewMenu_->addAction(a);
-  viewMenu_->addSeparator();
-  viewMenu_->addAction(resetCameraAct_);
-
-  QMenu* help = menuBar()->addMenu(tr("&Help"));
-  help->addAction(aboutAct_);
-
-  QToolBar* tb = addToolBar(tr("Main"));
-  tb->setObjectName(QStringLiteral("mainToolBar"));
-  tb->setToolButtonStyle(Qt::ToolButtonTextOnly);
-  tb->addAction(openAct_);
-  tb->addAction(openTracksAct_);
-  tb->addAction(openCompareAct_);
-  tb->addAction(exportCalAct_);
-  tb->addAction(exportShotAct_);
-  tb->addSeparator();
-  tb->addAction(resetCameraAct_);
-  tb->addAction(layerActions_[DistortionView::TrueLattice]);
-  tb->addAction(layerActions_[DistortionView::ErrorVectors]);
-  tb->addAction(layerActions_[DistortionView::Tracks]);
-  rebuildRecentMenu();
-}
 
 void MainWindow::report(const QString& title, const QString& message) {
   lastError_ = message;

@@ -14,6 +14,7 @@
 #include "distortion_view.h"
 
 class QAction;
+class QDockWidget;
 class QLabel;
 class QMenu;
 
@@ -84,7 +85,17 @@ class MainWindow : public QMainWindow {
   void dropEvent(QDropEvent* event) override;
 
  private:
+  QDockWidget* createPanelDock();
+  QDockWidget* createPlotDock();
+  void connectDocument();
+  void setUpSessionSaving();
+  void showPickedNode(int index);  // in the status bar
+  // Actions, menus and toolbar (main_window_menus.cpp).
   void createActions();
+  void createFileActions();
+  void createSampleMenu();
+  void createExportActions();
+  void createViewActions();
   void createMenus();
   void updateTitle();
   void updateStatus();

@@ -1,0 +1,190 @@
+// MainWindow's actions, menus and toolbar: File (open, recent, the bundled sample sites,
+// exports, quit), View (one toggle per layer of the 3D view, the camera, the docks) and
+// Help; the toolbar repeats the frequent ones.
+#include "main_window.h"
+
+#include <QAction>
+#include <QMenu>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QToolBar>
+
+#include <iterator>
+
+#include "distortion_view.h"
+#include "document.h"
+#include "fieldcal/version.h"
+#include "layer_keys.h"
+#include "sample_data.h"
+
+namespace fieldcal::ui {
+
+namespace {
+
+const char* const kLayerNames[] = {"Measured lattice", "True lattice", "Error vectors", "Tracks",
+                                   "Comparison", "Axes and grid", "Transmitter",
+                                   "Orientation errors", "Trust map"};
+static_assert(std::size(kLayerNames) == DistortionView::LayerCount, "a name for every layer");
+static_assert(std::size(kLayerKeys) == DistortionView::LayerCount, "a key for every layer");
+static_assert(std::size(kLayerDefaultVisible) == DistortionView::LayerCount, "a default for every layer");
+
+}  // namespace
+
+void MainWindow::createActions() {
+  createFileActions();
+  createSampleMenu();
+  createExportActions();
+  quitAct_ = new QAction(QIcon::fromTheme(QStringLiteral("application-exit")), tr("&Quit"), this);
+  quitAct_->setShortcut(QKeySequence::Quit);
+  quitAct_->setMenuRole(QAction::QuitRole);
+  connect(quitAct_, &QAction::triggered, this, &QWidget::close);
+  createViewActions();
+  aboutAct_ = new QAction(tr("&About fieldcal"), this);
+  aboutAct_->setMenuRole(QAction::AboutRole);
+  connect(aboutAct_, &QAction::triggered, this, [this] {
+    QMessageBox::about(this, tr("About fieldcal"),
+                       tr("<b>fieldcal %1</b><p>Corrects the distortion of electromagnetic position "
+                          "trackers with Hardy's multiquadric interpolation (Zachmann, "
+                          "<i>Distortion Correction of Magnetic Fields for Position Tracking</i>).</p>"
+                          "<p>Open a snapshot, choose R², export the calibration.</p>")
+                           .arg(QString::fromLatin1(kVersion)));
+  });
+}
+
+void MainWindow::createFileActions() {
+  openAct_ = new QAction(QIcon::fromTheme(QStringLiteral("document-open")), tr("&Open Snapshot…"), this);
+  openAct_->setShortcut(QKeySequence::Open);
+  openAct_->setStatusTip(tr("Open a snapshot CSV (and the tracks.csv beside it, if any)"));
+  connect(openAct_, &QAction::triggered, this, [this] {
+    if (!maybeSave()) return;
+    const QString path = askOpenPath(tr("Open Snapshot"));
+    if (!path.isEmpty()) openSnapshotFile(path);
+  });
+  openTracksAct_ = new QAction(tr("Open &Tracks…"), this);
+  openTracksAct_->setShortcut(QKeySequence(tr("Ctrl+T")));
+  connect(openTracksAct_, &QAction::triggered, this, [this] {
+    const QString path = askOpenPath(tr("Open Tracks"));
+    if (!path.isEmpty()) openTracksFile(path);
+  });
+  openCompareAct_ = new QAction(tr("Open &Comparison Snapshot…"), this);
+  openCompareAct_->setShortcut(QKeySequence(tr("Ctrl+Shift+O")));
+  connect(openCompareAct_, &QAction::triggered, this, [this] {
+    const QString path = askOpenPath(tr("Open Comparison Snapshot"));
+    if (!path.isEmpty()) openComparisonFile(path);
+  });
+  closeCompareAct_ = new QAction(tr("Close Comparison"), this);
+  connect(closeCompareAct_, &QAction::triggered, doc_, &Document::closeComparison);
+}
+
+// File > Open Sample Site: one action per bundled site, disabled when it is not installed.
+void MainWindow::createSampleMenu() {
+  sampleMenu_ = new QMenu(tr("Open &Sample Site"), this);
+  sampleMenu_->setObjectName(QStringLiteral("sampleMenu"));
+  bool measured = false;
+  for (const SampleSite& site : sampleSites()) {
+    if (site.measured && !measured) sampleMenu_->addSection(tr("Measured"));
+    measured = site.measured;
+    QAction* a = sampleMenu_->addAction(QStringLiteral("%1 — %2").arg(site.name, site.title));
+    a->setObjectName(QStringLiteral("sample_") + site.name);
+    const QString dir = findSampleSite(site.name);
+    a->setEnabled(!dir.isEmpty());
+    a->setStatusTip(dir.isEmpty() ? tr("not installed (looked in %1)").arg(sampleSearchPaths().join(QStringLiteral(", ")))
+                                  : dir + QStringLiteral("/snapshot.csv"));
+    const QString name = site.name;
+    connect(a, &QAction::triggered, this, [this, name] {
+      if (maybeSave()) openSample(name);
+    });
+  }
+
+}
+
+void MainWindow::createExportActions() {
+  exportCalAct_ = new QAction(QIcon::fromTheme(QStringLiteral("document-save")), tr("&Export Calibration…"), this);
+  exportCalAct_->setShortcut(QKeySequence::Save);
+  exportCalAct_->setStatusTip(tr("Write the calibration file the runtime library and fieldcal-cli load"));
+  connect(exportCalAct_, &QAction::triggered, this, [this] {
+    const QString path = askSavePath(tr("Export Calibration"), QStringLiteral("calibration.json"), tr("Calibration (*.json)"));
+    if (!path.isEmpty()) exportCalibration(path);
+  });
+  exportShotAct_ = new QAction(tr("Export Screens&hot…"), this);
+  exportShotAct_->setShortcut(QKeySequence(tr("Ctrl+Shift+S")));
+  connect(exportShotAct_, &QAction::triggered, this, [this] {
+    const QString path = askSavePath(tr("Export Screenshot of the 3D View"), QStringLiteral("distortion.png"), tr("PNG image (*.png)"));
+    if (!path.isEmpty()) exportViewScreenshot(path);
+  });
+  exportWindowShotAct_ = new QAction(tr("Export &Window Screenshot…"), this);
+  connect(exportWindowShotAct_, &QAction::triggered, this, [this] {
+    const QString path = askSavePath(tr("Export Screenshot of the Window"), QStringLiteral("fieldcal.png"), tr("PNG image (*.png)"));
+    if (!path.isEmpty()) exportWindowScreenshot(path);
+  });
+  exportTracksAct_ = new QAction(tr("Export Corrected T&racks…"), this);
+  connect(exportTracksAct_, &QAction::triggered, this, [this] {
+    const QString path = askSavePath(tr("Export Corrected Tracks"), QStringLiteral("tracks-corrected.csv"), tr("CSV (*.csv)"));
+    if (!path.isEmpty()) exportCorrectedTracks(path);
+  });
+  exportVtpAct_ = new QAction(tr("Export Lattice as &VTP…"), this);
+  connect(exportVtpAct_, &QAction::triggered, this, [this] {
+    const QString path = askSavePath(tr("Export VTK PolyData"), QStringLiteral("lattice.vtp"), tr("VTK PolyData (*.vtp)"));
+    if (!path.isEmpty()) exportPolyData(path);
+  });
+}
+
+// The camera and one checkable toggle per layer (Ctrl+1 ...), in DistortionView::Layer order.
+void MainWindow::createViewActions() {
+  resetCameraAct_ = new QAction(QIcon::fromTheme(QStringLiteral("zoom-fit-best")), tr("&Reset Camera"), this);
+  resetCameraAct_->setShortcut(QKeySequence(tr("R")));
+  connect(resetCameraAct_, &QAction::triggered, view_, &DistortionView::resetCamera);
+  for (int i = 0; i < DistortionView::LayerCount; ++i) {
+    auto* a = new QAction(tr(kLayerNames[i]), this);
+    a->setCheckable(true);
+    a->setChecked(kLayerDefaultVisible[i]);
+    a->setShortcut(QKeySequence(QStringLiteral("Ctrl+%1").arg(i + 1)));
+    connect(a, &QAction::toggled, this, [this, i](bool on) {
+      view_->setLayerVisible(static_cast<DistortionView::Layer>(i), on);
+    });
+    layerActions_[static_cast<std::size_t>(i)] = a;
+  }
+}
+
+void MainWindow::createMenus() {
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  file->addAction(openAct_);
+  file->addAction(openTracksAct_);
+  file->addAction(openCompareAct_);
+  file->addAction(closeCompareAct_);
+  recentMenu_ = file->addMenu(tr("Open &Recent"));
+  file->addMenu(sampleMenu_);
+  file->addSeparator();
+  file->addAction(exportCalAct_);
+  file->addAction(exportShotAct_);
+  file->addAction(exportWindowShotAct_);
+  file->addAction(exportTracksAct_);
+  file->addAction(exportVtpAct_);
+  file->addSeparator();
+  file->addAction(quitAct_);
+
+  viewMenu_ = menuBar()->addMenu(tr("&View"));
+  for (QAction* a : layerActions_) viewMenu_->addAction(a);
+  viewMenu_->addSeparator();
+  viewMenu_->addAction(resetCameraAct_);
+
+  QMenu* help = menuBar()->addMenu(tr("&Help"));
+  help->addAction(aboutAct_);
+
+  QToolBar* tb = addToolBar(tr("Main"));
+  tb->setObjectName(QStringLiteral("mainToolBar"));
+  tb->setToolButtonStyle(Qt::ToolButtonTextOnly);
+  tb->addAction(openAct_);
+  tb->addAction(openTracksAct_);
+  tb->addAction(openCompareAct_);
+  tb->addAction(exportCalAct_);
+  tb->addAction(exportShotAct_);
+  tb->addSeparator();
+  tb->addAction(resetCameraAct_);
+  tb->addAction(layerActions_[DistortionView::TrueLattice]);
+  tb->addAction(layerActions_[DistortionView::ErrorVectors]);
+  tb->addAction(layerActions_[DistortionView::Tracks]);
+  rebuildRecentMenu();
+}
+
+}  // namespace fieldcal::ui
