@@ -1,4 +1,4 @@
-# The desktop application's libraries (docs: DESIGN §3). Two layers:
+# The desktop application's libraries (docs/ARCHITECTURE.md, "The layering rule"). Two layers:
 #   fieldcal_ui_model — the document/controller (Qt Core, no widgets) and the scene
 #                       builders that turn core data into vtkPolyData (no window);
 #   fieldcal_ui       — widgets and the main window (Qt Widgets + VTK rendering).
