@@ -44,7 +44,24 @@ void CommandLine::positionals(std::vector<std::string>& values) {
   app_.add_option("positionals", values);
 }
 
+void CommandLine::refuseAttachedValues(int argc, char** argv, int first) const {
+  for (int i = first; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--") return;
+    if (a.size() < 2 || a[0] != '-') continue;
+    const bool longName = a[1] == '-';
+    if (longName ? a.find('=') == std::string::npos : a.size() == 2) {
+      // An option whose value is the next word: skip the value (it may start with '-').
+      const CLI::Option* o = app_.get_option_no_throw(a);
+      if (o && o->get_type_size() != 0) ++i;
+    } else if (!longName && app_.get_option_no_throw(a.substr(0, 2))) {
+      throw UsageError("unknown option '" + a + "'");
+    }
+  }
+}
+
 bool CommandLine::parse(int argc, char** argv, int first) {
+  refuseAttachedValues(argc, argv, first);
   // CLI11 takes argv[0] as the program's name: hand it the subcommand's.
   try {
     app_.parse(argc - first + 1, argv + first - 1);

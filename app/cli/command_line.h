@@ -2,7 +2,8 @@
 // as --opt VALUE or --opt=VALUE, -o VALUE, flags, positionals, "--" before positionals
 // that start with '-'); this layer keeps what users saw before CLI11: the command's own
 // usage text for -h/--help, "unknown option '--x'" for an option the command does not
-// have, the last of a repeated option wins, and values are read as text and converted by
+// have (and for -oVALUE: a short option's value is the next word), the last of a repeated
+// option wins, and values are read as text and converted by
 // the helpers below, so a bad value is named with the option ("--mu needs a finite
 // number, got 'x'").
 #pragma once
@@ -46,6 +47,10 @@ class CommandLine {
   bool given(const std::string& name) const { return app_.count(name) > 0; }
 
  private:
+  // CLI11 would also take a short option's value from the same word (-ofile, and -o=file
+  // as "=file"); the commands never did: such a word is an unknown option, as before.
+  void refuseAttachedValues(int argc, char** argv, int first) const;
+
   CLI::App app_;
   const char* usage_;
   bool help_ = false;
