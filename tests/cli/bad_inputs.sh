@@ -94,6 +94,7 @@ expect_error "compare bad B" "words.csv:10:7" "$CLI" compare good.csv words.csv
 "$CLI" fit good.csv -o x.json --frobnicate > /dev/null 2>&1; rc=$?; checks=$((checks + 1)); [ $rc -eq 2 ] || fail "unknown option: exit $rc"
 expect_error "unknown option named" "fieldcal-cli fit: unknown option '--frobnicate'" "$CLI" fit good.csv -o x.json --frobnicate
 expect_error "option without its value" "option --r2 needs a value" "$CLI" fit good.csv -o x.json --r2
+expect_error "short option with its value attached" "unknown option '-o=x.json'" "$CLI" fit good.csv -o=x.json
 expect_error "flag given a value" "option --json takes no value" "$CLI" fit good.csv -o x.json --json=yes
 expect_error "bad number" "--bins needs an integer, got 'many'" "$CLI" compare good.csv good.csv --bins many
 expect_error "extra argument" "unexpected argument 'extra'" "$CLI" simulate --profile ac -o sim extra
