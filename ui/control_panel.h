@@ -25,6 +25,7 @@ class QTableWidget;
 
 namespace fieldcal {
 struct DeviationStats;
+struct ModelSelection;
 }
 
 namespace fieldcal::ui {
@@ -111,6 +112,14 @@ class ControlPanel : public QWidget {
   void showFitSummary(const FitState* state, const QString& unit);
   void showTrustWarnings(const FitState* state, const QString& unit);
   void showDeviation(const FitState* state, const QString& unit);
+  // syncFromDocument's parts (control_panel_spec.cpp).
+  void updateSliderRange(bool hasR2, double r2);
+  void syncR2Controls(const ModelSpec& s, const FitOptions& o, bool hasR2);
+  void syncPartControls(const ModelSpec& s, const FitOptions& o, bool simple);
+  // showModelSelection's parts (control_panel_models.cpp).
+  void setModelTableHeaders(int folds, const QString& unit);
+  void fillModelTable(const ModelSelection& ms, bool stale, const QString& unit);
+  void showModelChoice(const ModelSelection& ms, bool stale, const QString& unit);
   void setDeviationRow(int row, const QString& name, const QString& axis, const DeviationStats& before,
                        const DeviationStats& after);
 

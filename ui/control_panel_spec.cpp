@@ -70,23 +70,40 @@ void ControlPanel::syncFromDocument() {
   const FitOptions o = s.fitOptions();
   const bool simple = s.form.value != ModelForm::Interpolant;
   const bool hasR2 = !simple && o.kernel.usesR2();
-  if (has) {
-    // The slider spans the core's search range for this snapshot; it only grows (to
-    // include a typed-in R^2), so it does not jump under the user's hand.
-    const auto range = doc_->r2Range();
-    if (doc_->problem() != rangeFor_) {
-      rangeFor_ = doc_->problem();
-      lo_ = range.first;
-      hi_ = range.second;
-    }
-    if (hasR2 && o.r2 > 0.0) {
-      lo_ = std::min(lo_, o.r2);
-      hi_ = std::max(hi_, o.r2);
-    }
-    if (!(lo_ > 0.0) || !(hi_ > lo_)) { lo_ = 1.0; hi_ = 1e4; }
-  }
+  if (has) updateSliderRange(hasR2, o.r2);
   const QSignalBlocker b1(slider_), b2(spin_), b3(kernel_), b4(target_), b5(poly_), b6(smoothing_), b7(form_),
       b8(rule_);
+  syncR2Controls(s, o, hasR2);
+  syncPartControls(s, o, simple);
+  rule_->setCurrentIndex(std::max(0, rule_->findData(int(s.rule))));
+
+  // Polyharmonic kernels and the simple models have no shape parameter: R² and its
+  // automatic choices do not apply.
+  for (QWidget* w : {static_cast<QWidget*>(slider_), static_cast<QWidget*>(spin_),
+                     static_cast<QWidget*>(franke_), static_cast<QWidget*>(loocv_),
+                     static_cast<QWidget*>(auto_)})
+    w->setEnabled(hasR2);
+  tracks_->setEnabled(doc_->tracks() != nullptr && hasR2);
+}
+
+// The slider spans the core's search range for this snapshot; it only grows (to include
+// a typed-in R^2), so it does not jump under the user's hand.
+void ControlPanel::updateSliderRange(bool hasR2, double r2) {
+  const auto range = doc_->r2Range();
+  if (doc_->problem() != rangeFor_) {
+    rangeFor_ = doc_->problem();
+    lo_ = range.first;
+    hi_ = range.second;
+  }
+  if (hasR2 && r2 > 0.0) {
+    lo_ = std::min(lo_, r2);
+    hi_ = std::max(hi_, r2);
+  }
+  if (!(lo_ > 0.0) || !(hi_ > lo_)) { lo_ = 1.0; hi_ = 1e4; }
+}
+
+// The R^2 slider and field, the unit, R/h, and where R^2 came from.
+void ControlPanel::syncR2Controls(const ModelSpec& s, const FitOptions& o, bool hasR2) {
   if (hasR2) {
     slider_->setValue(r2ToSlider(o.r2));
     spin_->setSingleStep(std::max(o.r2 * 0.05, 1e-4));
@@ -99,7 +116,10 @@ void ControlPanel::syncFromDocument() {
   ratio_->setToolTip(h > 0 ? tr("R relative to the mean nearest-neighbour node spacing h = %1 %2").arg(num(h), unit) : QString());
   slider_->setToolTip(tr("R² on a logarithmic scale; drag to refit and watch the tracks (%1)")
                           .arg(originTip(s.r2.origin, s.r2.criterion)));
+}
 
+// The form, kernel, target, tail and smoothing rows, each labelled with its origin.
+void ControlPanel::syncPartControls(const ModelSpec& s, const FitOptions& o, bool simple) {
   // The form: "auto" says what it chose.
   form_->setItemText(0, s.form.fixed() || !doc_->fitState() || !doc_->fitState()->ok()
                             ? tr("auto")
@@ -130,15 +150,6 @@ void ControlPanel::syncFromDocument() {
                                       {poly_, s.tail.origin, s.tail.criterion},
                                       {smoothing_, s.smoothing.origin, s.smoothing.criterion}})
     w->setStatusTip(originTip(origin, criterion));
-  rule_->setCurrentIndex(std::max(0, rule_->findData(int(s.rule))));
-
-  // Polyharmonic kernels and the simple models have no shape parameter: R² and its
-  // automatic choices do not apply.
-  for (QWidget* w : {static_cast<QWidget*>(slider_), static_cast<QWidget*>(spin_),
-                     static_cast<QWidget*>(franke_), static_cast<QWidget*>(loocv_),
-                     static_cast<QWidget*>(auto_)})
-    w->setEnabled(hasR2);
-  tracks_->setEnabled(doc_->tracks() != nullptr && hasR2);
 }
 
 void ControlPanel::onSlider(int position) {
