@@ -21,8 +21,8 @@
 namespace fieldcal::ui {
 
 namespace {
+using panel_text::fixed;
 using panel_text::num;
-QString fixed(double v, int decimals = 2) { return QString::number(v, 'f', decimals); }
 }  // namespace
 
 ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent), doc_(document) {

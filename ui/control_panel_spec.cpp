@@ -23,8 +23,8 @@
 namespace fieldcal::ui {
 
 namespace {
+using panel_text::fixed;
 using panel_text::num;
-QString fixed(double v, int decimals = 2) { return QString::number(v, 'f', decimals); }
 }  // namespace
 
 double ControlPanel::sliderToR2(int position) const {

@@ -10,6 +10,8 @@
 namespace fieldcal::ui::panel_text {
 
 inline QString num(double v, int digits = 3) { return QString::number(v, 'g', digits); }
+// Fixed-point with `decimals` places, for times and distances.
+inline QString fixed(double v, int decimals = 2) { return QString::number(v, 'f', decimals); }
 
 // What a selection criterion measures, for the labels.
 inline QString criterionText(const std::string& criterion) {

@@ -128,20 +128,25 @@ void PlotWidget::dataRange(double& x0, double& x1, double& y0, double& y1) const
   else y1 *= 1.1;
 }
 
+double PlotWidget::Mapping::x(double v) const {
+  const double t = logX ? (std::log10(v) - std::log10(x0)) / (std::log10(x1) - std::log10(x0))
+                        : (v - x0) / (x1 - x0);
+  return plot.left() + t * plot.width();
+}
+
+double PlotWidget::Mapping::y(double v) const {
+  const double t = logY ? (std::log10(v) - std::log10(y0)) / (std::log10(y1) - std::log10(y0))
+                        : (v - y0) / (y1 - y0);
+  return plot.bottom() - t * plot.height();
+}
+
 void PlotWidget::paintEvent(QPaintEvent*) {
   QPainter p(this);
   p.setRenderHint(QPainter::Antialiasing, true);
   p.fillRect(rect(), palette().base());
   const QFontMetrics fm = p.fontMetrics();
   const int th = fm.height();
-
-  // Title.
-  p.setPen(palette().text().color());
-  QFont bold = p.font();
-  bold.setBold(true);
-  p.setFont(bold);
-  p.drawText(QRect(0, 2, width(), th + 2), Qt::AlignHCenter | Qt::AlignVCenter, title_);
-  p.setFont(font());
+  drawTitle(p, th);
 
   const QRectF plot(th * 3.6, th * 1.8, width() - th * 4.4, height() - th * 4.4);
   if (plot.width() < 20 || plot.height() < 20) return;
@@ -150,53 +155,59 @@ void PlotWidget::paintEvent(QPaintEvent*) {
     p.drawText(plot, Qt::AlignCenter, emptyText_);
     return;
   }
+  Mapping m{plot, 0, 0, 0, 0, logX_, logY_};
+  dataRange(m.x0, m.x1, m.y0, m.y1);
+  drawGrid(p, m, th);
+  p.save();
+  p.setClipRect(plot.adjusted(-1, -1, 1, 1));
+  drawData(p, m, th);
+  p.restore();
+  drawFrame(p, plot, th);
+  drawLegend(p, plot, fm);
+}
 
-  double x0, x1, y0, y1;
-  dataRange(x0, x1, y0, y1);
-  auto fx = [&](double x) {
-    const double t = logX_ ? (std::log10(x) - std::log10(x0)) / (std::log10(x1) - std::log10(x0))
-                           : (x - x0) / (x1 - x0);
-    return plot.left() + t * plot.width();
-  };
-  auto fy = [&](double y) {
-    const double t = logY_ ? (std::log10(y) - std::log10(y0)) / (std::log10(y1) - std::log10(y0))
-                           : (y - y0) / (y1 - y0);
-    return plot.bottom() - t * plot.height();
-  };
+void PlotWidget::drawTitle(QPainter& p, int th) const {
+  p.setPen(palette().text().color());
+  QFont bold = p.font();
+  bold.setBold(true);
+  p.setFont(bold);
+  p.drawText(QRect(0, 2, width(), th + 2), Qt::AlignHCenter | Qt::AlignVCenter, title_);
+  p.setFont(font());
+}
 
-  // Grid and ticks.
+void PlotWidget::drawGrid(QPainter& p, const Mapping& m, int th) const {
   const QColor grid = palette().mid().color().lighter(130);
   const QColor axis = palette().text().color();
-  const QVector<double> xt = logX_ ? logTicks(x0, x1) : linearTicks(x0, x1);
-  const QVector<double> yt = logY_ ? logTicks(y0, y1) : linearTicks(y0, y1, 4);
+  const QVector<double> xt = logX_ ? logTicks(m.x0, m.x1) : linearTicks(m.x0, m.x1);
+  const QVector<double> yt = logY_ ? logTicks(m.y0, m.y1) : linearTicks(m.y0, m.y1, 4);
+  const QRectF& plot = m.plot;
   for (double v : xt) {
-    const double x = fx(v);
+    const double x = m.x(v);
     p.setPen(QPen(grid, 0.0, Qt::DotLine));
     p.drawLine(QPointF(x, plot.top()), QPointF(x, plot.bottom()));
     p.setPen(axis);
     p.drawText(QRectF(x - 40, plot.bottom() + 2, 80, th), Qt::AlignHCenter | Qt::AlignTop, tickLabel(v));
   }
   for (double v : yt) {
-    const double y = fy(v);
+    const double y = m.y(v);
     p.setPen(QPen(grid, 0.0, Qt::DotLine));
     p.drawLine(QPointF(plot.left(), y), QPointF(plot.right(), y));
     p.setPen(axis);
     p.drawText(QRectF(0, y - th / 2.0, plot.left() - 4, th), Qt::AlignRight | Qt::AlignVCenter, tickLabel(v));
   }
+}
 
-  p.save();
-  p.setClipRect(plot.adjusted(-1, -1, 1, 1));
-  // Bars.
+// Bars, series and the marker, clipped to the plot by the caller.
+void PlotWidget::drawData(QPainter& p, const Mapping& m, int th) const {
   if (!bars_.counts.isEmpty()) {
     p.setPen(QPen(bars_.color.darker(140), 1.0));
     p.setBrush(bars_.color);
     for (int i = 0; i < bars_.counts.size() && i + 1 < bars_.edges.size(); ++i) {
       if (bars_.counts[i] <= 0) continue;
-      const QRectF r(QPointF(fx(bars_.edges[i]), fy(bars_.counts[i])), QPointF(fx(bars_.edges[i + 1]), fy(0.0)));
+      const QRectF r(QPointF(m.x(bars_.edges[i]), m.y(bars_.counts[i])), QPointF(m.x(bars_.edges[i + 1]), m.y(0.0)));
       p.drawRect(r);
     }
   }
-  // Series.
   p.setBrush(Qt::NoBrush);
   for (const Series& s : series_) {
     QPainterPath path;
@@ -205,16 +216,16 @@ void PlotWidget::paintEvent(QPaintEvent*) {
       const bool ok = std::isfinite(pt.x()) && std::isfinite(pt.y()) && (!logX_ || pt.x() > 0) &&
                       (!logY_ || pt.y() > 0);
       if (!ok) { pen = false; continue; }
-      const QPointF q(fx(pt.x()), fy(pt.y()));
+      const QPointF q(m.x(pt.x()), m.y(pt.y()));
       if (pen) path.lineTo(q); else path.moveTo(q);
       pen = true;
     }
     p.setPen(QPen(s.color, 2.0, s.style));
     p.drawPath(path);
   }
-  // Marker.
   if (marker_ && std::isfinite(*marker_) && (!logX_ || *marker_ > 0.0)) {
-    const double x = fx(*marker_);
+    const QRectF& plot = m.plot;
+    const double x = m.x(*marker_);
     p.setPen(QPen(QColor(200, 30, 30), 1.5, Qt::DashLine));
     p.drawLine(QPointF(x, plot.top()), QPointF(x, plot.bottom()));
     if (!markerLabel_.isEmpty()) {
@@ -224,10 +235,10 @@ void PlotWidget::paintEvent(QPaintEvent*) {
                  (right ? Qt::AlignLeft : Qt::AlignRight) | Qt::AlignVCenter, markerLabel_);
     }
   }
-  p.restore();
+}
 
-  // Frame, axis labels.
-  p.setPen(axis);
+void PlotWidget::drawFrame(QPainter& p, const QRectF& plot, int th) const {
+  p.setPen(palette().text().color());
   p.setBrush(Qt::NoBrush);
   p.drawRect(plot);
   p.drawText(QRectF(plot.left(), plot.bottom() + th + 2, plot.width(), th + 2), Qt::AlignHCenter, xLabel_);
@@ -236,9 +247,12 @@ void PlotWidget::paintEvent(QPaintEvent*) {
   p.rotate(-90);
   p.drawText(QRectF(-plot.height() / 2, 0, plot.height(), th), Qt::AlignHCenter | Qt::AlignTop, yLabel_);
   p.restore();
+}
 
-  // Legend and notes, top right inside the frame.
-  QStringList lines = notes_;
+// The series' names and the notes, top right inside the frame.
+void PlotWidget::drawLegend(QPainter& p, const QRectF& plot, const QFontMetrics& fm) const {
+  const QColor axis = palette().text().color();
+  const int th = fm.height();
   int y = static_cast<int>(plot.top()) + 4;
   for (const Series& s : series_) {
     if (s.name.isEmpty()) continue;
@@ -250,7 +264,7 @@ void PlotWidget::paintEvent(QPaintEvent*) {
     p.drawText(x + 24, y, w, th, Qt::AlignLeft | Qt::AlignVCenter, s.name);
     y += th;
   }
-  for (const QString& line : lines) {
+  for (const QString& line : notes_) {
     const int w = fm.horizontalAdvance(line) + 6;
     const QRect r(static_cast<int>(plot.right()) - w - 4, y, w, th);
     p.fillRect(r, QColor(255, 255, 255, 200));

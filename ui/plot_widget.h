@@ -5,12 +5,16 @@
 
 #include <QColor>
 #include <QPointF>
+#include <QRectF>
 #include <QString>
 #include <QStringList>
 #include <QVector>
 #include <QWidget>
 
 #include <optional>
+
+class QFontMetrics;
+class QPainter;
 
 namespace fieldcal::ui {
 
@@ -56,8 +60,22 @@ class PlotWidget : public QWidget {
   void paintEvent(QPaintEvent* event) override;
 
  private:
+  // Data coordinates to pixels inside the plot rectangle (log or linear per axis).
+  struct Mapping {
+    QRectF plot;
+    double x0, x1, y0, y1;
+    bool logX, logY;
+    double x(double v) const;
+    double y(double v) const;
+  };
+
   bool hasData() const;
   void dataRange(double& x0, double& x1, double& y0, double& y1) const;
+  void drawTitle(QPainter& p, int th) const;
+  void drawGrid(QPainter& p, const Mapping& m, int th) const;
+  void drawData(QPainter& p, const Mapping& m, int th) const;
+  void drawFrame(QPainter& p, const QRectF& plot, int th) const;
+  void drawLegend(QPainter& p, const QRectF& plot, const QFontMetrics& fm) const;
 
   QString title_, xLabel_, yLabel_, emptyText_;
   bool logX_ = false, logY_ = false;

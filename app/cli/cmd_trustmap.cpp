@@ -4,7 +4,9 @@
 // fold flag.
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -65,36 +67,122 @@ void checkSameNodes(const Calibration& cal, const Snapshot& snap, const std::str
                            " is not at the calibration's centre: the calibration was not fitted from this snapshot");
   }
 }
+
+struct TrustmapArgs {
+  std::string calPath, snapPath, output;
+  int axis = 2;
+  double fraction = 0.5;
+  std::optional<double> position;
+  int cells = 64;
+  bool json = false;
+};
+
+// Parses the command line; false after -h/--help.
+bool parseTrustmapArgs(int argc, char** argv, TrustmapArgs& a) {
+  std::vector<std::string> files;
+  OptionText output, axisText, at, position, cellsText;
+  CommandLine cl(kUsage);
+  cl.positionals(files);
+  cl.option("-o,--output", output);
+  cl.option("--axis", axisText);
+  cl.option("--at", at);
+  cl.option("--position", position);
+  cl.option("--cells", cellsText);
+  cl.flag("--json", a.json);
+  if (!cl.parse(argc, argv, kFirstOption)) return false;
+  if (files.size() != 2) throw UsageError("expected CAL.json SNAPSHOT.csv");
+  if (!output || output->empty()) throw UsageError("missing -o MAP.csv");
+  a.axis = parseAxis(axisText.value_or("z"));
+  a.fraction = numberOption("at", at).value_or(0.5);
+  if (!(a.fraction >= 0.0 && a.fraction <= 1.0)) throw UsageError("--at must be between 0 and 1");
+  if (at && position) throw UsageError("give --at or --position, not both");
+  const long cells = integerOption("cells", cellsText).value_or(64);
+  if (cells < 2 || cells > 2000) throw UsageError("--cells must be between 2 and 2000");
+  a.cells = int(cells);
+  a.position = numberOption("position", position);
+  a.calPath = files[0];
+  a.snapPath = files[1];
+  a.output = *output;
+  return true;
+}
+
+// What the summary reports of a slice.
+struct SliceSummary {
+  std::size_t outside = 0, folds = 0, inside = 0;
+  double maxInside = 0, sumInside = 0;
+  double meanInside() const { return inside ? sumInside / double(inside) : 0.0; }
+};
+
+// The slice as CSV (docs/FORMATS.md), counting what the summary reports on the way.
+std::string sliceCsv(const TrustSlice& slice, const SliceSpec& spec, const std::string& calPath,
+                     Unit unit, SliceSummary& sum) {
+  std::string csv = "# fieldcal trust map of " + calPath + ": slice " + std::string(1, "xyz"[spec.axis]) +
+                    " = " + formatDouble(spec.position) + " " + unitName(unit) + ", " +
+                    std::to_string(spec.nu) + " x " + std::to_string(spec.nv) + " samples\n";
+  csv += "x,y,z,estimated_error,outside_distance,jacobian_det,fold\n";
+  for (int iv = 0; iv < spec.nv; ++iv)
+    for (int iu = 0; iu < spec.nu; ++iu) {
+      const std::size_t i = slice.index(iu, iv);
+      const Eigen::Vector3d p = slice.point(iu, iv);
+      for (int k = 0; k < 3; ++k) {
+        appendDouble(csv, p[k]);
+        csv += ',';
+      }
+      appendDouble(csv, slice.estimatedError[i]);
+      csv += ',';
+      appendDouble(csv, slice.outsideDistance[i]);
+      csv += ',';
+      appendDouble(csv, slice.jacobianDet[i]);
+      csv += slice.fold[i] ? ",1\n" : ",0\n";
+      if (slice.outsideDistance[i] > 0) {
+        ++sum.outside;
+      } else {
+        ++sum.inside;
+        sum.maxInside = std::max(sum.maxInside, slice.estimatedError[i]);
+        sum.sumInside += slice.estimatedError[i];
+      }
+      if (slice.fold[i]) ++sum.folds;
+    }
+  return csv;
+}
+
+void printSummary(const TrustmapArgs& a, const SliceSpec& spec, const ErrorEstimate& errors,
+                  std::size_t samples, const SliceSummary& sum, Unit unit) {
+  const char* u = unitName(unit);
+  if (a.json) {
+    nlohmann::json j = {{"output", a.output},
+                        {"units", u},
+                        {"axis", std::string(1, "xyz"[a.axis])},
+                        {"position", spec.position},
+                        {"samples", samples},
+                        {"grid", {spec.nu, spec.nv}},
+                        {"node_loo_rms", errors.rms()},
+                        {"node_loo_max", errors.max()},
+                        {"outside_hull", sum.outside},
+                        {"in_fold", sum.folds},
+                        {"estimated_error_inside_max", sum.maxInside},
+                        {"estimated_error_inside_mean", sum.meanInside()}};
+    std::printf("%s\n", j.dump(2).c_str());
+    return;
+  }
+  std::printf("trust map %s: slice %c = %.4g %s, %d x %d samples\n", a.output.c_str(), "xyz"[a.axis],
+              spec.position, u, spec.nu, spec.nv);
+  std::printf("  leave-one-out error at the nodes: rms %.4g, max %.4g %s\n", errors.rms(), errors.max(), u);
+  std::printf("  inside the nodes' hull: %zu samples, estimated error mean %.4g, max %.4g %s\n", sum.inside,
+              sum.meanInside(), sum.maxInside, u);
+  std::printf("  outside the hull (extrapolated): %zu of %zu samples; in a fold: %zu\n", sum.outside,
+              samples, sum.folds);
+}
 }  // namespace
 
 int cmdTrustmap(int argc, char** argv) {
   return guarded("fieldcal-cli trustmap", kUsage, [&]() -> int {
-    std::vector<std::string> files;
-    OptionText output, axisText, at, position, cellsText;
-    bool json = false;
-    CommandLine cl(kUsage);
-    cl.positionals(files);
-    cl.option("-o,--output", output);
-    cl.option("--axis", axisText);
-    cl.option("--at", at);
-    cl.option("--position", position);
-    cl.option("--cells", cellsText);
-    cl.flag("--json", json);
-    if (!cl.parse(argc, argv, kFirstOption)) return 0;
-    if (files.size() != 2) throw UsageError("expected CAL.json SNAPSHOT.csv");
-    if (!output || output->empty()) throw UsageError("missing -o MAP.csv");
-    const int axis = parseAxis(axisText.value_or("z"));
-    const double fraction = numberOption("at", at).value_or(0.5);
-    if (!(fraction >= 0.0 && fraction <= 1.0)) throw UsageError("--at must be between 0 and 1");
-    if (at && position) throw UsageError("give --at or --position, not both");
-    const long cells = integerOption("cells", cellsText).value_or(64);
-    if (cells < 2 || cells > 2000) throw UsageError("--cells must be between 2 and 2000");
-
-    const std::string calPath = files[0], snapPath = files[1];
-    Calibration cal = readCalibrationFile(calPath);
-    Snapshot snap = readSnapshotFile(snapPath);
+    TrustmapArgs a;
+    if (!parseTrustmapArgs(argc, argv, a)) return 0;
+    Calibration cal = readCalibrationFile(a.calPath);
+    Snapshot snap = readSnapshotFile(a.snapPath);
     convertUnits(snap, cal.unit);
-    checkSameNodes(cal, snap, snapPath);
+    checkSameNodes(cal, snap, a.snapPath);
 
     FitProblem problem(snap.measuredPoints(), snap.truePoints());
     // The calibration's own model, as its specification describes it (the in-plane tail,
@@ -102,68 +190,13 @@ int cmdTrustmap(int argc, char** argv) {
     ErrorEstimate errors(problem, cal.spec);
     Corrector corrector(cal.model);
     TrustEstimator trust(corrector);
-    SliceSpec spec = defaultSliceSpec(problem, axis, fraction, int(cells));
-    if (auto v = numberOption("position", position)) spec.position = *v;
+    SliceSpec spec = defaultSliceSpec(problem, a.axis, a.fraction, a.cells);
+    if (a.position) spec.position = *a.position;
     TrustSlice slice = computeTrustSlice(errors, trust, spec);
 
-    std::string csv = "# fieldcal trust map of " + calPath + ": slice " +
-                      std::string(1, "xyz"[axis]) + " = " + formatDouble(spec.position) + " " +
-                      unitName(cal.unit) + ", " + std::to_string(spec.nu) + " x " +
-                      std::to_string(spec.nv) + " samples\n";
-    csv += "x,y,z,estimated_error,outside_distance,jacobian_det,fold\n";
-    std::size_t outside = 0, folds = 0, inside = 0;
-    double maxInside = 0, sumInside = 0;
-    for (int iv = 0; iv < spec.nv; ++iv)
-      for (int iu = 0; iu < spec.nu; ++iu) {
-        const std::size_t i = slice.index(iu, iv);
-        const Eigen::Vector3d p = slice.point(iu, iv);
-        for (int k = 0; k < 3; ++k) {
-          appendDouble(csv, p[k]);
-          csv += ',';
-        }
-        appendDouble(csv, slice.estimatedError[i]);
-        csv += ',';
-        appendDouble(csv, slice.outsideDistance[i]);
-        csv += ',';
-        appendDouble(csv, slice.jacobianDet[i]);
-        csv += slice.fold[i] ? ",1\n" : ",0\n";
-        if (slice.outsideDistance[i] > 0) {
-          ++outside;
-        } else {
-          ++inside;
-          maxInside = std::max(maxInside, slice.estimatedError[i]);
-          sumInside += slice.estimatedError[i];
-        }
-        if (slice.fold[i]) ++folds;
-      }
-    writeFileAtomically(*output, csv);
-
-    const char* u = unitName(cal.unit);
-    const std::size_t n = slice.estimatedError.size();
-    if (json) {
-      nlohmann::json j = {{"output", *output},
-                          {"units", u},
-                          {"axis", std::string(1, "xyz"[axis])},
-                          {"position", spec.position},
-                          {"samples", n},
-                          {"grid", {spec.nu, spec.nv}},
-                          {"node_loo_rms", errors.rms()},
-                          {"node_loo_max", errors.max()},
-                          {"outside_hull", outside},
-                          {"in_fold", folds},
-                          {"estimated_error_inside_max", maxInside},
-                          {"estimated_error_inside_mean", inside ? sumInside / double(inside) : 0.0}};
-      std::printf("%s\n", j.dump(2).c_str());
-    } else {
-      std::printf("trust map %s: slice %c = %.4g %s, %d x %d samples\n", output->c_str(), "xyz"[axis],
-                  spec.position, u, spec.nu, spec.nv);
-      std::printf("  leave-one-out error at the nodes: rms %.4g, max %.4g %s\n", errors.rms(),
-                  errors.max(), u);
-      std::printf("  inside the nodes' hull: %zu samples, estimated error mean %.4g, max %.4g %s\n",
-                  inside, inside ? sumInside / double(inside) : 0.0, maxInside, u);
-      std::printf("  outside the hull (extrapolated): %zu of %zu samples; in a fold: %zu\n", outside,
-                  n, folds);
-    }
+    SliceSummary sum;
+    writeFileAtomically(a.output, sliceCsv(slice, spec, a.calPath, cal.unit, sum));
+    printSummary(a, spec, errors, slice.estimatedError.size(), sum, cal.unit);
     return 0;
   });
 }
