@@ -51,6 +51,8 @@ add_library(fieldcal_ui STATIC
   window_grab.cpp
   window_grab.h
   sample_data.cpp
+  recent_files.cpp
+  recent_files.h
   sample_data.h
   ${PROJECT_SOURCE_DIR}/resources/fieldcal.qrc
 )
@@ -58,6 +60,8 @@ set_target_properties(fieldcal_ui PROPERTIES AUTOMOC ON AUTORCC ON POSITION_INDE
 target_include_directories(fieldcal_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(fieldcal_ui PRIVATE
   FIELDCAL_SOURCE_SAMPLES="${PROJECT_SOURCE_DIR}/resources/samples"
+  FIELDCAL_SOURCE_DOCS="${PROJECT_SOURCE_DIR}/docs"
+  FIELDCAL_INSTALL_DOCS_REL="../${CMAKE_INSTALL_DOCDIR}"
   FIELDCAL_INSTALL_SAMPLES_REL="../${CMAKE_INSTALL_DATADIR}/fieldcal/samples")
 target_link_libraries(fieldcal_ui PUBLIC fieldcal_ui_model Qt5::Widgets ${VTK_LIBRARIES})
 fieldcal_warnings(fieldcal_ui)

@@ -26,6 +26,7 @@
 #include "document.h"
 #include "layer_keys.h"
 #include "plot_panel.h"
+#include "recent_files.h"
 #include "sample_data.h"
 #include "window_grab.h"
 
@@ -335,9 +336,10 @@ void MainWindow::addRecent(const QString& path) {
 void MainWindow::rebuildRecentMenu() {
   if (!recentMenu_) return;
   recentMenu_->clear();
+  const QStringList labels = recentFileLabels(recent_);
   for (int i = 0; i < recent_.size(); ++i) {
     const QString path = recent_[i];
-    QAction* a = recentMenu_->addAction(QStringLiteral("&%1 %2").arg(i + 1).arg(QFileInfo(path).fileName()));
+    QAction* a = recentMenu_->addAction(QStringLiteral("&%1 %2").arg(i + 1).arg(labels[i]));
     a->setToolTip(path);
     a->setStatusTip(path);
     connect(a, &QAction::triggered, this, [this, path] {

@@ -122,7 +122,7 @@ class MainWindow : public QMainWindow {
   QString shownNotes_;  // the fit's notes last shown as the status bar's message (elided)
   QAction *openAct_, *openTracksAct_, *openCompareAct_, *closeCompareAct_;
   QAction *exportCalAct_, *exportShotAct_, *exportWindowShotAct_, *exportTracksAct_, *exportVtpAct_;
-  QAction *quitAct_, *resetCameraAct_, *aboutAct_;
+  QAction *quitAct_, *resetCameraAct_, *aboutAct_, *userGuideAct_ = nullptr;
   std::array<QAction*, DistortionView::LayerCount> layerActions_{};
   QStringList recent_;
   QString lastError_;

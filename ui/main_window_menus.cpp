@@ -4,10 +4,13 @@
 #include "main_window.h"
 
 #include <QAction>
+#include <QCoreApplication>
+#include <QDesktopServices>
 #include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QToolBar>
+#include <QUrl>
 
 #include <iterator>
 
@@ -15,6 +18,7 @@
 #include "document.h"
 #include "fieldcal/version.h"
 #include "layer_keys.h"
+#include "recent_files.h"
 #include "sample_data.h"
 
 namespace fieldcal::ui {
@@ -39,6 +43,19 @@ void MainWindow::createActions() {
   quitAct_->setMenuRole(QAction::QuitRole);
   connect(quitAct_, &QAction::triggered, this, &QWidget::close);
   createViewActions();
+  userGuideAct_ = new QAction(QIcon::fromTheme(QStringLiteral("help-contents")), tr("&User Guide"), this);
+  userGuideAct_->setShortcut(QKeySequence::HelpContents);
+  userGuideAct_->setStatusTip(tr("Open the user guide (docs/USER_GUIDE.md) in the system's viewer"));
+  connect(userGuideAct_, &QAction::triggered, this, [this] {
+    const QString guide = findUserGuide(QCoreApplication::applicationDirPath());
+    if (guide.isEmpty() || !QDesktopServices::openUrl(QUrl::fromLocalFile(guide)))
+      QMessageBox::information(this, tr("User Guide"),
+                               guide.isEmpty()
+                                   ? tr("The user guide is not installed here. It is docs/USER_GUIDE.md in "
+                                        "fieldcal's sources, and share/doc/fieldcal/USER_GUIDE.md of an "
+                                        "installation.")
+                                   : tr("No application is set up to open %1.").arg(guide));
+  });
   aboutAct_ = new QAction(tr("&About fieldcal"), this);
   aboutAct_->setMenuRole(QAction::AboutRole);
   connect(aboutAct_, &QAction::triggered, this, [this] {
@@ -169,6 +186,7 @@ void MainWindow::createMenus() {
   viewMenu_->addAction(resetCameraAct_);
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));
+  help->addAction(userGuideAct_);
   help->addAction(aboutAct_);
 
   QToolBar* tb = addToolBar(tr("Main"));
