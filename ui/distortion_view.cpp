@@ -54,13 +54,17 @@ void DistortionView::setUpRenderer() {
 
 // Legend (top left): what each colour and line style is.
 void DistortionView::createLegend() {
-  const char* legend[8] = {"-----  measured lattice (tracker space)", "-----  true lattice",
-                           "-----  comparison snapshot B", "- - -  raw tracker readings",
-                           "-  .  -  corrected readings", "-----  true line",
-                           "-----  hull of the nodes (trust map)", "-----  fold (trust map)"};
-  const double colors[8][3] = {{0.10, 0.22, 0.55}, {0.15, 0.55, 0.55}, {0.80, 0.10, 0.60},
-                               {0.90, 0.45, 0.05}, {0.05, 0.60, 0.20}, {0.05, 0.05, 0.05},
-                               {0.05, 0.05, 0.05}, {0.80, 0.0, 0.80}};
+  // One entry per layer that draws lines or glyphs (the colour bars name the colour maps);
+  // the hull has its own colour, apart from the black true line.
+  const char* legend[10] = {"-----  measured lattice (tracker space)", "-----  true lattice",
+                            "-->  error vectors (coloured by error)", "-----  comparison snapshot B",
+                            "- - -  raw tracker readings", "-  .  -  corrected readings", "-----  true line",
+                            "-->  orientation errors (coloured by angle)",
+                            "-----  hull of the nodes (trust map)", "-----  fold (trust map)"};
+  const double colors[10][3] = {{0.10, 0.22, 0.55}, {0.15, 0.55, 0.55}, {0.30, 0.30, 0.30},
+                                {0.80, 0.10, 0.60}, {0.90, 0.45, 0.05}, {0.05, 0.60, 0.20},
+                                {0.05, 0.05, 0.05}, {0.30, 0.30, 0.30}, {0.55, 0.30, 0.05},
+                                {0.80, 0.0, 0.80}};
   for (std::size_t i = 0; i < legend_.size(); ++i) {
     auto text = vtkSmartPointer<vtkTextActor>::New();
     text->SetInput(legend[i]);
@@ -141,7 +145,8 @@ void DistortionView::applyVisibility() {
 
 // The legend lists what is shown, top down without gaps.
 void DistortionView::showLegend() {
-  vtkActor* const follows[8] = {measured_, true_, otherLattice_, rawTracks_, rawTracks_, rawTracks_, trustHull_, trustFold_};
+  vtkActor* const follows[10] = {measured_,  true_,       arrows_,       otherLattice_, rawTracks_,
+                                 rawTracks_, rawTracks_, orientation_, trustHull_,    trustFold_};
   int row = 0;
   for (std::size_t i = 0; i < legend_.size(); ++i) {
     const bool shown = follows[i]->GetVisibility() != 0;

@@ -160,9 +160,10 @@ class DistortionView : public QVTKOpenGLNativeWidget {
   vtkSmartPointer<vtkActor> measured_, true_, arrows_, rawTracks_, correctedTracks_, trueTracks_;
   vtkSmartPointer<vtkActor> otherLattice_, links_, diffNodes_, transmitter_, highlight_, untrusted_;
   vtkSmartPointer<vtkActor> orientation_, trustSurface_, trustHull_, trustFold_, trustFoldSamples_;
-  // Legend entries (top left): measured, true, comparison lattice; raw, corrected, true
-  // line; hull boundary and fold outline of the trust map.
-  std::array<vtkSmartPointer<vtkActor2D>, 8> legend_;
+  // Legend entries (top left): measured and true lattice, error vectors, comparison
+  // lattice; raw, corrected, true line; orientation glyphs; hull boundary and fold outline
+  // of the trust map.
+  std::array<vtkSmartPointer<vtkActor2D>, 10> legend_;
   vtkSmartPointer<vtkBillboardTextActor3D> transmitterLabel_, pickLabel_;
   vtkSmartPointer<vtkGlyph3D> glyphs_, orientGlyphs_;
   vtkSmartPointer<vtkLookupTable> errorLut_, diffLut_, orientLut_, trustLut_;

@@ -498,7 +498,7 @@ void DistortionView::createTrustMap(SceneLayer& l) {
   trustSurface_->GetProperty()->SetOpacity(0.85);
   trustSurface_->GetProperty()->SetAmbient(0.35);
   trustSurface_->GetProperty()->SetDiffuse(0.65);
-  trustHull_ = makeActor(0.05, 0.05, 0.05, 3.0);
+  trustHull_ = makeActor(0.55, 0.30, 0.05, 3.0);  // not black: the true line is
   trustFold_ = makeActor(0.80, 0.0, 0.80, 3.0);
   trustFoldSamples_ = makeActor(0.80, 0.0, 0.80);
   trustFoldSamples_->GetProperty()->SetPointSize(5.0f);
