@@ -1,6 +1,8 @@
 #include "distortion_view.h"
 
 #include <QMouseEvent>
+#include <QScreen>
+#include <QWindow>
 
 #include <vtkActor.h>
 #include <vtkBillboardTextActor3D.h>
@@ -18,6 +20,7 @@
 #include <vtkTextProperty.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "document.h"
 
@@ -36,8 +39,78 @@ DistortionView::DistortionView(QWidget* parent) : QVTKOpenGLNativeWidget(parent)
   createLegend();
   for (auto& t : legend_) renderer_->AddViewProp(t);
   createPicker();
+  applyTextScale();
   rebuildScene();
 }
+
+// On a HiDPI screen (or under QT_SCALE_FACTOR) QVTKOpenGLNativeWidget raises the render
+// window's DPI, which scales the legend, the colour bars and the labels with Qt's text;
+// the cube axes' labels are 3D text sized in pixels by ScreenSize, which DPI does not
+// reach, so they are scaled here.
+void DistortionView::applyTextScale() {
+  textScale_ = std::max(1.0, devicePixelRatioF());
+  axes_->SetScreenSize(12.0 * textScale_);
+  axes_->SetLabelOffset(12.0 * textScale_);
+  axes_->SetTitleOffset(18.0 * textScale_);
+}
+
+void DistortionView::showEvent(QShowEvent* event) {
+  QVTKOpenGLNativeWidget::showEvent(event);
+  const auto rescale = [this] {
+    if (std::max(1.0, devicePixelRatioF()) == textScale_) return;
+    applyTextScale();
+    requestRender();
+  };
+  rescale();
+  if (!followsScreen_ && window()->windowHandle()) {
+    connect(window()->windowHandle(), &QWindow::screenChanged, this, rescale);
+    followsScreen_ = true;
+  }
+}
+
+bool DistortionView::sceneFrame(double focal[3], double bounds[6]) const {
+  if (!document_ || !document_->snapshot()) return false;
+  axes_->GetBounds(bounds);
+  for (int i = 0; i < 3; ++i) focal[i] = (bounds[2 * i] + bounds[2 * i + 1]) / 2;
+  return true;
+}
+
+void DistortionView::viewFrom(ViewDirection direction) {
+  double c[3], b[6];
+  if (!sceneFrame(c, b)) return;
+  // Where the camera sits, seen from the focal point, and which way is up.
+  double d[3] = {0, 0, 0}, up[3] = {0, 0, 1};
+  switch (direction) {
+    case ViewDirection::PlusX: d[0] = 1; break;
+    case ViewDirection::MinusX: d[0] = -1; break;
+    case ViewDirection::PlusY: d[1] = 1; break;
+    case ViewDirection::MinusY: d[1] = -1; break;
+    case ViewDirection::PlusZ: d[2] = 1; up[2] = 0; up[1] = 1; break;
+    case ViewDirection::MinusZ: d[2] = -1; up[2] = 0; up[1] = 1; break;
+    case ViewDirection::Isometric: d[0] = 1; d[1] = -1; d[2] = 1; break;
+  }
+  vtkCamera* cam = renderer_->GetActiveCamera();
+  cam->SetFocalPoint(c);
+  cam->SetPosition(c[0] + d[0], c[1] + d[1], c[2] + d[2]);
+  cam->SetViewUp(up);
+  renderer_->ResetCamera(b);
+  requestRender();
+}
+
+void DistortionView::setParallelProjection(bool on) {
+  renderer_->GetActiveCamera()->SetParallelProjection(on ? 1 : 0);
+  double c[3], b[6];
+  if (sceneFrame(c, b)) renderer_->ResetCamera(b);
+  requestRender();
+}
+
+bool DistortionView::parallelProjection() const {
+  return renderer_->GetActiveCamera()->GetParallelProjection() != 0;
+}
+
+vtkCubeAxesActor* DistortionView::axesActor() const { return axes_; }
+
+vtkActor2D* DistortionView::legendEntry(int row) const { return legend_.at(static_cast<std::size_t>(row)); }
 
 void DistortionView::setUpRenderer() {
   window_ = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();

@@ -78,6 +78,20 @@ class DistortionView : public QVTKOpenGLNativeWidget {
   vtkActor* trustFoldSamplesActor() const;
   vtkScalarBarActor* orientationBar() const;
   vtkScalarBarActor* trustBar() const;
+  vtkCubeAxesActor* axesActor() const;
+  // The legend's entries (for tests: their text sizes follow the screen's scale).
+  vtkActor2D* legendEntry(int row) const;
+
+  // Camera presets, as ParaView's: looking along -X from the +X side, and so on, z up
+  // (y up for the views along z); Isometric looks along (-1, 1, -1).
+  enum class ViewDirection { PlusX, MinusX, PlusY, MinusY, PlusZ, MinusZ, Isometric };
+  void viewFrom(ViewDirection direction);
+  void setParallelProjection(bool on);
+  bool parallelProjection() const;
+  // The factor the axes' labels are scaled by: the widget's device pixel ratio, so they
+  // keep their size on HiDPI screens and under QT_SCALE_FACTOR, as Qt's text and VTK's 2D
+  // text (through the render window's DPI) do.
+  double textScale() const { return textScale_; }
 
  public slots:
   void resetCamera();
@@ -89,6 +103,9 @@ class DistortionView : public QVTKOpenGLNativeWidget {
   void nodePicked(int index);
 
  protected:
+  // The device pixel ratio is known once the view is on a screen; the text follows it
+  // then, and when the window moves to another screen.
+  void showEvent(QShowEvent* event) override;
   void mousePressEvent(QMouseEvent* event) override;
   void mouseReleaseEvent(QMouseEvent* event) override;
 
@@ -119,6 +136,9 @@ class DistortionView : public QVTKOpenGLNativeWidget {
   void requestRender();
   void placeColourBars();
   void createLegend();
+  void applyTextScale();
+  // Focal point and bounds of the scene (the axes' box); false without a snapshot.
+  bool sceneFrame(double focal[3], double bounds[6]) const;
   void createPicker();
 
   // Per layer (distortion_view_layers.cpp), in drawing order.
@@ -164,6 +184,8 @@ class DistortionView : public QVTKOpenGLNativeWidget {
   // lattice; raw, corrected, true line; orientation glyphs; hull boundary and fold outline
   // of the trust map.
   std::array<vtkSmartPointer<vtkActor2D>, 10> legend_;
+  double textScale_ = 1.0;
+  bool followsScreen_ = false;  // connected to the window's screenChanged
   vtkSmartPointer<vtkBillboardTextActor3D> transmitterLabel_, pickLabel_;
   vtkSmartPointer<vtkGlyph3D> glyphs_, orientGlyphs_;
   vtkSmartPointer<vtkLookupTable> errorLut_, diffLut_, orientLut_, trustLut_;

@@ -192,6 +192,16 @@ void DistortionView::rebuildScene() {
         b[2 * i + 1] = std::max({b[2 * i + 1], n.measPos[i], n.truePos[i]});
       }
     }
+    // A planar snapshot (a board, a desk) is thin across its plane: give the axes a box
+    // a tenth of the site's size deep, or their labels pile up on one spot.
+    const double extent = std::max({b[1] - b[0], b[3] - b[2], b[5] - b[4]});
+    for (int i = 0; i < 3; ++i) {
+      const double pad = 0.05 * extent - (b[2 * i + 1] - b[2 * i]) / 2;
+      if (pad > 0) {
+        b[2 * i] -= pad;
+        b[2 * i + 1] += pad;
+      }
+    }
     site->diag = std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) +
                            (b[5] - b[4]) * (b[5] - b[4]));
     dash_ = std::max(site->diag * 0.012, 1e-9);  // dashes scale with the site

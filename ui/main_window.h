@@ -96,6 +96,7 @@ class MainWindow : public QMainWindow {
   void createSampleMenu();
   void createExportActions();
   void createViewActions();
+  void createCameraActions();
   void createMenus();
   void updateTitle();
   void updateStatus();
@@ -123,6 +124,8 @@ class MainWindow : public QMainWindow {
   QAction *openAct_, *openTracksAct_, *openCompareAct_, *closeCompareAct_;
   QAction *exportCalAct_, *exportShotAct_, *exportWindowShotAct_, *exportTracksAct_, *exportVtpAct_;
   QAction *quitAct_, *resetCameraAct_, *aboutAct_, *userGuideAct_ = nullptr;
+  QList<QAction*> cameraActions_;  // the view presets (View > Camera)
+  QAction* parallelAct_ = nullptr;
   std::array<QAction*, DistortionView::LayerCount> layerActions_{};
   QStringList recent_;
   QString lastError_;

@@ -161,6 +161,30 @@ void MainWindow::createViewActions() {
     });
     layerActions_[static_cast<std::size_t>(i)] = a;
   }
+  createCameraActions();
+}
+
+// Camera presets and the projection, as ParaView and Slicer offer them.
+void MainWindow::createCameraActions() {
+  using D = DistortionView::ViewDirection;
+  const struct {
+    const char* text;
+    const char* key;
+    D direction;
+  } presets[] = {{"Look Down -X (from +X)", "Shift+X", D::PlusX},  {"Look Down +X (from -X)", "Ctrl+Shift+X", D::MinusX},
+                 {"Look Down -Y (from +Y)", "Shift+Y", D::PlusY},  {"Look Down +Y (from -Y)", "Ctrl+Shift+Y", D::MinusY},
+                 {"Look Down -Z (from +Z)", "Shift+Z", D::PlusZ},  {"Look Down +Z (from -Z)", "Ctrl+Shift+Z", D::MinusZ},
+                 {"&Isometric", "Shift+I", D::Isometric}};
+  for (const auto& p : presets) {
+    auto* a = new QAction(tr(p.text), this);
+    a->setShortcut(QKeySequence(QString::fromLatin1(p.key)));
+    connect(a, &QAction::triggered, view_, [this, d = p.direction] { view_->viewFrom(d); });
+    cameraActions_.push_back(a);
+  }
+  parallelAct_ = new QAction(tr("&Parallel Projection"), this);
+  parallelAct_->setCheckable(true);
+  parallelAct_->setShortcut(QKeySequence(tr("P")));
+  connect(parallelAct_, &QAction::toggled, view_, &DistortionView::setParallelProjection);
 }
 
 void MainWindow::createMenus() {
@@ -184,6 +208,10 @@ void MainWindow::createMenus() {
   for (QAction* a : layerActions_) viewMenu_->addAction(a);
   viewMenu_->addSeparator();
   viewMenu_->addAction(resetCameraAct_);
+  QMenu* camera = viewMenu_->addMenu(tr("&Camera"));
+  for (QAction* a : cameraActions_) camera->addAction(a);
+  camera->addSeparator();
+  camera->addAction(parallelAct_);
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));
   help->addAction(userGuideAct_);
