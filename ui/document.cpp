@@ -2,13 +2,17 @@
 
 #include <QCoreApplication>
 #include <QElapsedTimer>
+#include <QDir>
+#include <QFile>
 #include <QFileInfo>
+#include <QStringList>
 #include <QThread>
 #include <QtConcurrent/QtConcurrentRun>
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include "exports.h"
 #include "fieldcal/runtime/corrector.h"
@@ -21,6 +25,36 @@ namespace fieldcal::ui {
 namespace {
 
 std::string toLocal(const QString& path) { return QFile::encodeName(path).toStdString(); }
+
+// A core message in the GUI's words: core names the command line's options where it
+// says what to do instead ("--poly plane"); the window has controls for them.
+QString inGuiWords(const char* what) {
+  QString m = QString::fromUtf8(what);
+  static const std::pair<const char*, const char*> kWords[] = {
+      {"(fit the linear tail in the plane: --poly plane)", "(choose Tail: linear in plane)"},
+      {"needs a tracks file (--tracks)", "needs a tracks file (open one with File > Open Tracks)"},
+      {"--poly plane", "Tail: linear in plane"},
+      {"(--poly)", "(choose the Tail)"},
+      {"(--tracks)", "(File > Open Tracks)"},
+  };
+  for (const auto& [cli, gui] : kWords) m.replace(QLatin1String(cli), QLatin1String(gui));
+  return m;
+}
+
+// The header's column names of a CSV file (the first line that is neither empty nor a
+// '#' comment), trimmed; empty when the file cannot be read.
+QStringList csvColumns(const QString& path) {
+  QFile f(path);
+  if (!f.open(QIODevice::ReadOnly | QIODevice::Text)) return {};
+  for (int i = 0; i < 1000 && !f.atEnd(); ++i) {
+    const QString line = QString::fromUtf8(f.readLine()).trimmed();
+    if (line.isEmpty() || line.startsWith(QLatin1Char('#'))) continue;
+    QStringList columns = line.split(QLatin1Char(','));
+    for (QString& c : columns) c = c.trimmed().toLower();
+    return columns;
+  }
+  return {};
+}
 
 // Whether two fits have the same shape (everything but R^2): the objective curves scan R^2.
 bool sameShape(const FitOptions& a, const FitOptions& b) {
@@ -87,7 +121,7 @@ std::shared_ptr<const FitState> runFit(const FitJob& job) {
     state->fit = std::move(fit);
     state->corrector = std::move(corrector);
   } catch (const std::exception& e) {
-    state->error = QString::fromUtf8(e.what());
+    state->error = inGuiWords(e.what());
   }
   state->elapsedMs = static_cast<double>(timer.nsecsElapsed()) / 1e6;
   return state;
@@ -245,6 +279,15 @@ void Document::closeTracks() {
 bool Document::openComparison(const QString& path, QString* error) {
   if (!snapshot_) {
     if (error) *error = tr("Open a snapshot before a comparison snapshot.");
+    return false;
+  }
+  // A tracks file (track, axis, ... columns) read as a snapshot would match no node; say
+  // what it is instead.
+  const QStringList columns = csvColumns(path);
+  if (columns.contains(QStringLiteral("track")) && !columns.contains(QStringLiteral("i"))) {
+    if (error)
+      *error = tr("%1 is a tracks file (columns %2), not a snapshot: open it with File > Open Tracks.")
+                   .arg(QDir::toNativeSeparators(path), columns.mid(0, 4).join(QLatin1Char(',')) + QStringLiteral("..."));
     return false;
   }
   try {
@@ -476,6 +519,7 @@ bool Document::waitForIdle(int timeoutMs) {
 }
 
 void Document::setModified(bool modified) {
+  if (!modified) committedSpec_ = spec_;
   if (modified == modified_) return;
   modified_ = modified;
   emit modifiedChanged(modified_);
@@ -498,7 +542,7 @@ std::optional<Calibration> Document::makeCurrentCalibration(QString* error) cons
     else rec = std::make_shared<const RecommendedFit>(recommendFit(*problem_, spec_, recommendOptions(true)));
     return makeCalibration(*rec, snapshot_->unit, makeProvenance(toLocal(snapshotPath_), snapshot_->sha256));
   } catch (const std::exception& e) {
-    if (error) *error = QString::fromUtf8(e.what());
+    if (error) *error = inGuiWords(e.what());
     return std::nullopt;
   }
 }

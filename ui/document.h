@@ -157,7 +157,12 @@ class Document : public QObject {
 
   // Unsaved calibration choices (the specification changed since load or the last export).
   bool isModified() const { return modified_; }
+  // false also commits the current specification (an export, or a change not the user's).
   void setModified(bool modified);
+  // The specification as of the last open or export (or the last change that was not the
+  // user's): what a session that discards the unsaved choices keeps. spec() when not
+  // modified.
+  ModelSpec committedSpec() const { return modified_ ? committedSpec_ : spec_; }
 
   // --- exports (atomic writes; false + *error on failure)
   bool exportCalibration(const QString& path, QString* error);
@@ -208,6 +213,7 @@ class Document : public QObject {
   QString snapshotPath_, tracksPath_, comparisonPath_;
 
   ModelSpec spec_ = recommendedSpec();
+  ModelSpec committedSpec_ = recommendedSpec();  // committedSpec() while modified
   std::shared_ptr<const FitState> fitState_;
   CurvesOutcome curves_;
 

@@ -47,8 +47,10 @@ ModelSpec fixingInterpolantPart(ModelSpec s, Fix&& fix) {
 
 void Document::setSpec(const ModelSpec& spec, bool userChoice) {
   if (spec == spec_) return;
+  if (userChoice && !modified_) committedSpec_ = spec_;  // what discarding this goes back to
   spec_ = spec;
   if (userChoice) setModified(true);
+  else if (!modified_) committedSpec_ = spec_;
   emit specChanged();
   requestFit();
 }
@@ -90,6 +92,15 @@ void Document::setR2(double r2, bool userChoice) {
 
 void Document::setKernel(const Kernel& kernel) {
   setSpec(fixingInterpolantPart(resolvedSpec(), [&](ModelSpec& s) {
+    // R^2 and lambda are in the kernel's own units (R^2 is a multiquadric's, lambda adds
+    // to the kernel matrix's diagonal): a value of another kernel means nothing to this
+    // one, so the new kernel starts at its own recommended values, chosen as
+    // `fieldcal-cli fit --kernel K` chooses them.
+    if (!(s.kernel.value == kernel)) {
+      const ModelSpec d = recommendedSpec();
+      s.r2 = d.r2;
+      s.smoothing = d.smoothing;
+    }
     s.kernel.fix(kernel);
     // A tail the user fixed below what the kernel needs (r^3: linear) would make the
     // system ill-posed; raise it rather than fail the fit.
