@@ -52,6 +52,8 @@ add_library(fieldcal_ui STATIC
   window_grab.h
   sample_data.cpp
   recent_files.cpp
+  node_table.cpp
+  node_table.h
   recent_files.h
   sample_data.h
   ${PROJECT_SOURCE_DIR}/resources/fieldcal.qrc

@@ -25,6 +25,7 @@
 #include "distortion_view.h"
 #include "document.h"
 #include "layer_keys.h"
+#include "node_table.h"
 #include "plot_panel.h"
 #include "recent_files.h"
 #include "sample_data.h"
@@ -75,6 +76,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   setCentralWidget(view_);
   QDockWidget* panelDock = createPanelDock();
   QDockWidget* plotDock = createPlotDock();
+  QDockWidget* nodeDock = createNodeDock(plotDock);
   // The calibration dock runs the full height so the deviation table has room.
   setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
 
@@ -87,6 +89,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   viewMenu_->addSeparator();
   viewMenu_->addAction(panelDock->toggleViewAction());
   viewMenu_->addAction(plotDock->toggleViewAction());
+  viewMenu_->addAction(nodeDock->toggleViewAction());
 
   connectDocument();
   setUpSessionSaving();
@@ -122,6 +125,19 @@ QDockWidget* MainWindow::createPlotDock() {
   return plotDock;
 }
 
+// The node table shares the bottom area with the plots, as a second tab.
+QDockWidget* MainWindow::createNodeDock(QDockWidget* plotDock) {
+  nodes_ = new NodeTable(doc_, this);
+  nodes_->setObjectName(QStringLiteral("nodeTablePanel"));
+  auto* dock = new QDockWidget(tr("Nodes"), this);
+  dock->setObjectName(QStringLiteral("nodeDock"));
+  dock->setWidget(nodes_);
+  addDockWidget(Qt::BottomDockWidgetArea, dock);
+  tabifyDockWidget(plotDock, dock);
+  plotDock->raise();
+  return dock;
+}
+
 void MainWindow::connectDocument() {
   connect(doc_, &Document::snapshotChanged, this, [this] { updateTitle(); updateActions(); updateStatus(); showFitNotes(); });
   connect(doc_, &Document::tracksChanged, this, &MainWindow::updateActions);
@@ -138,6 +154,9 @@ void MainWindow::connectDocument() {
   });
   connect(view_, &DistortionView::nodePicked, panel_, &ControlPanel::showNode);
   connect(view_, &DistortionView::nodePicked, this, &MainWindow::showPickedNode);
+  // A row chosen in the node table picks the node in 3D; a node picked in 3D selects its row.
+  connect(nodes_, &NodeTable::nodeChosen, this, [this](int index) { pickNode(index); });
+  connect(view_, &DistortionView::nodePicked, nodes_, &NodeTable::selectNode);
 }
 
 void MainWindow::showPickedNode(int index) {

@@ -22,6 +22,7 @@ namespace fieldcal::ui {
 
 class ControlPanel;
 class Document;
+class NodeTable;
 class PlotPanel;
 
 class MainWindow : public QMainWindow {
@@ -35,6 +36,7 @@ class MainWindow : public QMainWindow {
   DistortionView* view() const { return view_; }
   ControlPanel* controlPanel() const { return panel_; }
   PlotPanel* plotPanel() const { return plots_; }
+  NodeTable* nodeTable() const { return nodes_; }
 
   void setInteractive(bool interactive) { interactive_ = interactive; }
   bool interactive() const { return interactive_; }
@@ -87,6 +89,7 @@ class MainWindow : public QMainWindow {
  private:
   QDockWidget* createPanelDock();
   QDockWidget* createPlotDock();
+  QDockWidget* createNodeDock(QDockWidget* plotDock);
   void connectDocument();
   void setUpSessionSaving();
   void showPickedNode(int index);  // in the status bar
@@ -115,6 +118,7 @@ class MainWindow : public QMainWindow {
   DistortionView* view_;
   ControlPanel* panel_;
   PlotPanel* plots_;
+  NodeTable* nodes_ = nullptr;
   QLabel* fitLabel_;
   QMenu* recentMenu_ = nullptr;
   QMenu* viewMenu_ = nullptr;
