@@ -110,6 +110,13 @@ bool DistortionView::parallelProjection() const {
 
 vtkCubeAxesActor* DistortionView::axesActor() const { return axes_; }
 
+vtkScalarBarActor* DistortionView::errorBar() const { return errorBar_; }
+
+void DistortionView::setErrorColourMax(std::optional<double> max) {
+  errorMax_ = max && std::isfinite(*max) && *max > 0 ? max : std::nullopt;
+  rebuildScene();
+}
+
 vtkActor2D* DistortionView::legendEntry(int row) const { return legend_.at(static_cast<std::size_t>(row)); }
 
 void DistortionView::setUpRenderer() {

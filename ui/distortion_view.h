@@ -15,6 +15,7 @@
 #include <vtkSmartPointer.h>
 
 #include <array>
+#include <optional>
 #include <vector>
 
 class vtkActor;
@@ -79,6 +80,12 @@ class DistortionView : public QVTKOpenGLNativeWidget {
   vtkScalarBarActor* orientationBar() const;
   vtkScalarBarActor* trustBar() const;
   vtkCubeAxesActor* axesActor() const;
+  vtkScalarBarActor* errorBar() const;
+
+  // The error colour map's upper end (View > Error Colour Range), to compare sites on one
+  // scale; nullopt: the largest error of the snapshot, as by default.
+  void setErrorColourMax(std::optional<double> max);
+  std::optional<double> errorColourMax() const { return errorMax_; }
   // The legend's entries (for tests: their text sizes follow the screen's scale).
   vtkActor2D* legendEntry(int row) const;
 
@@ -185,6 +192,7 @@ class DistortionView : public QVTKOpenGLNativeWidget {
   // of the trust map.
   std::array<vtkSmartPointer<vtkActor2D>, 10> legend_;
   double textScale_ = 1.0;
+  std::optional<double> errorMax_;
   bool followsScreen_ = false;  // connected to the window's screenChanged
   vtkSmartPointer<vtkBillboardTextActor3D> transmitterLabel_, pickLabel_;
   vtkSmartPointer<vtkGlyph3D> glyphs_, orientGlyphs_;

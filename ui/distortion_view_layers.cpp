@@ -312,6 +312,7 @@ void DistortionView::fillErrorVectors(const Site* site) {
   glyphs_->SetInputData(vectors);
   double range[2];
   scalarRangeFromZero(vectors, range);
+  if (errorMax_) range[1] = *errorMax_;
   errorLut_->SetTableRange(range);
   arrows_->GetMapper()->SetScalarRange(range);
   errorBar_->SetTitle(utf8(QStringLiteral("error (%1)").arg(site->unit)).constData());

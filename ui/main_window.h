@@ -130,6 +130,7 @@ class MainWindow : public QMainWindow {
   QAction *quitAct_, *resetCameraAct_, *aboutAct_, *userGuideAct_ = nullptr;
   QList<QAction*> cameraActions_;  // the view presets (View > Camera)
   QAction* parallelAct_ = nullptr;
+  QAction* errorRangeAct_ = nullptr;
   std::array<QAction*, DistortionView::LayerCount> layerActions_{};
   QStringList recent_;
   QString lastError_;

@@ -6,6 +6,7 @@
 #include <QAction>
 #include <QCoreApplication>
 #include <QDesktopServices>
+#include <QInputDialog>
 #include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
@@ -181,6 +182,17 @@ void MainWindow::createCameraActions() {
     connect(a, &QAction::triggered, view_, [this, d = p.direction] { view_->viewFrom(d); });
     cameraActions_.push_back(a);
   }
+  errorRangeAct_ = new QAction(tr("Error Colour &Range…"), this);
+  errorRangeAct_->setStatusTip(tr("Fix the top of the error colour map, to compare sites on one scale"));
+  connect(errorRangeAct_, &QAction::triggered, this, [this] {
+    bool ok = false;
+    const double current = view_->errorColourMax().value_or(0.0);
+    const double max = QInputDialog::getDouble(
+        this, tr("Error Colour Range"),
+        tr("Top of the error colour map (%1; 0: the snapshot's largest error):").arg(doc_->unitName()), current, 0.0,
+        1e9, 3, &ok);
+    if (ok) view_->setErrorColourMax(max > 0 ? std::optional<double>(max) : std::nullopt);
+  });
   parallelAct_ = new QAction(tr("&Parallel Projection"), this);
   parallelAct_->setCheckable(true);
   parallelAct_->setShortcut(QKeySequence(tr("P")));
@@ -212,6 +224,7 @@ void MainWindow::createMenus() {
   for (QAction* a : cameraActions_) camera->addAction(a);
   camera->addSeparator();
   camera->addAction(parallelAct_);
+  viewMenu_->addAction(errorRangeAct_);
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));
   help->addAction(userGuideAct_);

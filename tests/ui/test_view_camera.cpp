@@ -9,6 +9,8 @@
 #include <vtkCubeAxesActor.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkRenderer.h>
+#include <vtkScalarBarActor.h>
+#include <vtkScalarsToColors.h>
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
 
@@ -75,6 +77,32 @@ class TestViewCamera : public QObject {
     QVERIFY(view.renderer()->GetActiveCamera()->GetParallelProjection() != 0);
     view.setParallelProjection(false);
     QVERIFY(!view.parallelProjection());
+  }
+
+  void errorColourRangeCanBeFixed() {
+    Document doc;
+    open(doc, test::dataFile("snapshot.csv"));
+    DistortionView view;
+    view.setDocument(&doc);
+    const auto range = [&view](double out[2]) {
+      const double* r = view.errorBar()->GetLookupTable()->GetRange();
+      out[0] = r[0];
+      out[1] = r[1];
+    };
+    double automatic[2];
+    range(automatic);
+    QVERIFY(automatic[1] > 0);
+    view.setErrorColourMax(100.0);  // a common scale for two sites
+    double fixed[2];
+    range(fixed);
+    QCOMPARE(fixed[0], 0.0);
+    QCOMPARE(fixed[1], 100.0);
+    view.setErrorColourMax(std::nullopt);
+    double back[2];
+    range(back);
+    QCOMPARE(back[1], automatic[1]);
+    view.setErrorColourMax(-1.0);  // not a range: automatic again
+    QVERIFY(!view.errorColourMax());
   }
 
   void textFollowsTheScreensScale() {
