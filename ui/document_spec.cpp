@@ -91,12 +91,14 @@ void Document::setR2(double r2, bool userChoice) {
 }
 
 void Document::setKernel(const Kernel& kernel) {
-  setSpec(fixingInterpolantPart(resolvedSpec(), [&](ModelSpec& s) {
+  const ModelSpec now = resolvedSpec();
+  setSpec(fixingInterpolantPart(now, [&](ModelSpec& s) {
     // R^2 and lambda are in the kernel's own units (R^2 is a multiquadric's, lambda adds
     // to the kernel matrix's diagonal): a value of another kernel means nothing to this
     // one, so the new kernel starts at its own recommended values, chosen as
     // `fieldcal-cli fit --kernel K` chooses them.
-    if (!(s.kernel.value == kernel)) {
+    // (The kernel as it stands, chosen or not: `s` has the unfixed parts freed already.)
+    if (!(now.kernel.value == kernel)) {
       const ModelSpec d = recommendedSpec();
       s.r2 = d.r2;
       s.smoothing = d.smoothing;

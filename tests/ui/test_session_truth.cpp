@@ -5,13 +5,17 @@
 // opened as the comparison snapshot is named as such.
 #include <QtTest>
 
+#include <QAction>
 #include <QApplication>
+#include <QComboBox>
+#include <QDoubleSpinBox>
 #include <QFile>
 #include <QSettings>
 #include <QSurfaceFormat>
 #include <QTemporaryDir>
 #include <QVTKOpenGLNativeWidget.h>
 
+#include "control_panel.h"
 #include "document.h"
 #include "fieldcal/io/calibration.h"
 #include "fieldcal/model/model_spec.h"
@@ -222,6 +226,19 @@ class TestSessionTruth : public QObject {
     QCOMPARE(test::shown(doc).spec, test::expected(doc, cli).spec);
     QVERIFY(doc.options().r2 > 0.0);
     QVERIFY(doc.makeCurrentCalibration(&error));
+    // A chosen kernel with lambda set by hand: the same (the request's kernel is then the
+    // default, hmq, but the shown one is r^3).
+    doc.selectModel();
+    QVERIFY(doc.waitForIdle(60000));
+    if (doc.resolvedSpec().kernel.value == Kernel::polyharmonic(3)) {
+      doc.setSmoothing(468419.0);
+      QVERIFY(doc.waitForIdle(60000));
+      if (doc.resolvedSpec().kernel.value == Kernel::polyharmonic(3)) {
+        doc.setKernel(Kernel::hmq());
+        QVERIFY(doc.waitForIdle(60000));
+        QCOMPARE(doc.spec(), cli);
+      }
+    }
     // HMQ's R^2 (set by hand) is not carried to r^3 either.
     doc.setR2(777.0);
     QVERIFY(doc.waitForIdle(60000));
@@ -233,6 +250,39 @@ class TestSessionTruth : public QObject {
     r3.kernel.fix(Kernel::polyharmonic(3));
     QCOMPARE(doc.spec(), r3);
     QVERIFY(doc.makeCurrentCalibration(&error));
+  }
+
+  // 4b. The same through the window's controls: after the switch the fit succeeds and the
+  // calibration can be exported.
+  void kernelBoxSwitchLeavesExportEnabled() {
+    if (!QFileInfo::exists(sampleSnapshot())) QSKIP("bundled sample not present");
+    MainWindow w;
+    w.setInteractive(false);
+    w.setPersistSettings(false);
+    w.show();
+    QVERIFY(w.openSnapshotFile(sampleSnapshot(), true));
+    QVERIFY(w.document()->waitForIdle(60000));
+    QComboBox* kernel = w.controlPanel()->kernelBox();
+    // The sample site chooses r^3; picking it fixes it (from the box's other entry).
+    kernel->setCurrentIndex(kernel->findData(QStringLiteral("r")));
+    QVERIFY(w.document()->waitForIdle(60000));
+    kernel->setCurrentIndex(kernel->findData(QStringLiteral("r3")));
+    QVERIFY(w.document()->waitForIdle(60000));
+    QCOMPARE(w.document()->spec().kernel.value, Kernel::polyharmonic(3));
+    w.controlPanel()->smoothingBox()->setValue(468419.0);
+    QVERIFY(w.document()->waitForIdle(60000));
+    QCOMPARE(w.document()->options().smoothing, 468419.0);
+    kernel->setCurrentIndex(kernel->findData(QStringLiteral("hmq")));
+    QVERIFY(w.document()->waitForIdle(60000));
+    QVERIFY2(w.document()->fitState()->ok(), qPrintable(w.document()->fitState()->error));
+    QVERIFY(w.document()->options().smoothing != 468419.0);
+    QVERIFY(w.document()->options().r2 > 0.0);
+    QAction* exportAct = nullptr;
+    for (QAction* a : w.findChildren<QAction*>())
+      if (a->text().startsWith(QStringLiteral("&Export Calibration"))) exportAct = a;
+    QVERIFY(exportAct);
+    QVERIFY(exportAct->isEnabled());
+    w.document()->setModified(false);
   }
 
   // 5. A fit error shown in the GUI names the GUI's control, not a CLI flag.
