@@ -10,10 +10,15 @@
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFile>
+#include <QMessageBox>
+#include <QPushButton>
+#include <QTimer>
 #include <QSettings>
 #include <QSurfaceFormat>
 #include <QTemporaryDir>
 #include <QVTKOpenGLNativeWidget.h>
+
+#include <functional>
 
 #include "control_panel.h"
 #include "document.h"
@@ -126,6 +131,44 @@ class TestSessionTruth : public QObject {
       QVERIFY(!w.document()->isModified());
       QVERIFY(w.close());
     }
+  }
+
+  // 2'. The same through the real question: Unsaved calibration, answered Discard.
+  void discardButtonDiscards() {
+    if (!QFileInfo::exists(sampleSnapshot())) QSKIP("bundled sample not present");
+    ModelSpec opened;
+    {
+      MainWindow w;
+      w.restoreSettings();
+      w.show();
+      QVERIFY(w.openSnapshotFile(sampleSnapshot(), true));
+      QVERIFY(w.document()->waitForIdle(60000));
+      opened = w.document()->spec();
+      w.document()->setR2(1234.5);
+      QVERIFY(w.document()->waitForIdle(60000));
+      QTest::qWait(1000);  // the debounced save
+      bool asked = false;
+      std::function<void()> answer = [&] {
+        auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget());
+        if (!box) {
+          QTimer::singleShot(50, answer);
+          return;
+        }
+        asked = true;
+        box->button(QMessageBox::Discard)->click();
+      };
+      QTimer::singleShot(50, answer);
+      QVERIFY(w.close());
+      QVERIFY(asked);
+    }
+    MainWindow w;
+    w.setInteractive(false);
+    w.restoreSettings();
+    QCOMPARE(w.document()->spec(), opened);
+    QVERIFY(w.restoreSession());
+    QVERIFY(w.document()->waitForIdle(60000));
+    QVERIFY(w.document()->options().r2 != 1234.5);
+    QVERIFY(!w.document()->isModified());
   }
 
   // 2a. A crash or kill (no close, no answer to Discard) keeps the unexported choices, as
