@@ -179,7 +179,7 @@ void MainWindow::setUpSessionSaving() {
   sessionTimer_ = new QTimer(this);
   sessionTimer_->setSingleShot(true);
   sessionTimer_->setInterval(300);
-  connect(sessionTimer_, &QTimer::timeout, this, &MainWindow::saveSettings);
+  connect(sessionTimer_, &QTimer::timeout, this, [this] { saveSettings(SaveKind::Autosave); });
   auto scheduleSave = [this] { sessionTimer_->start(); };
   connect(doc_, &Document::snapshotChanged, this, scheduleSave);
   connect(doc_, &Document::tracksChanged, this, scheduleSave);
@@ -459,7 +459,7 @@ void MainWindow::closeEvent(QCloseEvent* event) {
     event->ignore();
     return;
   }
-  saveSettings();
+  saveSettings(SaveKind::Closing);
   event->accept();
 }
 

@@ -107,7 +107,10 @@ class MainWindow : public QMainWindow {
   void updateActions();
   void addRecent(const QString& path);
   void rebuildRecentMenu();
-  void saveSettings();
+  // Autosave: the crash-safe save of the session timer, which also keeps the choices not
+  // yet exported; Closing: after maybeSave (exported or discarded), which drops them.
+  enum class SaveKind { Autosave, Closing };
+  void saveSettings(SaveKind kind);
   void report(const QString& title, const QString& message);
   void info(const QString& message);
   QString askSavePath(const QString& title, const QString& suggestedName, const QString& filter);

@@ -56,7 +56,7 @@ void MainWindow::restoreSettings() {
   rebuildRecentMenu();
 }
 
-void MainWindow::saveSettings() {
+void MainWindow::saveSettings(SaveKind kind) {
   if (!persist_) return;
   QSettings s;
   s.setValue(QStringLiteral("window/geometry"), saveGeometry());
@@ -74,8 +74,7 @@ void MainWindow::saveSettings() {
   // The crash-safe save (the session timer) also keeps the choices not yet exported, which
   // restoreSession brings back as unsaved after a crash or kill; closing the window (after
   // maybeSave: exported, or discarded) removes them.
-  const bool closing = sender() != sessionTimer_;
-  if (!closing && doc_->isModified())
+  if (kind == SaveKind::Autosave && doc_->isModified())
     s.setValue(kUnsavedSpecKey, QString::fromStdString(modelSpecToJson(doc_->spec())));
   else
     s.remove(kUnsavedSpecKey);

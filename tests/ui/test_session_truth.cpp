@@ -52,6 +52,22 @@ QByteArray exported(MainWindow& w, const QString& path) {
   return readAll(path);
 }
 
+// The last session's settings restored, the window shown and the sample site opened and
+// fitted: how every restart check begins. False (with the failing step) when any fails.
+bool openSampleSession(MainWindow& w) {
+  w.restoreSettings();
+  w.show();
+  if (!w.openSnapshotFile(sampleSnapshot(), true)) {
+    qWarning("cannot open %s", qPrintable(sampleSnapshot()));
+    return false;
+  }
+  if (!w.document()->waitForIdle(60000)) {
+    qWarning("the fit did not finish");
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 class TestSessionTruth : public QObject {
@@ -71,10 +87,7 @@ class TestSessionTruth : public QObject {
     {
       MainWindow w;
       w.setInteractive(false);
-      w.restoreSettings();
-      w.show();
-      QVERIFY(w.openSnapshotFile(sampleSnapshot(), true));
-      QVERIFY(w.document()->waitForIdle(60000));
+      QVERIFY(openSampleSession(w));
       QVERIFY(w.document()->fitState()->ok());
       lambda = w.document()->options().smoothing;
       r2 = w.document()->options().r2;
@@ -104,10 +117,7 @@ class TestSessionTruth : public QObject {
     {
       MainWindow w;
       w.setInteractive(false);  // maybeSave() answers as Discard would
-      w.restoreSettings();
-      w.show();
-      QVERIFY(w.openSnapshotFile(sampleSnapshot(), true));
-      QVERIFY(w.document()->waitForIdle(60000));
+      QVERIFY(openSampleSession(w));
       QVERIFY(!w.document()->isModified());
       QVERIFY(!w.isWindowModified());
       opened = w.document()->spec();
@@ -139,10 +149,7 @@ class TestSessionTruth : public QObject {
     ModelSpec opened;
     {
       MainWindow w;
-      w.restoreSettings();
-      w.show();
-      QVERIFY(w.openSnapshotFile(sampleSnapshot(), true));
-      QVERIFY(w.document()->waitForIdle(60000));
+      QVERIFY(openSampleSession(w));
       opened = w.document()->spec();
       w.document()->setR2(1234.5);
       QVERIFY(w.document()->waitForIdle(60000));
@@ -179,10 +186,7 @@ class TestSessionTruth : public QObject {
     {
       MainWindow w;
       w.setInteractive(false);
-      w.restoreSettings();
-      w.show();
-      QVERIFY(w.openSnapshotFile(sampleSnapshot(), true));
-      QVERIFY(w.document()->waitForIdle(60000));
+      QVERIFY(openSampleSession(w));
       opened = w.document()->spec();
       w.document()->setR2(1234.5);
       QVERIFY(w.document()->waitForIdle(60000));
@@ -209,10 +213,7 @@ class TestSessionTruth : public QObject {
     {
       MainWindow w;
       w.setInteractive(false);
-      w.restoreSettings();
-      w.show();
-      QVERIFY(w.openSnapshotFile(sampleSnapshot(), true));
-      QVERIFY(w.document()->waitForIdle(60000));
+      QVERIFY(openSampleSession(w));
       w.document()->setR2(1234.5);
       QVERIFY(w.document()->waitForIdle(60000));
       QVERIFY(w.isWindowModified());
