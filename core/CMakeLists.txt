@@ -38,6 +38,7 @@ add_library(fieldcal_objects OBJECT
   # select/: cross-validation and the choice of the model
   src/select/kfold.cpp
   src/select/r2_select.cpp
+  src/select/free_parameter.cpp
   src/select/model_select.cpp
   src/select/recommended_fit.cpp
   src/select/trust_map.cpp

@@ -5,6 +5,7 @@ add_executable(fieldcal_core_tests
   test_corrector.cpp
   test_calibration.cpp
   test_r2_select.cpp
+  test_free_parameter.cpp
   test_model_select.cpp
   test_recommended_fit.cpp
   test_measured_sets.cpp
