@@ -1,5 +1,7 @@
-// The control panel (the paper's interactive program, figures 3 and 4): R^2 on a
-// log-scale slider with a numeric field in the file's units and R/h beside it, the
+// The control panel (the paper's interactive program, figures 3 and 4): the model's free
+// parameter (R^2 for the multiquadrics, lambda for r and r^3) on a log-scale slider with
+// a numeric field in the file's units and R/h or lambda/phi(h) beside it, over the range
+// where the objective scan's fits succeeded; the
 // model's form, kernel, target, tail and smoothing (each shown with where it came from:
 // fixed by you, chosen, or the default), the automatic choices, and the straight-line
 // deviation per line and overall, updating as the slider moves; the cross-validated
@@ -10,7 +12,10 @@
 
 #include <QWidget>
 
+#include <utility>
+
 #include "fieldcal/model/model_spec.h"
+#include "fieldcal/select/free_parameter.h"
 
 class QCheckBox;
 class QComboBox;
@@ -40,9 +45,16 @@ class ControlPanel : public QWidget {
   explicit ControlPanel(Document* document, QWidget* parent = nullptr);
 
   static constexpr int kSliderSteps = 1000;
-  // Slider position <-> R^2 on the log scale of the current range.
+  // Slider position <-> the free parameter's value on the log scale of the current range
+  // (for lambda, position 0 is lambda = 0, the interpolant).
   double sliderToR2(int position) const;
   int r2ToSlider(double r2) const;
+  // The slider's current range, and the parameter it drives.
+  std::pair<double, double> sliderRange() const { return {lo_, hi_}; }
+  FreeParameter sliderParameter() const { return param_; }
+  QLabel* parameterNameLabel() const { return paramName_; }
+  QLabel* parameterRatioLabel() const { return ratio_; }
+  QLabel* parameterUnitLabel() const { return unitLabel_; }
 
   QSlider* r2Slider() const { return slider_; }
   QDoubleSpinBox* r2SpinBox() const { return spin_; }
@@ -113,7 +125,9 @@ class ControlPanel : public QWidget {
   void showTrustWarnings(const FitState* state, const QString& unit);
   void showDeviation(const FitState* state, const QString& unit);
   // syncFromDocument's parts (control_panel_spec.cpp).
-  void updateSliderRange(bool hasR2, double r2);
+  void updateSliderRange(bool hasParameter, double value);
+  void narrowToUsableRange();  // on curvesChanged
+  bool applyUsableRange();     // whether the range was narrowed now
   void syncR2Controls(const ModelSpec& s, const FitOptions& o, bool hasR2);
   void syncPartControls(const ModelSpec& s, const FitOptions& o, bool simple);
   // showModelSelection's parts (control_panel_models.cpp).
@@ -124,6 +138,8 @@ class ControlPanel : public QWidget {
                        const DeviationStats& after);
 
   Document* doc_;
+  QGroupBox* fitBox_;
+  QLabel* paramName_;
   QSlider* slider_;
   QDoubleSpinBox* spin_;
   QLabel* unitLabel_;
@@ -155,7 +171,12 @@ class ControlPanel : public QWidget {
   QSlider* trustPos_;
   QLabel* trustInfo_;
   double lo_ = 1.0, hi_ = 1.0e4;
-  const void* rangeFor_ = nullptr;  // the FitProblem the slider range was computed for
+  FreeParameter param_ = FreeParameter::R2;
+  // What the slider range was computed for: the FitProblem and the kernel (the range is
+  // the kernel's parameter's), and whether it was narrowed to the scan's usable range.
+  const void* rangeFor_ = nullptr;
+  Kernel rangeKernel_;
+  bool rangeNarrowed_ = false;
 };
 
 }  // namespace fieldcal::ui

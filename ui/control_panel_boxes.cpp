@@ -29,23 +29,27 @@ namespace fieldcal::ui {
 
 QGroupBox* ControlPanel::buildFitBox() {
   auto* box = new QGroupBox(tr("Shape parameter R²"), this);
+  fitBox_ = box;
   auto* grid = new QGridLayout(box);
   addR2Rows(box, grid);
-  grid->addLayout(buildPartsForm(box), 2, 0, 1, 3);
-  grid->addLayout(buildMethodButtons(box), 3, 0, 1, 3);
+  grid->addLayout(buildPartsForm(box), 2, 0, 1, 4);
+  grid->addLayout(buildMethodButtons(box), 3, 0, 1, 4);
   selection_ = new QLabel(box);
   selection_->setObjectName(QStringLiteral("modelDescription"));
   selection_->setWordWrap(true);
   status_ = new QLabel(box);
   status_->setObjectName(QStringLiteral("fitStatus"));
   status_->setWordWrap(true);
-  grid->addWidget(selection_, 4, 0, 1, 3);
-  grid->addWidget(status_, 5, 0, 1, 3);
+  grid->addWidget(selection_, 4, 0, 1, 4);
+  grid->addWidget(status_, 5, 0, 1, 4);
   return box;
 }
 
-// The R^2 slider (row 0) and its field with the unit and R/h (row 1).
+// The free parameter's name and slider (row 0) and its field with the unit and R/h or
+// lambda/phi(h) (row 1); syncParameterControls names them for the model.
 void ControlPanel::addR2Rows(QGroupBox* box, QGridLayout* grid) {
+  paramName_ = new QLabel(tr("R²"), box);
+  paramName_->setObjectName(QStringLiteral("parameterName"));
   slider_ = new QSlider(Qt::Horizontal, box);
   slider_->setObjectName(QStringLiteral("r2Slider"));
   slider_->setRange(0, kSliderSteps);
@@ -61,11 +65,13 @@ void ControlPanel::addR2Rows(QGroupBox* box, QGridLayout* grid) {
   ratio_ = new QLabel(box);
   ratio_->setObjectName(QStringLiteral("r2RatioLabel"));
   ratio_->setToolTip(tr("R relative to the mean nearest-neighbour node spacing h"));
-  grid->addWidget(slider_, 0, 0, 1, 3);
-  grid->addWidget(spin_, 1, 0);
-  grid->addWidget(unitLabel_, 1, 1);
-  grid->addWidget(ratio_, 1, 2);
-  grid->setColumnStretch(2, 1);
+  paramName_->setBuddy(slider_);
+  grid->addWidget(paramName_, 0, 0);
+  grid->addWidget(slider_, 0, 1, 1, 3);
+  grid->addWidget(spin_, 1, 1);
+  grid->addWidget(unitLabel_, 1, 2);
+  grid->addWidget(ratio_, 1, 3);
+  grid->setColumnStretch(3, 1);
 }
 
 // The model's parts, one row each, labelled with where the part came from.
@@ -329,6 +335,7 @@ void ControlPanel::connectDocument() {
   connect(doc_, &Document::specChanged, this, &ControlPanel::syncFromDocument);
   connect(doc_, &Document::fitFinished, this, &ControlPanel::syncFromDocument);
   connect(doc_, &Document::fitFinished, this, &ControlPanel::showFit);
+  connect(doc_, &Document::curvesChanged, this, &ControlPanel::narrowToUsableRange);
   connect(doc_, &Document::snapshotChanged, this, [this] { showNode(-1); });
   connect(doc_, &Document::fitStarted, this, &ControlPanel::showRunningChoice);
   connect(doc_, &Document::modelSelectionChanged, this, &ControlPanel::showModelSelection);

@@ -6,6 +6,7 @@
 
 #include <QComboBox>
 #include <QDoubleSpinBox>
+#include <QGroupBox>
 #include <QLabel>
 #include <QPushButton>
 #include <QSignalBlocker>
@@ -28,6 +29,8 @@ using panel_text::num;
 }  // namespace
 
 double ControlPanel::sliderToR2(int position) const {
+  // lambda's left end is lambda = 0 (the interpolant), which a log scale cannot reach.
+  if (param_ == FreeParameter::Smoothing && position <= 0) return 0.0;
   const double t = static_cast<double>(position) / kSliderSteps;
   return std::exp(std::log(lo_) + t * (std::log(hi_) - std::log(lo_)));
 }
@@ -35,7 +38,9 @@ double ControlPanel::sliderToR2(int position) const {
 int ControlPanel::r2ToSlider(double r2) const {
   if (!(r2 > 0.0)) return 0;
   const double t = (std::log(r2) - std::log(lo_)) / (std::log(hi_) - std::log(lo_));
-  return static_cast<int>(std::lround(std::clamp(t, 0.0, 1.0) * kSliderSteps));
+  // A positive lambda never lands on position 0, which means lambda = 0.
+  const int first = param_ == FreeParameter::Smoothing ? 1 : 0;
+  return std::max(first, static_cast<int>(std::lround(std::clamp(t, 0.0, 1.0) * kSliderSteps)));
 }
 
 namespace {
@@ -70,52 +75,95 @@ void ControlPanel::syncFromDocument() {
   const FitOptions o = s.fitOptions();
   const bool simple = s.form.value != ModelForm::Interpolant;
   const bool hasR2 = !simple && o.kernel.usesR2();
-  if (has) updateSliderRange(hasR2, o.r2);
+  const bool hasParameter = !simple;
+  param_ = freeParameterOf(o.kernel);
+  if (has) updateSliderRange(hasParameter, parameterValue(o, param_));
   const QSignalBlocker b1(slider_), b2(spin_), b3(kernel_), b4(target_), b5(poly_), b6(smoothing_), b7(form_),
       b8(rule_);
-  syncR2Controls(s, o, hasR2);
+  syncR2Controls(s, o, hasParameter);
   syncPartControls(s, o, simple);
   rule_->setCurrentIndex(std::max(0, rule_->findData(int(s.rule))));
 
-  // Polyharmonic kernels and the simple models have no shape parameter: R² and its
-  // automatic choices do not apply.
-  for (QWidget* w : {static_cast<QWidget*>(slider_), static_cast<QWidget*>(spin_),
-                     static_cast<QWidget*>(franke_), static_cast<QWidget*>(loocv_),
-                     static_cast<QWidget*>(auto_)})
-    w->setEnabled(hasR2);
+  // The slider drives R^2 or lambda; the simple models have neither. Franke's rule and the
+  // leave-one-out and track choices are R^2's; auto chooses lambda too (with the model).
+  slider_->setEnabled(hasParameter);
+  spin_->setEnabled(hasParameter);
+  auto_->setEnabled(hasParameter);
+  franke_->setEnabled(hasR2);
+  loocv_->setEnabled(hasR2);
   tracks_->setEnabled(doc_->tracks() != nullptr && hasR2);
 }
 
-// The slider spans the core's search range for this snapshot; it only grows (to include
-// a typed-in R^2), so it does not jump under the user's hand.
-void ControlPanel::updateSliderRange(bool hasR2, double r2) {
-  const auto range = doc_->r2Range();
-  if (doc_->problem() != rangeFor_) {
+// The slider spans core's range for the model's free parameter on this snapshot, narrowed
+// to where the objective scan's fits succeeded once it arrives; otherwise it only grows
+// (to include a typed-in value), so it does not jump under the user's hand.
+void ControlPanel::updateSliderRange(bool hasParameter, double value) {
+  const Kernel kernel = doc_->resolvedSpec().kernel.value;
+  if (doc_->problem() != rangeFor_ || !(kernel == rangeKernel_)) {
     rangeFor_ = doc_->problem();
-    lo_ = range.first;
-    hi_ = range.second;
+    rangeKernel_ = kernel;
+    rangeNarrowed_ = false;
+    std::tie(lo_, hi_) = doc_->parameterRange();
+    applyUsableRange();
   }
-  if (hasR2 && r2 > 0.0) {
-    lo_ = std::min(lo_, r2);
-    hi_ = std::max(hi_, r2);
+  if (hasParameter && value > 0.0) {
+    lo_ = std::min(lo_, value);
+    hi_ = std::max(hi_, value);
   }
   if (!(lo_ > 0.0) || !(hi_ > lo_)) { lo_ = 1.0; hi_ = 1e4; }
 }
 
-// The R^2 slider and field, the unit, R/h, and where R^2 came from.
-void ControlPanel::syncR2Controls(const ModelSpec& s, const FitOptions& o, bool hasR2) {
-  if (hasR2) {
-    slider_->setValue(r2ToSlider(o.r2));
-    spin_->setSingleStep(std::max(o.r2 * 0.05, 1e-4));
-    spin_->setValue(o.r2);
+// Once per snapshot and kernel: the range where the scan's leave-one-out fits succeeded
+// (the top of HMQ's R^2 range fails on some snapshots), widened to the current value.
+bool ControlPanel::applyUsableRange() {
+  const CurvesOutcome& c = doc_->curves();
+  if (rangeNarrowed_ || !rangeFor_ || !c.usable || !(c.base.kernel == rangeKernel_) ||
+      c.parameter != freeParameterOf(rangeKernel_))
+    return false;
+  rangeNarrowed_ = true;
+  lo_ = c.usable->first;
+  hi_ = c.usable->second;
+  return true;
+}
+
+void ControlPanel::narrowToUsableRange() {
+  if (applyUsableRange()) syncFromDocument();
+}
+
+namespace {
+// The unit of the free parameter: R^2 in length^2, lambda in the kernel's (length^k).
+QString parameterUnit(FreeParameter p, const Kernel& k, const QString& unit) {
+  if (p == FreeParameter::R2) return unit + QStringLiteral("²");
+  return k.exponent > 2.0 ? unit + QStringLiteral("³") : unit;
+}
+}  // namespace
+
+// The slider and field of the model's free parameter, its name, unit, R/h or
+// lambda/phi(h), and where it came from.
+void ControlPanel::syncR2Controls(const ModelSpec& s, const FitOptions& o, bool hasParameter) {
+  const bool isR2 = param_ == FreeParameter::R2;
+  const double value = parameterValue(o, param_);
+  if (hasParameter) {
+    slider_->setValue(r2ToSlider(value));
+    spin_->setSingleStep(std::max(value * 0.05, 1e-4));
+    spin_->setValue(value);
   }
   const QString unit = doc_->unitName();
-  unitLabel_->setText(unit + QStringLiteral("²"));
-  const double h = doc_->nodeSpacing();
-  ratio_->setText(h > 0 && hasR2 ? tr("R/h = %1").arg(fixed(std::sqrt(o.r2) / h)) : QString());
-  ratio_->setToolTip(h > 0 ? tr("R relative to the mean nearest-neighbour node spacing h = %1 %2").arg(num(h), unit) : QString());
-  slider_->setToolTip(tr("R² on a logarithmic scale; drag to refit and watch the tracks (%1)")
-                          .arg(originTip(s.r2.origin, s.r2.criterion)));
+  fitBox_->setTitle(isR2 ? tr("Shape parameter R²") : tr("Smoothing λ (the %1 spline has no R²)").arg(QString::fromStdString(o.kernel.name())));
+  paramName_->setText(isR2 ? tr("R²") : tr("λ"));
+  unitLabel_->setText(parameterUnit(param_, o.kernel, unit));
+  const double h = doc_->nodeSpacing(), scale = doc_->parameterScale();
+  if (!hasParameter || !(h > 0)) ratio_->clear();
+  else if (isR2) ratio_->setText(tr("R/h = %1").arg(fixed(std::sqrt(value) / h)));
+  else ratio_->setText(tr("λ/φ(h) = %1").arg(num(scale > 0 ? value / scale : 0.0)));
+  ratio_->setToolTip(h > 0 ? (isR2 ? tr("R relative to the mean nearest-neighbour node spacing h = %1 %2").arg(num(h), unit)
+                                   : tr("λ relative to the kernel at the mean node spacing, φ(h) = %1 %2").arg(num(scale), parameterUnit(param_, o.kernel, unit)))
+                           : QString());
+  const SpecPart<double>& part = isR2 ? s.r2 : s.smoothing;
+  slider_->setToolTip(isR2 ? tr("R² on a logarithmic scale; drag to refit and watch the tracks (%1)").arg(originTip(part.origin, part.criterion))
+                           : tr("λ on a logarithmic scale (left end: λ = 0, the interpolant); drag to refit and watch the tracks (%1)")
+                                 .arg(originTip(part.origin, part.criterion)));
+  spin_->setToolTip(isR2 ? tr("R² in the file's units squared") : tr("λ in the kernel's units (%1)").arg(parameterUnit(param_, o.kernel, unit)));
 }
 
 // The form, kernel, target, tail and smoothing rows, each labelled with its origin.
@@ -153,16 +201,17 @@ void ControlPanel::syncPartControls(const ModelSpec& s, const FitOptions& o, boo
 }
 
 void ControlPanel::onSlider(int position) {
-  const double r2 = sliderToR2(position);
+  const double value = sliderToR2(position);
   {
     const QSignalBlocker b(spin_);
-    spin_->setValue(r2);
+    spin_->setValue(value);
   }
-  doc_->setR2(r2);
+  doc_->setParameter(value);
 }
 
 void ControlPanel::onSpin(double value) {
-  if (value > 0.0) doc_->setR2(value);
+  // R^2 must be positive; lambda = 0 is the interpolant.
+  if (value > 0.0 || (param_ == FreeParameter::Smoothing && value == 0.0)) doc_->setParameter(value);
 }
 
 }  // namespace fieldcal::ui

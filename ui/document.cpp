@@ -56,10 +56,20 @@ QStringList csvColumns(const QString& path) {
   return {};
 }
 
-// Whether two fits have the same shape (everything but R^2): the objective curves scan R^2.
-bool sameShape(const FitOptions& a, const FitOptions& b) {
-  return a.kernel == b.kernel && a.target == b.target && a.poly == b.poly && a.tailInPlane == b.tailInPlane &&
-         a.smoothing == b.smoothing;
+// Whether two fits have the same shape (everything but the free parameter `p`, which the
+// objective curves scan).
+bool sameShape(const FitOptions& a, const FitOptions& b, FreeParameter p) {
+  const FitOptions x = withParameter(a, p, 0.0), y = withParameter(b, p, 0.0);
+  return x.kernel == y.kernel && x.target == y.target && x.poly == y.poly && x.tailInPlane == y.tailInPlane &&
+         x.smoothing == y.smoothing && (!x.kernel.usesR2() || x.r2 == y.r2);
+}
+
+// The scanned value with the lowest finite objective (NaN when none).
+double bestOf(const R2Curve& c) {
+  double best = std::numeric_limits<double>::quiet_NaN(), low = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < c.r2.size() && k < c.objective.size(); ++k)
+    if (c.objective[k] < low) { low = c.objective[k]; best = c.r2[k]; }
+  return best;
 }
 
 // Everything one fit needs, copied to the pool thread.
@@ -193,6 +203,17 @@ double Document::nodeSpacing() const { return problem_ ? problem_->meanNearestNe
 std::pair<double, double> Document::r2Range() const {
   if (!problem_) return {0.0, 0.0};
   return r2SearchRange(*problem_);
+}
+
+FreeParameter Document::freeParameter() const { return freeParameterOf(resolvedSpec().kernel.value); }
+
+double Document::parameterScale() const {
+  return problem_ ? fieldcal::parameterScale(*problem_, resolvedSpec().kernel.value, freeParameter()) : 0.0;
+}
+
+std::pair<double, double> Document::parameterRange() const {
+  if (!problem_) return {0.0, 0.0};
+  return fieldcal::parameterRange(*problem_, resolvedSpec().kernel.value, freeParameter());
 }
 
 bool Document::openSnapshot(const QString& path, QString* error) {
@@ -401,24 +422,29 @@ void Document::requestCurves() {
   const ModelSpec* shown = fitState_ && fitState_->snapshotRevision == snapshotRevision_ ? fitState_->spec() : nullptr;
   if (!shown) return;
   const FitOptions base = fitState_->options;
+  const FreeParameter parameter = freeParameterOf(base.kernel);
   const bool current = curves_.snapshotRevision == snapshotRevision_ && curves_.tracksRevision == tracksRevision_ &&
-                       curves_.form == shown->form.value && sameShape(curves_.base, base);
+                       curves_.form == shown->form.value && curves_.parameter == parameter &&
+                       sameShape(curves_.base, base, parameter);
   if (current) return;
   curvesRunning_ = true;
   CurvesOutcome job;
   job.form = shown->form.value;
   job.base = base;
+  job.parameter = parameter;
   job.snapshotRevision = snapshotRevision_;
   job.tracksRevision = tracksRevision_;
   auto problem = problem_;
   auto tracks = tracks_;
   curvesWatcher_.setFuture(QtConcurrent::run([job, problem, tracks]() {
     CurvesOutcome out = job;
-    // A simple model has no R^2: nothing to scan.
+    // A simple model has no free parameter: nothing to scan.
     if (job.form != ModelForm::Interpolant) return out;
     try {
-      out.loocv = scanLoocv(*problem, job.base, 40);
-      if (tracks) out.tracks = scanTracks(*problem, job.base, *tracks, 40);
+      out.loocv = scanLoocv(*problem, job.base, job.parameter, 40);
+      out.usable = usableRange(out.loocv);
+      out.loocvBest = bestOf(out.loocv);
+      if (tracks) out.tracks = scanTracks(*problem, job.base, job.parameter, *tracks, 40);
     } catch (const std::exception&) {
       // A scan that fails leaves its curve empty; the plot says "no data".
     }

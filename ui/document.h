@@ -11,6 +11,7 @@
 #include <QObject>
 #include <QString>
 
+#include <limits>
 #include <memory>
 #include <optional>
 
@@ -19,6 +20,7 @@
 #include "fieldcal/model/fit.h"
 #include "fieldcal/select/model_select.h"
 #include "fieldcal/model/model_spec.h"
+#include "fieldcal/select/free_parameter.h"
 #include "fieldcal/select/r2_select.h"
 #include "fieldcal/select/recommended_fit.h"
 #include "fieldcal/io/snapshot.h"
@@ -28,14 +30,22 @@
 
 namespace fieldcal::ui {
 
-// Result of an off-thread objective scan (for the objective plot).
+// Result of an off-thread objective scan (for the objective plot): the curves over the
+// model's free parameter (R^2 for the multiquadrics, lambda for r and r^3).
 struct CurvesOutcome {
-  // What was scanned: the model shape (R^2 varies) and the document's data revisions.
+  // What was scanned: the model shape (all but `parameter` fixed) and the document's data
+  // revisions.
   ModelForm form = ModelForm::Interpolant;
   FitOptions base;
+  FreeParameter parameter = FreeParameter::R2;
   quint64 snapshotRevision = 0, tracksRevision = 0;
-  R2Curve loocv;
+  R2Curve loocv;   // .r2 holds the parameter's values, for either parameter
   R2Curve tracks;  // empty without tracks
+  // Where the leave-one-out scan's fits succeeded (the slider's range); nullopt when none
+  // did or nothing was scanned.
+  std::optional<std::pair<double, double>> usable;
+  // The scanned value with the lowest leave-one-out error (NaN without one).
+  double loocvBest = std::numeric_limits<double>::quiet_NaN();
 };
 
 // The trust map of one fit (core ErrorEstimate + TrustEstimator sampled by
@@ -87,6 +97,12 @@ class Document : public QObject {
   // r2SearchRange). Zero without a snapshot.
   double nodeSpacing() const;
   std::pair<double, double> r2Range() const;
+  // The free parameter of the model as it stands (resolvedSpec: R^2 for the
+  // multiquadrics, lambda for r and r^3), its scale (h^2 or |phi(h)|) and the range core
+  // offers for it (free_parameter.h); scale and range are zero without a snapshot.
+  FreeParameter freeParameter() const;
+  double parameterScale() const;
+  std::pair<double, double> parameterRange() const;
 
   // --- the model specification
   // The request as the user has edited it (what recommendFit is asked for). Setting a
@@ -105,6 +121,9 @@ class Document : public QObject {
   // Edits of the specification, each one setSpec (the controls call these):
   // R^2 fixed at `r2` and nothing chosen (method fixed): the slider's live preview.
   void setR2(double r2, bool userChoice = true);
+  // The same for the model's free parameter: setR2, or lambda fixed at `value` (>= 0)
+  // with nothing chosen.
+  void setParameter(double value, bool userChoice = true);
   // One part fixed; the parts that are not the user's are chosen again (method auto),
   // R^2 too unless the user fixed it.
   void setKernel(const Kernel& kernel);

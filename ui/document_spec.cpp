@@ -4,6 +4,8 @@
 // chosen (core recommendFit does the choosing).
 #include "document.h"
 
+#include <algorithm>
+
 namespace fieldcal::ui {
 
 namespace {
@@ -86,6 +88,18 @@ void Document::setR2(double r2, bool userChoice) {
   if (s.form.value != ModelForm::Interpolant && !s.form.fixed()) s.form = recommendedSpec().form;
   s.r2.fix(r2);
   // Nothing else is chosen: the rest of the model stays what the last fit made it.
+  s.method = R2Method::Fixed;
+  setSpec(s, userChoice);
+}
+
+void Document::setParameter(double value, bool userChoice) {
+  if (freeParameter() == FreeParameter::R2) {
+    setR2(value, userChoice);
+    return;
+  }
+  ModelSpec s = resolvedSpec();
+  if (s.form.value != ModelForm::Interpolant && !s.form.fixed()) s.form = recommendedSpec().form;
+  s.smoothing.fix(std::max(value, 0.0));
   s.method = R2Method::Fixed;
   setSpec(s, userChoice);
 }

@@ -47,6 +47,7 @@ PlotPanel::PlotPanel(Document* document, QWidget* parent) : QWidget(parent), doc
   objective_ = new PlotWidget(this);
   objective_->setObjectName(QStringLiteral("objectivePlot"));
   objective_->setTitle(tr("Choosing R²"));
+  objective_->setToolTip(tr("Click to set the parameter to the value under the cursor"));
   objective_->setLogX(true);
   objective_->setLogY(true);
   objective_->setEmptyText(tr("Scanning R²…"));
@@ -62,7 +63,10 @@ PlotPanel::PlotPanel(Document* document, QWidget* parent) : QWidget(parent), doc
   connect(doc_, &Document::curvesChanged, this, &PlotPanel::updateObjective);
   connect(doc_, &Document::specChanged, this, &PlotPanel::updateMarker);
   connect(doc_, &Document::fitFinished, this, &PlotPanel::updateMarker);
+  connect(doc_, &Document::modelSelectionChanged, this, &PlotPanel::updateMarker);
   connect(doc_, &Document::comparisonChanged, this, &PlotPanel::updateRepeatability);
+  // A click on the objective plot sets the parameter there (as the slider would).
+  connect(objective_, &PlotWidget::clickedAt, this, [this](double x) { doc_->setParameter(x); });
   connect(doc_, &Document::comparisonChanged, this, &PlotPanel::updateDistortion);
   updateDistortion();
   updateObjective();
@@ -100,36 +104,74 @@ void PlotPanel::updateDistortion() {
   distortion_->setNotes(notes);
 }
 
+namespace {
+// The name and unit of the free parameter the objective plot is over.
+QString parameterName(FreeParameter p) { return p == FreeParameter::R2 ? QStringLiteral("R²") : QStringLiteral("λ"); }
+QString parameterUnit(FreeParameter p, const Kernel& k, const QString& unit) {
+  if (p == FreeParameter::R2) return unit + QStringLiteral("²");
+  return k.exponent > 2.0 ? unit + QStringLiteral("³") : unit;
+}
+}  // namespace
+
 void PlotPanel::updateObjective() {
   const CurvesOutcome& c = doc_->curves();
   const QString unit = doc_->unitName();
-  objective_->setAxisLabels(tr("R² (%1)").arg(unit + QStringLiteral("²")), tr("error (%1)").arg(unit));
+  const QString name = parameterName(c.parameter);
+  objective_->setTitle(tr("Choosing %1 (%2)").arg(name, QString::fromStdString(c.base.kernel.name())));
+  objective_->setAxisLabels(tr("%1 (%2), log scale").arg(name, parameterUnit(c.parameter, c.base.kernel, unit)),
+                            tr("error (%1)").arg(unit));
   QVector<PlotWidget::Series> series;
   if (!c.loocv.r2.empty())
     series.push_back({tr("leave-one-out RMS"), toPoints(c.loocv), QColor(40, 90, 190), Qt::SolidLine});
   if (!c.tracks.r2.empty())
     series.push_back({tr("track max deviation"), toPoints(c.tracks), QColor(10, 140, 60), Qt::DashLine});
-  // A simple model (no correction, rigid, affine) has no R^2: nothing was scanned.
+  // The scanned values whose fit failed (or was refused as ill-conditioned).
+  QVector<double> failed;
+  for (const R2Curve* curve : {&c.loocv, &c.tracks})
+    for (std::size_t k = 0; k < curve->r2.size() && k < curve->objective.size(); ++k)
+      if (!std::isfinite(curve->objective[k])) failed.push_back(curve->r2[k]);
+  objective_->setFailedX(failed, tr("fit failed"));
+  // A simple model (no correction, rigid, affine) has no parameter: nothing was scanned.
   const bool simple = c.form != ModelForm::Interpolant;
-  objective_->setEmptyText(simple ? tr("No R² to choose: the model is %1").arg(QString::fromLatin1(modelFormName(c.form)))
-                                  : tr("Scanning R²…"));
+  const bool allFailed = !c.loocv.r2.empty() && !c.usable;
+  objective_->setEmptyText(simple ? tr("No parameter to choose: the model is %1").arg(QString::fromLatin1(modelFormName(c.form)))
+                           : allFailed ? tr("Every scanned %1 failed to fit").arg(name)
+                                       : tr("Scanning %1…").arg(name));
   objective_->setSeries(series);
   updateMarker();
 }
 
 void PlotPanel::updateMarker() {
-  if (!doc_->hasSnapshot()) {
-    objective_->setMarker(std::nullopt);
-    return;
-  }
-  // Polyharmonic kernels (flat curves) and the simple models have no R^2 to mark.
   const ModelSpec s = doc_->resolvedSpec();
-  if (s.form.value != ModelForm::Interpolant || !s.kernel.value.usesR2()) {
+  const CurvesOutcome& c = doc_->curves();
+  const FreeParameter p = freeParameterOf(s.kernel.value);
+  // The marks belong to the plotted curves: none for a simple model or while the curves
+  // are another kernel's (a new scan is running).
+  const bool plotted = doc_->hasSnapshot() && s.form.value == ModelForm::Interpolant && c.form == ModelForm::Interpolant &&
+                       c.base.kernel == s.kernel.value && c.parameter == p;
+  objective_->setClickable(plotted);
+  if (!plotted) {
     objective_->setMarker(std::nullopt);
+    objective_->setGuides({});
     return;
   }
-  const double r2 = s.r2.value;
-  objective_->setMarker(r2, tr("R² = %1").arg(QString::number(r2, 'g', 4)));
+  const double value = parameterValue(s.fitOptions(), p);
+  const QString name = parameterName(p);
+  QVector<PlotWidget::Guide> guides;
+  // The automatic choice: the last cross-validated choice when it chose this kernel
+  // (named on the marker when the current value is that choice).
+  bool isAuto = false;
+  if (auto sel = doc_->lastSelection(); sel && sel->spec.kernel.value == s.kernel.value &&
+                                         sel->spec.form.value == ModelForm::Interpolant) {
+    const double chosen = parameterValue(sel->spec.fitOptions(), p);
+    isAuto = std::abs(chosen - value) <= 1e-9 * std::abs(chosen);
+    if (!isAuto) guides.push_back({chosen, tr("auto"), QColor(120, 60, 170), Qt::DashDotLine});
+  }
+  objective_->setMarker(value, isAuto ? tr("%1 = %2 (auto)").arg(name, QString::number(value, 'g', 4))
+                                      : tr("%1 = %2").arg(name, QString::number(value, 'g', 4)));
+  if (std::isfinite(c.loocvBest))
+    guides.push_back({c.loocvBest, tr("LOO min"), QColor(40, 90, 190), Qt::DotLine});
+  objective_->setGuides(guides);
 }
 
 void PlotPanel::updateRepeatability() {

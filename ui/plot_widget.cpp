@@ -1,5 +1,6 @@
 #include "plot_widget.h"
 
+#include <QMouseEvent>
 #include <QPainter>
 #include <QPainterPath>
 
@@ -79,6 +80,16 @@ void PlotWidget::setMarker(std::optional<double> x, const QString& label) {
   markerLabel_ = label;
   update();
 }
+void PlotWidget::setGuides(const QVector<Guide>& guides) { guides_ = guides; update(); }
+void PlotWidget::setFailedX(const QVector<double>& xs, const QString& label) {
+  failedX_ = xs;
+  failedLabel_ = label;
+  update();
+}
+void PlotWidget::setClickable(bool on) {
+  clickable_ = on;
+  setCursor(on ? Qt::CrossCursor : Qt::ArrowCursor);
+}
 void PlotWidget::setNotes(const QStringList& notes) { notes_ = notes; update(); }
 void PlotWidget::setEmptyText(const QString& text) { emptyText_ = text; update(); }
 void PlotWidget::clear() {
@@ -86,6 +97,8 @@ void PlotWidget::clear() {
   series_.clear();
   marker_.reset();
   notes_.clear();
+  guides_.clear();
+  failedX_.clear();
   update();
 }
 
@@ -117,10 +130,14 @@ void PlotWidget::dataRange(double& x0, double& x1, double& y0, double& y1) const
   }
   for (const Series& s : series_)
     for (const QPointF& p : s.points) take(p.x(), p.y());
-  if (marker_ && std::isfinite(*marker_) && (!logX_ || *marker_ > 0.0)) {
-    x0 = std::min(x0, *marker_);
-    x1 = std::max(x1, *marker_);
-  }
+  auto takeX = [&](double x) {
+    if (!std::isfinite(x) || (logX_ && !(x > 0.0))) return;
+    x0 = std::min(x0, x);
+    x1 = std::max(x1, x);
+  };
+  if (marker_) takeX(*marker_);
+  for (const Guide& g : guides_) takeX(g.x);
+  for (double x : failedX_) takeX(x);
   if (!(x1 > x0)) { x0 = logX_ ? x0 / 2 : x0 - 1; x1 = logX_ ? x1 * 2 : x1 + 1; }
   if (!(y1 > y0)) { y0 = logY_ ? y0 / 2 : y0 - 1; y1 = logY_ ? y1 * 2 : y1 + 1; }
   if (logY_) { y0 /= 1.3; y1 *= 1.3; }
@@ -150,6 +167,7 @@ void PlotWidget::paintEvent(QPaintEvent*) {
 
   const QRectF plot(th * 3.6, th * 1.8, width() - th * 4.4, height() - th * 4.4);
   if (plot.width() < 20 || plot.height() < 20) return;
+  painted_.reset();
   if (!hasData()) {
     p.setPen(palette().placeholderText().color());
     p.drawText(plot, Qt::AlignCenter, emptyText_);
@@ -157,10 +175,13 @@ void PlotWidget::paintEvent(QPaintEvent*) {
   }
   Mapping m{plot, 0, 0, 0, 0, logX_, logY_};
   dataRange(m.x0, m.x1, m.y0, m.y1);
+  painted_ = m;
   drawGrid(p, m, th);
   p.save();
   p.setClipRect(plot.adjusted(-1, -1, 1, 1));
+  drawGuides(p, m, th);
   drawData(p, m, th);
+  drawFailed(p, m);
   p.restore();
   drawFrame(p, plot, th);
   drawLegend(p, plot, fm);
@@ -237,6 +258,57 @@ void PlotWidget::drawData(QPainter& p, const Mapping& m, int th) const {
   }
 }
 
+// The guides: a labelled vertical line each.
+void PlotWidget::drawGuides(QPainter& p, const Mapping& m, int th) const {
+  for (const Guide& g : guides_) {
+    if (!std::isfinite(g.x) || (logX_ && !(g.x > 0.0))) continue;
+    const double x = m.x(g.x);
+    p.setPen(QPen(g.color, 1.5, g.style));
+    p.drawLine(QPointF(x, m.plot.top()), QPointF(x, m.plot.bottom()));
+    if (g.label.isEmpty()) continue;
+    const bool right = x < m.plot.center().x();
+    // At the top, clear of the marker's label at the bottom.
+    p.drawText(QRectF(right ? x + 4 : x - 204, m.plot.top() + 2, 200, th),
+               (right ? Qt::AlignLeft : Qt::AlignRight) | Qt::AlignVCenter, g.label);
+  }
+}
+
+// A cross on the x axis at every value whose fit failed.
+void PlotWidget::drawFailed(QPainter& p, const Mapping& m) const {
+  p.setPen(QPen(QColor(190, 20, 20), 2.0));
+  const double y = m.plot.bottom() - 6;
+  for (double v : failedX_) {
+    if (!std::isfinite(v) || (logX_ && !(v > 0.0))) continue;
+    const double x = m.x(v);
+    p.drawLine(QPointF(x - 4, y - 4), QPointF(x + 4, y + 4));
+    p.drawLine(QPointF(x - 4, y + 4), QPointF(x + 4, y - 4));
+  }
+}
+
+std::optional<double> PlotWidget::xAt(const QPoint& px) const {
+  if (!painted_ || !painted_->plot.adjusted(-2, -2, 2, 2).contains(px)) return std::nullopt;
+  const Mapping& m = *painted_;
+  const double t = std::clamp((px.x() - m.plot.left()) / m.plot.width(), 0.0, 1.0);
+  return m.logX ? std::pow(10.0, std::log10(m.x0) + t * (std::log10(m.x1) - std::log10(m.x0)))
+                : m.x0 + t * (m.x1 - m.x0);
+}
+
+std::optional<QPoint> PlotWidget::positionOf(double x) const {
+  if (!painted_ || !std::isfinite(x) || (painted_->logX && !(x > 0.0))) return std::nullopt;
+  return QPoint(static_cast<int>(std::lround(painted_->x(x))), static_cast<int>(std::lround(painted_->plot.center().y())));
+}
+
+void PlotWidget::mousePressEvent(QMouseEvent* event) {
+  if (clickable_ && event->button() == Qt::LeftButton) {
+    if (const auto x = xAt(event->pos())) {
+      emit clickedAt(*x);
+      event->accept();
+      return;
+    }
+  }
+  QWidget::mousePressEvent(event);
+}
+
 void PlotWidget::drawFrame(QPainter& p, const QRectF& plot, int th) const {
   p.setPen(palette().text().color());
   p.setBrush(Qt::NoBrush);
@@ -262,6 +334,16 @@ void PlotWidget::drawLegend(QPainter& p, const QRectF& plot, const QFontMetrics&
     p.drawLine(x, y + th / 2, x + 20, y + th / 2);
     p.setPen(axis);
     p.drawText(x + 24, y, w, th, Qt::AlignLeft | Qt::AlignVCenter, s.name);
+    y += th;
+  }
+  if (!failedX_.isEmpty() && !failedLabel_.isEmpty()) {
+    const int w = fm.horizontalAdvance(failedLabel_) + 28;
+    const int x = static_cast<int>(plot.right()) - w - 4;
+    p.setPen(QPen(QColor(190, 20, 20), 2.0));
+    p.drawLine(x + 6, y + th / 2 - 4, x + 14, y + th / 2 + 4);
+    p.drawLine(x + 6, y + th / 2 + 4, x + 14, y + th / 2 - 4);
+    p.setPen(axis);
+    p.drawText(x + 24, y, w, th, Qt::AlignLeft | Qt::AlignVCenter, failedLabel_);
     y += th;
   }
   for (const QString& line : notes_) {

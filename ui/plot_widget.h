@@ -1,6 +1,8 @@
 // A small 2D plot drawn with QPainter: histogram bars and/or polylines, optional log
-// axes, a vertical marker and a few lines of annotation. Used for the distortion and
-// repeatability histograms and the R^2 objective curve.
+// axes, a vertical marker (the current value) and guides (e.g. the automatic choice),
+// crosses where a scanned value failed, and a few lines of annotation. Used for the
+// distortion and repeatability histograms and the objective curves of the slider's
+// parameter, where a click on the plot reports its x (clickedAt) to set the parameter.
 #pragma once
 
 #include <QColor>
@@ -14,6 +16,7 @@
 #include <optional>
 
 class QFontMetrics;
+class QMouseEvent;
 class QPainter;
 
 namespace fieldcal::ui {
@@ -27,6 +30,13 @@ class PlotWidget : public QWidget {
     QVector<QPointF> points;  // non-finite values are skipped
     QColor color;
     Qt::PenStyle style = Qt::SolidLine;
+  };
+  // A labelled vertical line at x (drawn under the marker).
+  struct Guide {
+    double x = 0.0;
+    QString label;
+    QColor color;
+    Qt::PenStyle style = Qt::DotLine;
   };
   struct Bars {
     QVector<double> edges;  // counts.size() + 1
@@ -43,6 +53,12 @@ class PlotWidget : public QWidget {
   void setBars(const Bars& bars);
   void setSeries(const QVector<Series>& series);
   void setMarker(std::optional<double> x, const QString& label = {});
+  void setGuides(const QVector<Guide>& guides);
+  // x values where the plotted quantity could not be computed (a failed fit): crosses on
+  // the x axis, with `label` in the legend.
+  void setFailedX(const QVector<double>& xs, const QString& label = {});
+  // Clicks inside the plot emit clickedAt(x in data units); the cursor becomes a cross.
+  void setClickable(bool on);
   void setNotes(const QStringList& notes);
   void setEmptyText(const QString& text);
   void clear();
@@ -52,12 +68,26 @@ class PlotWidget : public QWidget {
   const QVector<Series>& series() const { return series_; }
   std::optional<double> marker() const { return marker_; }
   const QStringList& notes() const { return notes_; }
+  const QVector<Guide>& guides() const { return guides_; }
+  const QVector<double>& failedX() const { return failedX_; }
+  const QString& xLabel() const { return xLabel_; }
+  const QString& yLabel() const { return yLabel_; }
+  // The data x under widget position `px` as last painted (nullopt outside the plot or
+  // before the first paint with data).
+  std::optional<double> xAt(const QPoint& px) const;
+  // The widget position of data x (as last painted), for tests that click the plot.
+  std::optional<QPoint> positionOf(double x) const;
 
+ signals:
+  void clickedAt(double x);
+
+ public:
   QSize sizeHint() const override { return {360, 220}; }
   QSize minimumSizeHint() const override { return {200, 140}; }
 
  protected:
   void paintEvent(QPaintEvent* event) override;
+  void mousePressEvent(QMouseEvent* event) override;
 
  private:
   // Data coordinates to pixels inside the plot rectangle (log or linear per axis).
@@ -75,6 +105,8 @@ class PlotWidget : public QWidget {
   void drawGrid(QPainter& p, const Mapping& m, int th) const;
   void drawData(QPainter& p, const Mapping& m, int th) const;
   void drawFrame(QPainter& p, const QRectF& plot, int th) const;
+  void drawGuides(QPainter& p, const Mapping& m, int th) const;
+  void drawFailed(QPainter& p, const Mapping& m) const;
   void drawLegend(QPainter& p, const QRectF& plot, const QFontMetrics& fm) const;
 
   QString title_, xLabel_, yLabel_, emptyText_;
@@ -84,6 +116,11 @@ class PlotWidget : public QWidget {
   std::optional<double> marker_;
   QString markerLabel_;
   QStringList notes_;
+  QVector<Guide> guides_;
+  QVector<double> failedX_;
+  QString failedLabel_;
+  bool clickable_ = false;
+  std::optional<Mapping> painted_;  // the last paint's mapping (clicks invert it)
 };
 
 }  // namespace fieldcal::ui

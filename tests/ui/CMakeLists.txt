@@ -61,6 +61,7 @@ if(TARGET test_view_camera AND XVFB_RUN)
     ENVIRONMENT "QT_SCALE_FACTOR=2;FIELDCAL_EXPECT_TEXT_SCALE=2;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config;XDG_RUNTIME_DIR=${CMAKE_CURRENT_BINARY_DIR}/runtime")
 endif()
 fieldcal_ui_test(test_session_truth DISPLAY)
+fieldcal_ui_test(test_parameter_slider DISPLAY)
 
 # Smoke test of the real executable on the bundled sample site (the README's main job
 # without a display): opens the sample, renders the whole window, writes the PNG, exits 0.

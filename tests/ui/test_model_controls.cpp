@@ -49,7 +49,8 @@ class TestModelControls : public QObject {
     panel.show();
     QString error;
     QVERIFY(openAndSettle(doc, &error));  // chooses the model
-    // Picking a polyharmonic kernel fixes it and disables R²; the tail is chosen with it.
+    // Picking a polyharmonic kernel fixes it; the slider then drives lambda (r^3 has no
+    // R²; test_parameter_slider has the rest); the tail is chosen with it.
     panel.kernelBox()->setCurrentIndex(panel.kernelBox()->findData(QStringLiteral("r3")));
     QCOMPARE(doc.spec().kernel.value, Kernel::polyharmonic(3));
     QCOMPARE(doc.spec().kernel.origin, PartOrigin::User);
@@ -57,7 +58,9 @@ class TestModelControls : public QObject {
     QVERIFY(doc.waitForIdle(20000));
     QCOMPARE(doc.options().kernel.family, KernelFamily::Polyharmonic);
     QCOMPARE(doc.options().poly, PolyTail::Linear);
-    QVERIFY(!panel.r2Slider()->isEnabled());
+    QVERIFY(panel.r2Slider()->isEnabled());
+    QCOMPARE(panel.sliderParameter(), FreeParameter::Smoothing);
+    QVERIFY(!panel.methodButton(R2Method::Franke)->isEnabled());
     QVERIFY(!panel.methodButton(R2Method::Loocv)->isEnabled());
     QVERIFY(doc.fitState()->ok());
     // Best model frees it again: the default request and the core's choice for it.
@@ -66,7 +69,7 @@ class TestModelControls : public QObject {
     QVERIFY(doc.waitForIdle(20000));
     const RecommendedFit core = recommendFit(*doc.problem(), recommendedSpec(), {});
     QCOMPARE(modelName(doc.options()), modelName(core.spec.fitOptions()));
-    QCOMPARE(panel.r2Slider()->isEnabled(), core.spec.kernel.value.usesR2());
+    QVERIFY(panel.r2Slider()->isEnabled());  // R² or lambda, whichever the kernel has
     QCOMPARE(panel.methodButton(R2Method::Loocv)->isEnabled(), core.spec.kernel.value.usesR2());
     // The boxes show the chosen parts, and say they were chosen.
     QCOMPARE(panel.kernelBox()->currentData().toString(), QString::fromStdString(core.spec.kernel.value.name()));
