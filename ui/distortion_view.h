@@ -100,6 +100,16 @@ class DistortionView : public QVTKOpenGLNativeWidget {
   // text (through the render window's DPI) do.
   double textScale() const { return textScale_; }
 
+  // When the last fit's result reached the view and when its VTK data were in place
+  // (steady clock, ns), for the slider benchmark (tests/bench/bench_slider.cpp), which
+  // times the render itself through the render window's Start/EndEvent.
+  struct FitTiming {
+    quint64 generation = 0;   // the fit (Document::fitState()->generation)
+    qint64 received = 0;      // fitFinished reached the view
+    qint64 sceneUpdated = 0;  // the props' data were updated, the render not yet done
+  };
+  const FitTiming& fitTiming() const { return fitTiming_; }
+
  public slots:
   void resetCamera();
   void rebuildScene();   // snapshot or comparison changed
@@ -203,6 +213,7 @@ class DistortionView : public QVTKOpenGLNativeWidget {
   double dash_ = 1.0;
   int picked_ = -1;
   QPoint pressPos_;
+  FitTiming fitTiming_;
 };
 
 }  // namespace fieldcal::ui

@@ -21,6 +21,7 @@
 #include <vtkTextProperty.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <optional>
 
@@ -144,6 +145,11 @@ void scalarRangeFromZero(vtkPolyData* data, double range[2]) {
 
 QByteArray utf8(const QString& s) { return s.toUtf8(); }
 
+qint64 steadyNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
 }  // namespace
 
 std::vector<DistortionView::SceneLayer> DistortionView::layerTable() {
@@ -212,8 +218,11 @@ void DistortionView::rebuildScene() {
 }
 
 void DistortionView::updateTracks() {
+  const qint64 received = steadyNs();
   fillTracks(nullptr);
   applyVisibility();
+  const auto state = document_ ? document_->fitState() : nullptr;
+  fitTiming_ = {state ? state->generation : 0, received, steadyNs()};
   requestRender();
 }
 

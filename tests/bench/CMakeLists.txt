@@ -42,3 +42,23 @@ if(FIELDCAL_BUILD_GUI AND TARGET fieldcal_ui_model)
            --benchmark_min_time=0.01)
   set_tests_properties(bench.controller_smoke PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 endif()
+
+# The R^2 slider in the real main window, step -> repainted 3D view, by part (issue 13,
+# item 5; docs/PERFORMANCE.md, "The interactive path"). Needs a display: Xvfb.
+if(FIELDCAL_BUILD_GUI AND TARGET fieldcal_ui)
+  find_package(VTK 9.1 REQUIRED COMPONENTS ${FIELDCAL_VTK_COMPONENTS})
+  find_program(XVFB_RUN xvfb-run)
+  add_executable(fieldcal_bench_slider bench_slider.cpp)
+  target_link_libraries(fieldcal_bench_slider PRIVATE fieldcal_ui)
+  fieldcal_warnings(fieldcal_bench_slider)
+  vtk_module_autoinit(TARGETS fieldcal_bench_slider MODULES ${VTK_LIBRARIES})
+  if(XVFB_RUN)
+    # Smoke run: a few steps, only that it runs and prints every part (no timing checked).
+    add_test(NAME bench.slider_smoke
+      COMMAND ${BASH} -c "${XVFB_RUN} -a -s '-screen 0 1280x1024x24' $<TARGET_FILE:fieldcal_bench_slider> --steps 4 --json | python3 -c 'import json,sys; d=json.load(sys.stdin); keys=(\"fit\",\"eval\",\"worker\",\"queue\",\"scene\",\"slots\",\"vtk_render\",\"present\",\"total\",\"not_raster\",\"renders\",\"frames\"); assert d[\"nodes\"] == 144 and d[\"steps\"] >= 1 and all(\"median_ms\" in d[k] and \"p90_ms\" in d[k] for k in keys), d'")
+    # Two `xvfb-run -a` starting at once can pick the same display number; the user's
+    # settings stay untouched.
+    set_tests_properties(bench.slider_smoke PROPERTIES RESOURCE_LOCK xvfb TIMEOUT 180 LABELS gui
+      ENVIRONMENT "XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config;XDG_RUNTIME_DIR=${CMAKE_CURRENT_BINARY_DIR}/runtime")
+  endif()
+endif()
