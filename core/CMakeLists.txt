@@ -20,6 +20,7 @@ add_library(fieldcal_objects OBJECT
   src/model/fit.cpp
   src/model/dense_lu.cpp
   src/model/model_spec.cpp
+  src/model/model_options.cpp
   src/model/simple_models.cpp
   # runtime/: the corrector a tracker loop calls
   src/runtime/corrector.cpp
