@@ -16,6 +16,8 @@ find_package(VTK 9.1 REQUIRED COMPONENTS ${FIELDCAL_VTK_COMPONENTS})
 add_library(fieldcal_ui_model STATIC
   document.cpp
   document_spec.cpp
+  document_export.cpp
+  document_text.h
   document.h
   fit_state.h
   scene_builders.cpp
@@ -43,6 +45,8 @@ add_library(fieldcal_ui STATIC
   panel_text.h
   plot_panel.cpp
   plot_panel.h
+  busy_indicator.cpp
+  busy_indicator.h
   main_window.cpp
   main_window_menus.cpp
   main_window_settings.cpp

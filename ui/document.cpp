@@ -1,4 +1,5 @@
 #include "document.h"
+#include "document_text.h"
 
 #include <QCoreApplication>
 #include <QElapsedTimer>
@@ -22,8 +23,6 @@
 
 namespace fieldcal::ui {
 
-namespace {
-
 std::string toLocal(const QString& path) { return QFile::encodeName(path).toStdString(); }
 
 // A core message in the GUI's words: core names the command line's options where it
@@ -40,6 +39,8 @@ QString inGuiWords(const char* what) {
   for (const auto& [cli, gui] : kWords) m.replace(QLatin1String(cli), QLatin1String(gui));
   return m;
 }
+
+namespace {
 
 // The header's column names of a CSV file (the first line that is neither empty nor a
 // '#' comment), trimmed; empty when the file cannot be read.
@@ -179,12 +180,24 @@ std::shared_ptr<const TrustMapOutcome> runTrustMap(quint64 request,
   return out;
 }
 
+// A tracks file (track, axis, ... columns) read as a snapshot would fail on a missing
+// column or match no node; say what it is instead. True (with *error) when it is one.
+bool isTracksFile(const QString& path, QString* error) {
+  const QStringList columns = csvColumns(path);
+  if (!columns.contains(QStringLiteral("track")) || columns.contains(QStringLiteral("i"))) return false;
+  if (error)
+    *error = Document::tr("%1 is a tracks file (columns %2), not a snapshot: open it with File > Open Tracks.")
+                 .arg(QDir::toNativeSeparators(path), columns.mid(0, 4).join(QLatin1Char(',')) + QStringLiteral("..."));
+  return true;
+}
+
 }  // namespace
 
 Document::Document(QObject* parent) : QObject(parent) {
   connect(&fitWatcher_, &QFutureWatcherBase::finished, this, &Document::onFitDone);
   connect(&curvesWatcher_, &QFutureWatcherBase::finished, this, &Document::onCurvesDone);
   connect(&trustWatcher_, &QFutureWatcherBase::finished, this, &Document::onTrustMapDone);
+  connect(&exportWatcher_, &QFutureWatcherBase::finished, this, &Document::onExportDone);
 }
 
 Document::~Document() {
@@ -192,6 +205,7 @@ Document::~Document() {
   fitWatcher_.waitForFinished();
   curvesWatcher_.waitForFinished();
   trustWatcher_.waitForFinished();
+  exportWatcher_.waitForFinished();
 }
 
 QString Document::unitName() const {
@@ -217,6 +231,7 @@ std::pair<double, double> Document::parameterRange() const {
 }
 
 bool Document::openSnapshot(const QString& path, QString* error) {
+  if (isTracksFile(path, error)) return false;
   try {
     auto snap = std::make_shared<Snapshot>(readSnapshotFile(toLocal(path)));
     // As the CLI builds it: orientations and lattice planes when the snapshot has them.
@@ -302,15 +317,7 @@ bool Document::openComparison(const QString& path, QString* error) {
     if (error) *error = tr("Open a snapshot before a comparison snapshot.");
     return false;
   }
-  // A tracks file (track, axis, ... columns) read as a snapshot would match no node; say
-  // what it is instead.
-  const QStringList columns = csvColumns(path);
-  if (columns.contains(QStringLiteral("track")) && !columns.contains(QStringLiteral("i"))) {
-    if (error)
-      *error = tr("%1 is a tracks file (columns %2), not a snapshot: open it with File > Open Tracks.")
-                   .arg(QDir::toNativeSeparators(path), columns.mid(0, 4).join(QLatin1Char(',')) + QStringLiteral("..."));
-    return false;
-  }
+  if (isTracksFile(path, error)) return false;
   try {
     auto other = std::make_shared<Snapshot>(readSnapshotFile(toLocal(path)));
     auto cmp = std::make_shared<SnapshotComparison>(compareSnapshots(*snapshot_, *other));
@@ -523,7 +530,7 @@ void Document::onTrustMapDone() {
   updateBusy();
 }
 
-bool Document::busy() const { return fitRunning_ || curvesRunning_ || trustRunning_; }
+bool Document::busy() const { return fitRunning_ || curvesRunning_ || trustRunning_ || exportRunning_; }
 
 void Document::updateBusy() {
   const bool b = busy();
@@ -549,41 +556,6 @@ void Document::setModified(bool modified) {
   if (modified == modified_) return;
   modified_ = modified;
   emit modifiedChanged(modified_);
-}
-
-std::optional<Calibration> Document::makeCurrentCalibration(QString* error) const {
-  if (!snapshot_ || !problem_) {
-    if (error) *error = tr("There is no snapshot to calibrate.");
-    return std::nullopt;
-  }
-  if (fitIsCurrent() && !fitState_->ok()) {
-    if (error) *error = tr("There is no successful fit to export: %1").arg(fitState_->error);
-    return std::nullopt;
-  }
-  try {
-    // Exactly what `fieldcal-cli fit` writes for this specification: the shown fit when
-    // it answers it with the leave-one-out figure, else the same recommendFit here.
-    std::shared_ptr<const RecommendedFit> rec;
-    if (fitIsCurrent() && fitState_->withLoocv) rec = fitState_->recommended;
-    else rec = std::make_shared<const RecommendedFit>(recommendFit(*problem_, spec_, recommendOptions(true)));
-    return makeCalibration(*rec, snapshot_->unit, makeProvenance(toLocal(snapshotPath_), snapshot_->sha256));
-  } catch (const std::exception& e) {
-    if (error) *error = inGuiWords(e.what());
-    return std::nullopt;
-  }
-}
-
-bool Document::exportCalibration(const QString& path, QString* error) {
-  std::optional<Calibration> cal = makeCurrentCalibration(error);
-  if (!cal) return false;
-  try {
-    writeCalibrationFile(*cal, toLocal(path));
-  } catch (const std::exception& e) {
-    if (error) *error = QString::fromUtf8(e.what());
-    return false;
-  }
-  setModified(false);
-  return true;
 }
 
 bool Document::exportCorrectedTracks(const QString& path, QString* error) const {

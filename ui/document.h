@@ -64,6 +64,21 @@ struct TrustMapOutcome {
   bool ok() const { return slice != nullptr; }
 };
 
+// What an export computes in the background, and its result.
+struct ExportRequest {
+  std::shared_ptr<const FitProblem> problem;
+  std::shared_ptr<const RecommendedFit> reuse;
+  ModelSpec spec;
+  RecommendOptions options;
+  std::shared_ptr<const TrackSet> tracks;
+  Unit unit = Unit::Centimetre;
+  std::string sourcePath, sourceSha;
+};
+struct ExportOutcome {
+  std::optional<Calibration> calibration;
+  QString error;
+};
+
 class Document : public QObject {
   Q_OBJECT
 
@@ -184,7 +199,22 @@ class Document : public QObject {
   ModelSpec committedSpec() const { return modified_ ? committedSpec_ : spec_; }
 
   // --- exports (atomic writes; false + *error on failure)
+  // Synchronous: computes (when the shown fit lacks the leave-one-out figure, an O(N^3)
+  // refit) and writes, then returns. For --export-calibration and scripts.
   bool exportCalibration(const QString& path, QString* error);
+  // The same in the background (File > Export Calibration, the close's Save): returns at
+  // once (false when an export is already running) and emits exportStarted, then
+  // exportFinished. cancelExport() makes it write nothing; the computation itself runs to
+  // its end on the pool (core's fit cannot be interrupted), its result dropped.
+  bool startExport(const QString& path);
+  void cancelExport();
+  bool exportRunning() const { return exportRunning_; }
+  bool lastExportCancelled() const { return exportCancelled_; }
+  // Cancels the running fit of a choice (e.g. Best model): the specification goes back to
+  // the one the shown fit answers, with its modified state; false when there is none.
+  bool cancelFit();
+  // Whether the running fit chooses something (method not fixed): the long ones.
+  bool choosing() const { return fitRunning_ && spec_.method != R2Method::Fixed; }
   bool exportCorrectedTracks(const QString& path, QString* error) const;
   bool exportPolyData(const QString& path, QString* error) const;
   // The calibration that exportCalibration writes: core makeCalibration of exactly what
@@ -205,6 +235,9 @@ class Document : public QObject {
   void modelSelectionChanged();    // a new selection, cleared, or stale
   void trustMapSettingsChanged();  // enabled, axis or position
   void trustMapChanged();          // trustMap() is the new result (or null)
+  void exportStarted(const QString& path);
+  // ok: written; else `error` says why (a failure, or a cancel).
+  void exportFinished(bool ok, const QString& path, const QString& error);
 
  private:
   void requestFit();
@@ -219,6 +252,9 @@ class Document : public QObject {
   void requestTrustMap();
   void startTrustMap();
   void onTrustMapDone();
+  bool prepareExport(ExportRequest& out, QString* error) const;
+  bool writeExport(const Calibration& cal, const ModelSpec& spec, const QString& path, QString* error);
+  void onExportDone();
   // `state` when its recommended fit can be shown again for the current request and data
   // without fitting again (only its evaluation on the tracks is redone); else null.
   std::shared_ptr<const FitState> reusable(const std::shared_ptr<const FitState>& state) const;
@@ -261,6 +297,18 @@ class Document : public QObject {
   bool trustRunning_ = false;
   std::shared_ptr<const TrustMapOutcome> trustMap_;
   QFutureWatcher<std::shared_ptr<const TrustMapOutcome>> trustWatcher_;
+
+  bool exportRunning_ = false, exportCancelled_ = false;
+  QString exportPath_;
+  ModelSpec exportSpec_;
+  QFutureWatcher<ExportOutcome> exportWatcher_;
+
+  // What an edit replaced while the shown fit answered it (cancelFit restores it).
+  struct BeforeEdit {
+    ModelSpec spec, committed;
+    bool modified = false;
+  };
+  std::optional<BeforeEdit> beforeEdit_;
 };
 
 }  // namespace fieldcal::ui

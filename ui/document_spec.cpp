@@ -49,12 +49,33 @@ ModelSpec fixingInterpolantPart(ModelSpec s, Fix&& fix) {
 
 void Document::setSpec(const ModelSpec& spec, bool userChoice) {
   if (spec == spec_) return;
+  // What cancelling this edit's fit goes back to (while the shown fit answers it).
+  if (fitIsCurrent() && fitState_->request == spec_) beforeEdit_ = BeforeEdit{spec_, committedSpec(), modified_};
   if (userChoice && !modified_) committedSpec_ = spec_;  // what discarding this goes back to
   spec_ = spec;
   if (userChoice) setModified(true);
   else if (!modified_) committedSpec_ = spec_;
   emit specChanged();
   requestFit();
+}
+
+bool Document::cancelFit() {
+  if (!fitRunning_ || !fitState_ || fitState_->snapshotRevision != snapshotRevision_) return false;
+  const ModelSpec back = fitState_->request;
+  if (back == spec_) return false;
+  spec_ = back;
+  if (beforeEdit_ && beforeEdit_->spec == back) {
+    committedSpec_ = beforeEdit_->committed;
+    if (modified_ != beforeEdit_->modified) {
+      modified_ = beforeEdit_->modified;
+      emit modifiedChanged(modified_);
+    }
+  }
+  emit specChanged();
+  // The running fit is dropped when it ends; the shown one answers this request again
+  // and is reused (evaluated only).
+  requestFit();
+  return true;
 }
 
 ModelSpec Document::resolvedSpec() const {

@@ -1,5 +1,7 @@
 #include "main_window.h"
 
+#include "busy_indicator.h"
+
 #include <QAction>
 #include <QApplication>
 #include <QCloseEvent>
@@ -80,6 +82,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   // The calibration dock runs the full height so the deviation table has room.
   setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
 
+  busy_ = new BusyIndicator(doc_, this);
+  busy_->setObjectName(QStringLiteral("busyIndicator"));
+  statusBar()->addPermanentWidget(busy_);
   fitLabel_ = new QLabel(this);
   fitLabel_->setObjectName(QStringLiteral("fitSummary"));
   statusBar()->addPermanentWidget(fitLabel_);
@@ -144,6 +149,7 @@ void MainWindow::connectDocument() {
   connect(doc_, &Document::comparisonChanged, this, &MainWindow::updateActions);
   connect(doc_, &Document::comparisonChanged, this, &MainWindow::updateTitle);
   connect(doc_, &Document::modifiedChanged, this, &MainWindow::updateTitle);
+  connect(doc_, &Document::exportFinished, this, &MainWindow::onExportFinished);
   connect(doc_, &Document::fitFinished, this, &MainWindow::updateStatus);
   connect(doc_, &Document::fitFinished, this, &MainWindow::showFitNotes);
   connect(doc_, &Document::specChanged, this, &MainWindow::updateStatus);
@@ -305,6 +311,32 @@ bool MainWindow::exportCalibration(const QString& path) {
   return true;
 }
 
+bool MainWindow::exportCalibrationInBackground(const QString& path, std::function<void()> then) {
+  if (doc_->exportRunning()) {
+    info(tr("An export is already running."));
+    return false;
+  }
+  afterExport_ = std::move(then);
+  if (!doc_->startExport(path)) return false;
+  if (doc_->exportRunning()) info(tr("Exporting the calibration to %1…").arg(path));
+  return true;
+}
+
+void MainWindow::onExportFinished(bool ok, const QString& path, const QString& error) {
+  std::function<void()> then = std::move(afterExport_);
+  afterExport_ = nullptr;
+  if (doc_->lastExportCancelled()) {
+    info(error);
+    return;
+  }
+  if (!ok) {
+    report(tr("Cannot export calibration"), error);
+    return;
+  }
+  info(tr("Calibration written to %1").arg(path));
+  if (then) then();
+}
+
 bool MainWindow::exportViewScreenshot(const QString& path) {
   QString error;
   if (!saveImageAtomically(view_->renderImage(), path, &error)) {
@@ -363,7 +395,7 @@ void MainWindow::rebuildRecentMenu() {
     a->setStatusTip(path);
     connect(a, &QAction::triggered, this, [this, path] {
       if (looksLikeTracks(path)) { openTracksFile(path); return; }
-      if (maybeSave()) openSnapshotFile(path);
+      if (maybeSave([this, path] { openSnapshotFile(path); })) openSnapshotFile(path);
     });
   }
   if (!recent_.isEmpty()) {
@@ -441,7 +473,7 @@ void MainWindow::showFitNotes() {
   shownNotes_ = shown;
 }
 
-bool MainWindow::maybeSave() {
+bool MainWindow::maybeSave(std::function<void()> then) {
   if (!doc_->isModified() || !interactive_) return true;
   const auto answer = QMessageBox::warning(
       this, tr("Unsaved calibration"),
@@ -451,11 +483,22 @@ bool MainWindow::maybeSave() {
   if (answer == QMessageBox::Cancel) return false;
   if (answer == QMessageBox::Discard) return true;
   const QString path = askSavePath(tr("Export Calibration"), QStringLiteral("calibration.json"), tr("Calibration (*.json)"));
-  return !path.isEmpty() && exportCalibration(path);
+  if (path.isEmpty()) return false;
+  if (!then) return exportCalibration(path);
+  // In the background: the window stays responsive; `then` continues once it is written.
+  exportCalibrationInBackground(path, std::move(then));
+  return false;
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
-  if (!maybeSave()) {
+  // Closing while an export runs: close once it is written (Cancel on the status bar
+  // stops that too).
+  if (doc_->exportRunning()) {
+    afterExport_ = [this] { close(); };
+    event->ignore();
+    return;
+  }
+  if (!maybeSave([this] { close(); })) {
     event->ignore();
     return;
   }
@@ -486,7 +529,8 @@ void MainWindow::dropEvent(QDropEvent* event) {
   if (!snapshots.isEmpty()) {
     if (compare) {
       openComparisonFile(snapshots.first());
-    } else if (maybeSave() && openSnapshotFile(snapshots.first(), tracks.isEmpty()) && snapshots.size() > 1) {
+    } else if (maybeSave([this, snapshots] { openSnapshotFile(snapshots.first()); }) &&
+               openSnapshotFile(snapshots.first(), tracks.isEmpty()) && snapshots.size() > 1) {
       openComparisonFile(snapshots[1]);
     }
   }

@@ -10,6 +10,7 @@
 #include <QStringList>
 
 #include <array>
+#include <functional>
 
 #include "distortion_view.h"
 
@@ -20,6 +21,7 @@ class QMenu;
 
 namespace fieldcal::ui {
 
+class BusyIndicator;
 class ControlPanel;
 class Document;
 class NodeTable;
@@ -61,7 +63,13 @@ class MainWindow : public QMainWindow {
   // them: do no harm, the planar tail, the tracks; a failed fit's error.
   QString fitNotes() const { return notes_; }
 
+  // Synchronous (scripts, --export-calibration, non-interactive runs).
   bool exportCalibration(const QString& path);
+  // In the background with the status bar's progress and Cancel (File > Export
+  // Calibration when interactive, the close's Save); `then` runs once it is written.
+  // False when an export already runs or there is nothing to export (reported).
+  bool exportCalibrationInBackground(const QString& path, std::function<void()> then = {});
+  BusyIndicator* busyIndicator() const { return busy_; }
   bool exportViewScreenshot(const QString& path);
   bool exportWindowScreenshot(const QString& path);
   bool exportCorrectedTracks(const QString& path);
@@ -78,8 +86,9 @@ class MainWindow : public QMainWindow {
   QAction* layerAction(int layer) const { return layerActions_[static_cast<std::size_t>(layer)]; }
 
   // Whether it is fine to discard the current calibration choices (prompts when
-  // interactive and modified: Save / Discard / Cancel).
-  bool maybeSave();
+  // interactive and modified: Save / Discard / Cancel). With `then`, Save exports in the
+  // background and returns false; `then` runs once the file is written.
+  bool maybeSave(std::function<void()> then = {});
 
  protected:
   void closeEvent(QCloseEvent* event) override;
@@ -93,6 +102,7 @@ class MainWindow : public QMainWindow {
   void connectDocument();
   void setUpSessionSaving();
   void showPickedNode(int index);  // in the status bar
+  void onExportFinished(bool ok, const QString& path, const QString& error);
   // Actions, menus and toolbar (main_window_menus.cpp).
   void createActions();
   void createFileActions();
@@ -123,6 +133,8 @@ class MainWindow : public QMainWindow {
   PlotPanel* plots_;
   NodeTable* nodes_ = nullptr;
   QLabel* fitLabel_;
+  BusyIndicator* busy_ = nullptr;
+  std::function<void()> afterExport_;  // what a background export continues with
   QMenu* recentMenu_ = nullptr;
   QMenu* viewMenu_ = nullptr;
   QMenu* sampleMenu_ = nullptr;  // File > Open Sample Site, one action per bundled site

@@ -74,9 +74,11 @@ void MainWindow::createFileActions() {
   openAct_->setShortcut(QKeySequence::Open);
   openAct_->setStatusTip(tr("Open a snapshot CSV (and the tracks.csv beside it, if any)"));
   connect(openAct_, &QAction::triggered, this, [this] {
-    if (!maybeSave()) return;
-    const QString path = askOpenPath(tr("Open Snapshot"));
-    if (!path.isEmpty()) openSnapshotFile(path);
+    const auto open = [this] {
+      const QString path = askOpenPath(tr("Open Snapshot"));
+      if (!path.isEmpty()) openSnapshotFile(path);
+    };
+    if (maybeSave(open)) open();
   });
   openTracksAct_ = new QAction(tr("Open &Tracks…"), this);
   openTracksAct_->setShortcut(QKeySequence(tr("Ctrl+T")));
@@ -110,7 +112,7 @@ void MainWindow::createSampleMenu() {
                                   : dir + QStringLiteral("/snapshot.csv"));
     const QString name = site.name;
     connect(a, &QAction::triggered, this, [this, name] {
-      if (maybeSave()) openSample(name);
+      if (maybeSave([this, name] { openSample(name); })) openSample(name);
     });
   }
 
@@ -122,7 +124,10 @@ void MainWindow::createExportActions() {
   exportCalAct_->setStatusTip(tr("Write the calibration file the runtime library and fieldcal-cli load"));
   connect(exportCalAct_, &QAction::triggered, this, [this] {
     const QString path = askSavePath(tr("Export Calibration"), QStringLiteral("calibration.json"), tr("Calibration (*.json)"));
-    if (!path.isEmpty()) exportCalibration(path);
+    // Interactive: in the background (a refit with leave-one-out is O(N^3)).
+    if (path.isEmpty()) return;
+    if (interactive_) exportCalibrationInBackground(path);
+    else exportCalibration(path);
   });
   exportShotAct_ = new QAction(tr("Export Screens&hot…"), this);
   exportShotAct_->setShortcut(QKeySequence(tr("Ctrl+Shift+S")));

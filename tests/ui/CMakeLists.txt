@@ -62,6 +62,7 @@ if(TARGET test_view_camera AND XVFB_RUN)
 endif()
 fieldcal_ui_test(test_session_truth DISPLAY)
 fieldcal_ui_test(test_parameter_slider DISPLAY)
+fieldcal_ui_test(test_background_jobs DISPLAY)
 
 # Smoke test of the real executable on the bundled sample site (the README's main job
 # without a display): opens the sample, renders the whole window, writes the PNG, exits 0.

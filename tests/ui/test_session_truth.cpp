@@ -380,6 +380,19 @@ class TestSessionTruth : public QObject {
     // A real snapshot still opens.
     QVERIFY2(doc.openComparison(test::dataFile("repeat.csv"), &error), qPrintable(error));
   }
+
+  // 7. The same as the main snapshot (it used to say "missing column"): named, and the
+  // session stays as it was.
+  void tracksFileAsSnapshotIsNamed() {
+    Document doc;
+    QVERIFY(test::load(doc, false));
+    const std::size_t nodes = doc.snapshot()->nodes.size();
+    QString error;
+    QVERIFY(!doc.openSnapshot(test::dataFile("tracks.csv"), &error));
+    QVERIFY2(error.contains(QLatin1String("is a tracks file")), qPrintable(error));
+    QVERIFY2(error.contains(QLatin1String("File > Open Tracks")), qPrintable(error));
+    QCOMPARE(doc.snapshot()->nodes.size(), nodes);
+  }
 };
 
 int main(int argc, char** argv) {

@@ -1,0 +1,42 @@
+// The status bar's progress indication for the long jobs: a busy bar with what runs and
+// a Cancel button, shown while the document exports a calibration in the background or
+// runs a fit that chooses (Best model, Auto, a part changed), after a short delay so
+// that the slider's live preview (a few ms a step) does not flicker it. Cancel drops the
+// export (nothing is written) or the choice (the model goes back to the shown one).
+#pragma once
+
+#include <QTimer>
+#include <QWidget>
+
+class QLabel;
+class QProgressBar;
+class QToolButton;
+
+namespace fieldcal::ui {
+
+class Document;
+
+class BusyIndicator : public QWidget {
+  Q_OBJECT
+
+ public:
+  explicit BusyIndicator(Document* document, QWidget* parent = nullptr);
+
+  QToolButton* cancelButton() const { return cancel_; }
+  QLabel* label() const { return label_; }
+  // What the indicator would show now (for tests): empty when nothing long runs.
+  QString activity() const;
+  static constexpr int kShowDelayMs = 250;
+
+ private:
+  void update();
+  void cancel();
+
+  Document* doc_;
+  QLabel* label_;
+  QProgressBar* bar_;
+  QToolButton* cancel_;
+  QTimer delay_;
+};
+
+}  // namespace fieldcal::ui
