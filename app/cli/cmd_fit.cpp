@@ -11,6 +11,7 @@
 #include "commands.h"
 #include "fieldcal/io/calibration.h"
 #include "fieldcal/model/fit.h"
+#include "fieldcal/model/model_options.h"
 #include "fieldcal/base/io_util.h"
 #include "fieldcal/select/model_select.h"
 #include "fieldcal/select/r2_select.h"
@@ -77,10 +78,12 @@ struct FitRequest {
   bool json = false;
 };
 
-// The command line's words, before they are checked.
+// The command line's words, before they are checked. The model options are the core's
+// (model_options.h): one translation of them serves this command and the desktop app.
 struct FitFlags {
   std::vector<std::string> files;
-  OptionText output, model, kernel, mu, r2, tracks, target, poly, smoothing, rule, folds, foldSeed;
+  OptionText output, tracks;
+  ModelOptions model;
   bool json = false;
 };
 
@@ -88,84 +91,19 @@ bool readFitFlags(int argc, char** argv, FitFlags& f) {
   CommandLine cl(kUsage);
   cl.positionals(f.files);
   cl.option("-o,--output", f.output);
-  cl.option("--model", f.model);
-  cl.option("--kernel", f.kernel);
-  cl.option("--mu", f.mu);
-  cl.option("--r2", f.r2);
+  cl.option("--model", f.model.model);
+  cl.option("--kernel", f.model.kernel);
+  cl.option("--mu", f.model.mu);
+  cl.option("--r2", f.model.r2);
   cl.option("--tracks", f.tracks);
-  cl.option("--target", f.target);
-  cl.option("--poly", f.poly);
-  cl.option("--smoothing", f.smoothing);
-  cl.option("--selection-rule", f.rule);
-  cl.option("--folds", f.folds);
-  cl.option("--fold-seed", f.foldSeed);
+  cl.option("--target", f.model.target);
+  cl.option("--poly", f.model.poly);
+  cl.option("--smoothing", f.model.smoothing);
+  cl.option("--selection-rule", f.model.rule);
+  cl.option("--folds", f.model.folds);
+  cl.option("--fold-seed", f.model.foldSeed);
   cl.flag("--json", f.json);
   return cl.parse(argc, argv, kFirstOption);
-}
-
-// --kernel, --mu, --model, --target, --poly, --smoothing: the parts of the model.
-void fixModelParts(const FitFlags& f, ModelSpec& spec) {
-  std::optional<double> mu = numberOption("mu", f.mu);
-  if (f.kernel || mu) {
-    std::string kernelName = f.kernel.value_or("mq");
-    auto kernel = Kernel::parse(kernelName, mu);
-    if (!kernel)
-      throw UsageError("invalid --kernel '" + kernelName + "'" +
-                       (mu ? " with --mu " + formatDouble(*mu) +
-                                 " (hmq is mu=0.5, rmq mu=-0.5; integer mu >= 0 is not allowed)"
-                           : " (expected hmq, rmq, mq with --mu, r or r3)"));
-    spec.kernel.fix(*kernel);
-  }
-  if (f.model && *f.model != "auto") {
-    auto form = parseModelForm(*f.model);
-    if (!form) throw UsageError("invalid --model '" + *f.model + "' (expected auto, interpolant, none, rigid or affine)");
-    spec.form.fix(*form);
-  }
-  if (f.target) {
-    auto t = parseTarget(*f.target);
-    if (!t) throw UsageError("invalid --target '" + *f.target + "' (expected position or displacement)");
-    spec.target.fix(*t);
-  }
-  if (f.poly) {
-    auto p = *f.poly == "plane" ? std::optional<PolyTail>(PolyTail::Linear) : parsePoly(*f.poly);
-    if (!p) throw UsageError("invalid --poly '" + *f.poly + "' (expected none, constant, linear or plane)");
-    spec.tail.fix(*p);
-    spec.tailInPlane = *f.poly == "plane";
-  }
-  if (auto l = numberOption("smoothing", f.smoothing)) {
-    if (*l < 0) throw UsageError("--smoothing must be >= 0");
-    spec.smoothing.fix(*l);
-  }
-}
-
-// --selection-rule, --folds, --fold-seed, --r2: how the rest is chosen.
-void fixSelection(const FitFlags& f, ModelSpec& spec) {
-  if (f.rule) {
-    auto r = parseSelectionRule(*f.rule);
-    if (!r) throw UsageError("invalid --selection-rule '" + *f.rule + "' (expected minimum or 1se)");
-    spec.rule = *r;
-  }
-  if (auto k = integerOption("folds", f.folds)) {
-    if (*k < 2 || *k > 1000) throw UsageError("--folds must be from 2 to 1000");
-    spec.folds = int(*k);
-  }
-  if (const OptionText& v = f.foldSeed) {
-    std::uint64_t seed = 0;
-    if (v->empty() || v->size() > 19 || v->find_first_not_of("0123456789") != std::string::npos ||
-        (seed = std::stoull(*v)) == 0)
-      throw UsageError("--fold-seed must be a positive integer");
-    spec.foldSeed = seed;
-  }
-  const std::string r2Text = f.r2.value_or("auto");
-  if (auto m = parseR2Method(r2Text)) {
-    spec.method = *m;
-  } else {
-    double v = 0;
-    if (!parseDouble(r2Text, v) || !(v > 0) || !std::isfinite(v))
-      throw UsageError("invalid --r2 '" + r2Text + "' (a positive number, auto, franke, loocv or tracks)");
-    spec.method = R2Method::Fixed;
-    spec.r2.fix(v);
-  }
 }
 
 // Returns false for --help (printed).
@@ -179,14 +117,10 @@ bool parseFit(int argc, char** argv, FitRequest& req) {
   req.tracksPath = f.tracks;
   req.json = f.json;
   ModelSpec& spec = req.spec = recommendedSpec();
-  fixModelParts(f, spec);
-  fixSelection(f, spec);
-  if (spec.form.fixed() && spec.form.value != ModelForm::Interpolant &&
-      (spec.kernel.fixed() || spec.target.fixed() || spec.tail.fixed() || f.r2))
-    throw UsageError(std::string("--model ") + modelFormName(spec.form.value) +
-                     " has no kernel, target, tail or R^2 to set");
+  if (const std::string refused = applyModelOptions(f.model, spec); !refused.empty())
+    throw UsageError(refused);
   if (spec.method == R2Method::Tracks && !f.tracks) throw UsageError("--r2 tracks needs --tracks TRACKS.csv");
-  if (f.rule && f.tracks)
+  if (f.model.rule && f.tracks)
     throw UsageError("--selection-rule applies to the cross-validated choice; with --tracks the "
                      "smallest track deviation chooses");
   return true;
