@@ -2,7 +2,7 @@
 # VTK's and Qt's imported targets are directory-scoped: find them here too.
 find_package(Qt5 5.12 REQUIRED COMPONENTS Widgets)
 find_package(VTK 9.1 REQUIRED COMPONENTS ${FIELDCAL_VTK_COMPONENTS})
-add_executable(fieldcal main.cpp)
+add_executable(fieldcal main.cpp options.cpp startup_model.cpp headless.cpp)
 target_link_libraries(fieldcal PRIVATE fieldcal_ui)
 fieldcal_warnings(fieldcal)
 vtk_module_autoinit(TARGETS fieldcal MODULES ${VTK_LIBRARIES})
