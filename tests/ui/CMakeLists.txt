@@ -61,6 +61,7 @@ if(TARGET test_view_camera AND XVFB_RUN)
     ENVIRONMENT "QT_SCALE_FACTOR=2;FIELDCAL_EXPECT_TEXT_SCALE=2;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config;XDG_RUNTIME_DIR=${CMAKE_CURRENT_BINARY_DIR}/runtime")
 endif()
 fieldcal_ui_test(test_session_truth DISPLAY)
+fieldcal_ui_test(test_gui_export DISPLAY)
 fieldcal_ui_test(test_parameter_slider DISPLAY)
 fieldcal_ui_test(test_background_jobs DISPLAY)
 
