@@ -258,17 +258,22 @@ void PlotWidget::drawData(QPainter& p, const Mapping& m, int th) const {
   }
 }
 
-// The guides: a labelled vertical line each.
+// The guides: a labelled vertical line each. Labels go in the row above the marker's
+// (the legend holds the top right); a label that would sit on the marker's line or on an
+// earlier guide's label is left out (the line is still drawn).
 void PlotWidget::drawGuides(QPainter& p, const Mapping& m, int th) const {
+  QVector<double> taken;
+  if (marker_ && std::isfinite(*marker_) && (!logX_ || *marker_ > 0.0)) taken.push_back(m.x(*marker_));
   for (const Guide& g : guides_) {
     if (!std::isfinite(g.x) || (logX_ && !(g.x > 0.0))) continue;
     const double x = m.x(g.x);
     p.setPen(QPen(g.color, 1.5, g.style));
     p.drawLine(QPointF(x, m.plot.top()), QPointF(x, m.plot.bottom()));
-    if (g.label.isEmpty()) continue;
+    const bool crowded = std::any_of(taken.begin(), taken.end(), [&](double t) { return std::abs(t - x) < 10.0; });
+    if (g.label.isEmpty() || crowded) continue;
+    taken.push_back(x);
     const bool right = x < m.plot.center().x();
-    // At the top, clear of the marker's label at the bottom.
-    p.drawText(QRectF(right ? x + 4 : x - 204, m.plot.top() + 2, 200, th),
+    p.drawText(QRectF(right ? x + 4 : x - 204, m.plot.bottom() - 2 * th - 4, 200, th),
                (right ? Qt::AlignLeft : Qt::AlignRight) | Qt::AlignVCenter, g.label);
   }
 }
