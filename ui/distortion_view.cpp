@@ -13,6 +13,7 @@
 #include <vtkInteractorStyleTrackballCamera.h>
 #include <vtkLookupTable.h>
 #include <vtkPointPicker.h>
+#include <vtkPolyData.h>
 #include <vtkRenderWindowInteractor.h>
 #include <vtkRenderer.h>
 #include <vtkScalarBarActor.h>
@@ -190,7 +191,7 @@ void DistortionView::setDocument(Document* document) {
     });
     connect(document_, &Document::comparisonChanged, this, &DistortionView::rebuildScene);
     connect(document_, &Document::tracksChanged, this, &DistortionView::updateTracks);
-    connect(document_, &Document::fitFinished, this, &DistortionView::updateTracks);
+    connect(document_, &Document::fitFinished, this, &DistortionView::updateFit);
     connect(document_, &Document::trustMapChanged, this, &DistortionView::updateTrustMap);
     // The document computes the trust map only while someone shows it.
     document_->setTrustMapEnabled(layerVisible(TrustMap));
@@ -263,12 +264,27 @@ void DistortionView::resetCamera() {
   requestRender();
 }
 
+// A queued call, not a zero timer: it runs before the window's repaint (a low-priority
+// posted event) that the other widgets' changes of the same fit ask for, so one
+// composition of the window shows them all and the new render.
 void DistortionView::requestRender() {
+  if (renderPending_) return;
+  renderPending_ = true;
+  QMetaObject::invokeMethod(this, &DistortionView::renderNow, Qt::QueuedConnection);
+}
+
+// The render window's frame asks the widget for a paint, which shows this render without
+// rendering again (QVTKOpenGLNativeWidget's paintGL); update() covers a window that
+// cannot render yet (not shown), whose first paint renders.
+void DistortionView::renderNow() {
+  if (!renderPending_) return;  // renderImage() rendered meanwhile
+  renderPending_ = false;
   if (window_) window_->Render();
   update();
 }
 
 QImage DistortionView::renderImage() {
+  renderPending_ = false;  // this render shows everything asked for so far
   window_->Render();
   return grabFramebuffer().convertToFormat(QImage::Format_RGB32);
 }

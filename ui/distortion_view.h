@@ -26,6 +26,7 @@ class vtkGenericOpenGLRenderWindow;
 class vtkGlyph3D;
 class vtkLookupTable;
 class vtkPointPicker;
+class vtkPolyData;
 class vtkPolyDataMapper;
 class vtkProp;
 class vtkRenderer;
@@ -113,7 +114,8 @@ class DistortionView : public QVTKOpenGLNativeWidget {
  public slots:
   void resetCamera();
   void rebuildScene();   // snapshot or comparison changed
-  void updateTracks();   // tracks loaded or a new fit arrived
+  void updateTracks();   // tracks loaded
+  void updateFit();      // a new fit arrived: its data in place, one render
   void updateTrustMap(); // the document's trust map changed
 
  signals:
@@ -150,7 +152,11 @@ class DistortionView : public QVTKOpenGLNativeWidget {
   void setUpRenderer();
   void applyVisibility();
   void showLegend();
+  // Asks for one render in the next turn of the event loop: however many changes come
+  // before it (fits faster than frames), the view renders once, and never inside the
+  // slot that made the change.
   void requestRender();
+  void renderNow();
   void placeColourBars();
   void createLegend();
   void applyTextScale();
@@ -173,6 +179,7 @@ class DistortionView : public QVTKOpenGLNativeWidget {
   void showErrorVectors(bool toggled);
   void createTracks(SceneLayer& l);
   void fillTracks(const Site* site);
+  void fillFitTracks();
   void showTracks(bool toggled);
   void createComparison(SceneLayer& l);
   void fillComparison(const Site* site);
@@ -197,6 +204,9 @@ class DistortionView : public QVTKOpenGLNativeWidget {
   vtkSmartPointer<vtkActor> measured_, true_, arrows_, rawTracks_, correctedTracks_, trueTracks_;
   vtkSmartPointer<vtkActor> otherLattice_, links_, diffNodes_, transmitter_, highlight_, untrusted_;
   vtkSmartPointer<vtkActor> orientation_, trustSurface_, trustHull_, trustFold_, trustFoldSamples_;
+  // The inputs of correctedTracks_ and untrusted_, refilled by every fit (fillFitTracks).
+  vtkSmartPointer<vtkPolyData> correctedData_, untrustedData_;
+  bool renderPending_ = false;  // requestRender's call is queued
   // Legend entries (top left): measured and true lattice, error vectors, comparison
   // lattice; raw, corrected, true line; orientation glyphs; hull boundary and fold outline
   // of the trust map.

@@ -218,8 +218,17 @@ void DistortionView::rebuildScene() {
 }
 
 void DistortionView::updateTracks() {
-  const qint64 received = steadyNs();
   fillTracks(nullptr);
+  applyVisibility();
+  requestRender();
+}
+
+// A new fit changes only the corrected tracks and their untrusted readings: their data
+// are refilled in place (the raw and true lines, the lattices and the error vectors stay
+// as they are), and one render is asked for.
+void DistortionView::updateFit() {
+  const qint64 received = steadyNs();
+  fillFitTracks();
   applyVisibility();
   const auto state = document_ ? document_->fitState() : nullptr;
   fitTiming_ = {state ? state->generation : 0, received, steadyNs()};
@@ -343,25 +352,36 @@ void DistortionView::createTracks(SceneLayer& l) {
   untrusted_ = makeActor(0.85, 0.0, 0.0);
   untrusted_->GetProperty()->SetPointSize(8.0f);
   untrusted_->GetProperty()->RenderPointsAsSpheresOn();
+  // What a fit changes has one vtkPolyData each for the view's life, refilled in place.
+  correctedData_ = makePolylines({}, DashStyle::DashDot, dash_);
+  untrustedData_ = makePointSet({});
+  setInput(correctedTracks_, correctedData_);
+  setInput(untrusted_, untrustedData_);
   l.props = {trueTracks_, rawTracks_, correctedTracks_, untrusted_};
 }
 
-// The tracks are refreshed on their own (updateTracks: tracks opened, a new fit), with
-// the dash length of the last snapshot.
+// The tracks are refreshed on their own (updateTracks: tracks opened; updateFit: a new
+// fit), with the dash length of the last snapshot.
 void DistortionView::fillTracks(const Site*) {
   const TrackSet* tracks = document_ ? document_->tracks() : nullptr;
   if (!tracks) return;
   setInput(rawTracks_, makeRawTracks(*tracks, DashStyle::Dashed, dash_));
   setInput(trueTracks_, makeTrueTrackLines(*tracks));
-  const auto state = document_->fitState();
+  fillFitTracks();
+}
+
+// The corrected readings, and those of them that cannot be trusted; left as they were
+// (and hidden by showTracks) while there is no successful fit.
+void DistortionView::fillFitTracks() {
+  const auto state = document_ && document_->tracks() ? document_->fitState() : nullptr;
   if (!state || !state->ok()) return;
-  setInput(correctedTracks_, makePolylines(state->correctedTracks, DashStyle::DashDot, dash_));
+  fillPolylines(correctedData_, state->correctedTracks, DashStyle::DashDot, dash_);
   std::vector<Eigen::Vector3d> flagged;
   for (std::size_t t = 0; t < state->trackQuality.size() && t < state->correctedTracks.size(); ++t)
     for (std::size_t i = 0; i < state->trackQuality[t].size() && i < state->correctedTracks[t].size(); ++i)
       if (state->trackQuality[t][i].outsideDistance > 0.0 || state->trackQuality[t][i].fold)
         flagged.push_back(state->correctedTracks[t][i]);
-  setInput(untrusted_, makePointSet(flagged));
+  fillPointSet(untrustedData_, flagged);
 }
 
 void DistortionView::showTracks(bool toggled) {

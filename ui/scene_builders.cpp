@@ -29,13 +29,55 @@ vtkSmartPointer<vtkDoubleArray> makeArray(const char* name, int components, std:
   return a;
 }
 
-void addVertices(vtkPolyData* pd, std::size_t n) {
-  auto verts = vtkSmartPointer<vtkCellArray>::New();
+void appendVertices(vtkCellArray* verts, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) {
     const vtkIdType id = toId(i);
     verts->InsertNextCell(1, &id);
   }
+}
+
+void addVertices(vtkPolyData* pd, std::size_t n) {
+  auto verts = vtkSmartPointer<vtkCellArray>::New();
+  appendVertices(verts, n);
   pd->SetVerts(verts);
+}
+
+// `pd`'s points emptied for refilling, made (double) when it has none.
+vtkPoints* reusedPoints(vtkPolyData* pd) {
+  if (!pd->GetPoints()) {
+    auto pts = vtkSmartPointer<vtkPoints>::New();
+    pts->SetDataTypeToDouble();
+    pd->SetPoints(pts);
+  }
+  pd->GetPoints()->Reset();
+  return pd->GetPoints();
+}
+
+// A vtkPolyData without verts or lines answers GetVerts()/GetLines() with one shared
+// empty array, which must never be filled: compare with a fresh one's.
+bool isShared(vtkCellArray* cells) {
+  static const vtkSmartPointer<vtkPolyData> fresh = vtkSmartPointer<vtkPolyData>::New();
+  return cells == fresh->GetLines() || cells == fresh->GetVerts();
+}
+
+// `pd`'s line (or vertex) cells emptied for refilling, made when it has none.
+vtkCellArray* reusedCells(vtkPolyData* pd, bool verts) {
+  vtkCellArray* cells = verts ? pd->GetVerts() : pd->GetLines();
+  if (!cells || isShared(cells)) {
+    auto made = vtkSmartPointer<vtkCellArray>::New();
+    if (verts) pd->SetVerts(made);
+    else pd->SetLines(made);
+    return made;
+  }
+  cells->Reset();
+  return cells;
+}
+
+// What changed in a refilled `pd`, for the mapper to see.
+void markRefilled(vtkPolyData* pd, vtkCellArray* cells) {
+  pd->GetPoints()->Modified();
+  cells->Modified();
+  pd->Modified();
 }
 
 // Appends a 2-point line cell.
@@ -155,23 +197,30 @@ vtkSmartPointer<vtkPolyData> makeDashedPolyline(const std::vector<Eigen::Vector3
 vtkSmartPointer<vtkPolyData> makePolylines(const std::vector<std::vector<Eigen::Vector3d>>& lines,
                                            DashStyle style, double dash) {
   auto pd = vtkSmartPointer<vtkPolyData>::New();
-  auto pts = vtkSmartPointer<vtkPoints>::New();
-  pts->SetDataTypeToDouble();
-  auto cells = vtkSmartPointer<vtkCellArray>::New();
-  for (const auto& line : lines) appendDashed(pts, cells, line, style, dash);
-  pd->SetPoints(pts);
-  pd->SetLines(cells);
+  fillPolylines(pd, lines, style, dash);
   return pd;
+}
+
+void fillPolylines(vtkPolyData* pd, const std::vector<std::vector<Eigen::Vector3d>>& lines, DashStyle style,
+                   double dash) {
+  vtkPoints* pts = reusedPoints(pd);
+  vtkCellArray* cells = reusedCells(pd, false);
+  for (const auto& line : lines) appendDashed(pts, cells, line, style, dash);
+  markRefilled(pd, cells);
 }
 
 vtkSmartPointer<vtkPolyData> makePointSet(const std::vector<Eigen::Vector3d>& points) {
   auto pd = vtkSmartPointer<vtkPolyData>::New();
-  auto pts = vtkSmartPointer<vtkPoints>::New();
-  pts->SetDataTypeToDouble();
-  for (const auto& p : points) pts->InsertNextPoint(p.data());
-  pd->SetPoints(pts);
-  addVertices(pd, points.size());
+  fillPointSet(pd, points);
   return pd;
+}
+
+void fillPointSet(vtkPolyData* pd, const std::vector<Eigen::Vector3d>& points) {
+  vtkPoints* pts = reusedPoints(pd);
+  for (const auto& p : points) pts->InsertNextPoint(p.data());
+  vtkCellArray* verts = reusedCells(pd, true);
+  appendVertices(verts, points.size());
+  markRefilled(pd, verts);
 }
 
 vtkSmartPointer<vtkPolyData> makeRawTracks(const TrackSet& tracks, DashStyle style, double dash) {

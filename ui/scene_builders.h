@@ -40,6 +40,15 @@ vtkSmartPointer<vtkPolyData> makeDashedPolyline(const std::vector<Eigen::Vector3
 // Points as vertices (e.g. the readings flagged as untrusted).
 vtkSmartPointer<vtkPolyData> makePointSet(const std::vector<Eigen::Vector3d>& points);
 
+// The same two into an existing vtkPolyData, in place, for data that change with every
+// fit (the corrected tracks, their untrusted readings): its vtkPoints and cell array are
+// refilled and marked Modified, so the mapper that draws it keeps its input and only
+// uploads the new values. `pd` is empty or was made by the same builder; the result is
+// what makePolylines / makePointSet would build from the same input.
+void fillPolylines(vtkPolyData* pd, const std::vector<std::vector<Eigen::Vector3d>>& lines, DashStyle style,
+                   double dash);
+void fillPointSet(vtkPolyData* pd, const std::vector<Eigen::Vector3d>& points);
+
 // Raw track readings (one polyline per track) in the given style.
 vtkSmartPointer<vtkPolyData> makeRawTracks(const TrackSet& tracks, DashStyle style, double dash);
 // Corrected readings, same shape as tracks.tracks[t].samples.

@@ -43,6 +43,40 @@ double drawnLength(vtkPolyData* pd) {
   return total;
 }
 
+// The corrected readings of `tracks` under the snapshot's fit at `r2` (core Corrector),
+// shaped as FitState::correctedTracks.
+std::vector<std::vector<Eigen::Vector3d>> correctedTracks(const Snapshot& s, const TrackSet& tracks, double r2) {
+  const FitProblem problem(s.measuredPoints(), s.truePoints());
+  FitOptions o;
+  o.r2 = r2;
+  const Corrector corrector(problem.fit(o).model);
+  std::vector<std::vector<Eigen::Vector3d>> out;
+  for (const Track& t : tracks.tracks) {
+    out.emplace_back();
+    for (const TrackSample& sample : t.samples) out.back().push_back(corrector.correct(sample.meas));
+  }
+  return out;
+}
+
+// Points and cells of `a` and `b` are the same, exactly (the same arithmetic made them).
+void compareExactly(vtkPolyData* a, vtkPolyData* b) {
+  QCOMPARE(a->GetNumberOfPoints(), b->GetNumberOfPoints());
+  for (vtkIdType i = 0; i < a->GetNumberOfPoints(); ++i) {
+    double p[3], q[3];
+    a->GetPoint(i, p);
+    b->GetPoint(i, q);
+    QVERIFY2(p[0] == q[0] && p[1] == q[1] && p[2] == q[2], qPrintable(QStringLiteral("point %1").arg(i)));
+  }
+  for (auto cells : {&vtkPolyData::GetVerts, &vtkPolyData::GetLines, &vtkPolyData::GetPolys}) {
+    vtkCellArray* ca = (a->*cells)();
+    vtkCellArray* cb = (b->*cells)();
+    QCOMPARE(ca->GetNumberOfCells(), cb->GetNumberOfCells());
+    QCOMPARE(ca->GetNumberOfConnectivityIds(), cb->GetNumberOfConnectivityIds());
+    for (vtkIdType c = 0; c < ca->GetNumberOfConnectivityIds(); ++c)
+      QCOMPARE(ca->GetConnectivityArray()->GetComponent(c, 0), cb->GetConnectivityArray()->GetComponent(c, 0));
+  }
+}
+
 }  // namespace
 
 class TestSceneBuilders : public QObject {
@@ -195,6 +229,79 @@ class TestSceneBuilders : public QObject {
     // Without orientations: nothing to draw.
     const Snapshot plain = readSnapshotFile(test::dataFile("snapshot.csv").toStdString());
     QCOMPARE(makeOrientationErrors(plain, maxLength)->GetNumberOfPoints(), vtkIdType(0));
+  }
+
+  // --- what a fit changes, refilled in place (DistortionView::updateFit)
+  void polylinesRefilledInPlaceAreBuiltAfresh() {
+    const Snapshot s = readSnapshotFile(test::dataFile("snapshot.csv").toStdString());
+    const TrackSet t = readTracksFile(test::dataFile("tracks.csv").toStdString());
+    const auto before = correctedTracks(s, t, 400.0), after = correctedTracks(s, t, 6400.0);
+    auto pd = makePolylines(before, DashStyle::DashDot, 2.0);
+    vtkPoints* points = pd->GetPoints();
+    vtkCellArray* lines = pd->GetLines();
+    const vtkMTimeType stamp = pd->GetMTime();
+    fillPolylines(pd, after, DashStyle::DashDot, 2.0);
+    // In place: the same objects a mapper holds, marked modified for it.
+    QCOMPARE(pd->GetPoints(), points);
+    QCOMPARE(pd->GetLines(), lines);
+    QVERIFY(pd->GetMTime() > stamp);
+    compareExactly(pd, makePolylines(after, DashStyle::DashDot, 2.0));
+    // Fewer points than before (one short track) leave nothing of the old ones behind.
+    fillPolylines(pd, {{after[0][0], after[0][1]}}, DashStyle::Solid, 2.0);
+    QCOMPARE(pd->GetNumberOfPoints(), vtkIdType(2));
+    QCOMPARE(pd->GetNumberOfLines(), vtkIdType(1));
+  }
+
+  void solidPolylinesRefilledInPlaceAreTheCorrectedReadings() {
+    // Ground truth: the core corrector's output for every reading, to 1e-12 of the
+    // site's size (the builder only copies the points; tolerance for the last bit).
+    const Snapshot s = readSnapshotFile(test::dataFile("snapshot.csv").toStdString());
+    const TrackSet t = readTracksFile(test::dataFile("tracks.csv").toStdString());
+    auto pd = makePolylines(correctedTracks(s, t, 400.0), DashStyle::Solid, 0.0);
+    const auto truth = correctedTracks(s, t, 6400.0);
+    fillPolylines(pd, truth, DashStyle::Solid, 0.0);
+    vtkIdType id = 0;
+    double worst = 0.0;
+    for (const auto& line : truth)
+      for (const Eigen::Vector3d& p : line) {
+        double q[3];
+        pd->GetPoint(id++, q);
+        worst = std::max(worst, (Eigen::Vector3d(q[0], q[1], q[2]) - p).norm());
+      }
+    QCOMPARE(pd->GetNumberOfPoints(), id);
+    QVERIFY2(worst <= 1e-12 * 200.0, qPrintable(QString::number(worst)));
+  }
+
+  void pointSetsRefilledInPlaceAreBuiltAfresh() {
+    const std::vector<Eigen::Vector3d> five = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}, {4, 0, 0}};
+    const std::vector<Eigen::Vector3d> two = {{7, 8, 9}, {-1, -2, -3}};
+    auto pd = makePointSet(five);
+    vtkPoints* points = pd->GetPoints();
+    vtkCellArray* verts = pd->GetVerts();
+    fillPointSet(pd, two);
+    QCOMPARE(pd->GetPoints(), points);
+    QCOMPARE(pd->GetVerts(), verts);
+    compareExactly(pd, makePointSet(two));
+    fillPointSet(pd, {});
+    QCOMPARE(pd->GetNumberOfPoints(), vtkIdType(0));
+    QCOMPARE(pd->GetNumberOfVerts(), vtkIdType(0));
+    fillPointSet(pd, five);
+    compareExactly(pd, makePointSet(five));
+  }
+
+  void fillingAnEmptyPolyDataLeavesOthersEmpty() {
+    // A vtkPolyData without cells shares one empty array among all of them: filling a
+    // fresh one must give it its own.
+    auto lines = vtkSmartPointer<vtkPolyData>::New();
+    auto points = vtkSmartPointer<vtkPolyData>::New();
+    fillPolylines(lines, {{{0, 0, 0}, {1, 0, 0}}}, DashStyle::Solid, 1.0);
+    fillPointSet(points, {{0, 0, 0}});
+    QCOMPARE(lines->GetNumberOfLines(), vtkIdType(1));
+    QCOMPARE(points->GetNumberOfVerts(), vtkIdType(1));
+    auto untouched = vtkSmartPointer<vtkPolyData>::New();
+    QCOMPARE(untouched->GetNumberOfCells(), vtkIdType(0));
+    QCOMPARE(untouched->GetLines()->GetNumberOfCells(), vtkIdType(0));
+    QCOMPARE(untouched->GetVerts()->GetNumberOfCells(), vtkIdType(0));
   }
 
   // --- trust map slice
