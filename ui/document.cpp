@@ -25,18 +25,17 @@ namespace fieldcal::ui {
 
 std::string toLocal(const QString& path) { return QFile::encodeName(path).toStdString(); }
 
-// A core message in the GUI's words: core names the command line's options where it
-// says what to do instead ("--poly plane"); the window has controls for them.
-QString inGuiWords(const char* what) {
-  QString m = QString::fromUtf8(what);
-  static const std::pair<const char*, const char*> kWords[] = {
-      {"(fit the linear tail in the plane: --poly plane)", "(choose Tail: linear in plane)"},
-      {"needs a tracks file (--tracks)", "needs a tracks file (open one with File > Open Tracks)"},
-      {"--poly plane", "Tail: linear in plane"},
-      {"(--poly)", "(choose the Tail)"},
-      {"(--tracks)", "(File > Open Tracks)"},
-  };
-  for (const auto& [cli, gui] : kWords) m.replace(QLatin1String(cli), QLatin1String(gui));
+// A core message with, for a fit error, what would fix it in the window's words (core
+// says what is wrong neutrally; the command line names its options instead).
+QString inGuiWords(const std::exception& e) {
+  QString m = QString::fromUtf8(e.what());
+  if (const auto* fit = dynamic_cast<const FitError*>(&e)) {
+    switch (fit->remedy()) {
+      case FitRemedy::TailInPlane: m += Document::tr(" (choose Tail: linear in plane)"); break;
+      case FitRemedy::TracksFile: m += Document::tr(" (open one with File > Open Tracks)"); break;
+      case FitRemedy::None: break;
+    }
+  }
   return m;
 }
 
@@ -132,7 +131,7 @@ std::shared_ptr<const FitState> runFit(const FitJob& job) {
     state->fit = std::move(fit);
     state->corrector = std::move(corrector);
   } catch (const std::exception& e) {
-    state->error = inGuiWords(e.what());
+    state->error = inGuiWords(e);
   }
   state->elapsedMs = static_cast<double>(timer.nsecsElapsed()) / 1e6;
   return state;

@@ -29,7 +29,7 @@ std::optional<Calibration> runExport(const ExportJob& job, QString* error) {
         job.reuse ? job.reuse : std::make_shared<const RecommendedFit>(recommendFit(*job.problem, job.spec, job.options));
     return makeCalibration(*rec, job.unit, makeProvenance(job.sourcePath, job.sourceSha));
   } catch (const std::exception& e) {
-    if (error) *error = inGuiWords(e.what());
+    if (error) *error = inGuiWords(e);
     return std::nullopt;
   }
 }

@@ -13,6 +13,16 @@ namespace fieldcal::cli {
 
 // Runs `body`, mapping exceptions to messages and exit codes: UsageError -> 2 (with the
 // usage text), any other error -> 1. `name` prefixes messages ("fieldcal-cli fit").
+// The command line's words for what would fix a fit (core says what is wrong, neutrally).
+inline const char* remedyHint(FitRemedy remedy) {
+  switch (remedy) {
+    case FitRemedy::TailInPlane: return " (fit the linear tail in the plane: --poly plane)";
+    case FitRemedy::TracksFile: return " (--tracks)";
+    case FitRemedy::None: break;
+  }
+  return "";
+}
+
 template <class Body>
 int guarded(const char* name, const char* usageText, Body&& body) {
   try {
@@ -22,6 +32,9 @@ int guarded(const char* name, const char* usageText, Body&& body) {
     return 2;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "%s: out of memory\n", name);
+    return 1;
+  } catch (const FitError& e) {
+    std::fprintf(stderr, "%s: error: %s%s\n", name, e.what(), remedyHint(e.remedy()));
     return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: error: %s\n", name, e.what());

@@ -114,7 +114,8 @@ void validateFitOptions(const FitOptions& o, std::size_t nodes, int tailTerms, b
                    " polynomial tail: need at least " + std::to_string(terms + 1));
   if (o.poly == PolyTail::Linear && !o.tailInPlane && coplanar)
     throw FitError("the measured points are coplanar: a linear tail across their plane is not "
-                   "determined (fit the linear tail in the plane: --poly plane)");
+                   "determined",
+                   FitRemedy::TailInPlane);
 }
 
 void assembleSystem(const Eigen::MatrixXd& dist2, const std::vector<Eigen::Vector3d>& measured,

@@ -114,7 +114,7 @@ R2Selection selectR2(const FitProblem& problem, const FitOptions& base, R2Method
   sel.r2 = base.r2;
   sel.objective = std::numeric_limits<double>::quiet_NaN();
   if (method == R2Method::Tracks && (!tracks || tracks->tracks.empty()))
-    throw FitError("R^2 method 'tracks' needs a tracks file (--tracks)");
+    throw FitError("R^2 method 'tracks' needs a tracks file", FitRemedy::TracksFile);
   if (method == R2Method::Fixed) return sel;
   if (method == R2Method::Franke) {
     sel.r2 = frankeR2(problem);

@@ -41,11 +41,27 @@ class FIELDCAL_EXPORT InputError : public Error {
   std::string reason_;
 };
 
+/// What a user can do about a FitError. The core's message says what is wrong in neutral
+/// words; each front end adds the remedy in its own (a command-line option, a control in
+/// the desktop app), so that neither shows the other's.
+enum class FitRemedy {
+  None,         ///< nothing specific
+  TailInPlane,  ///< fit the linear tail in the nodes' plane (fit --poly plane)
+  TracksFile,   ///< give a tracks file (fit --tracks)
+};
+
 /// A fit that cannot produce a trustworthy mapping (singular system, duplicate nodes,
 /// too few nodes for the polynomial tail, invalid options).
 class FIELDCAL_EXPORT FitError : public Error {
  public:
-  using Error::Error;
+  /// \param what   what is wrong
+  /// \param remedy what would fix it, for the front end to name (FitRemedy)
+  explicit FitError(const std::string& what, FitRemedy remedy = FitRemedy::None) : Error(what), remedy_(remedy) {}
+  /// What would fix it.
+  FitRemedy remedy() const noexcept { return remedy_; }
+
+ private:
+  FitRemedy remedy_;
 };
 
 }  // namespace fieldcal
