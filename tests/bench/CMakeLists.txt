@@ -53,9 +53,10 @@ if(FIELDCAL_BUILD_GUI AND TARGET fieldcal_ui)
   fieldcal_warnings(fieldcal_bench_slider)
   vtk_module_autoinit(TARGETS fieldcal_bench_slider MODULES ${VTK_LIBRARIES})
   if(XVFB_RUN)
-    # Smoke run: a few steps, only that it runs and prints every part (no timing checked).
+    # Smoke run: a few steps, only that it runs and prints every part (no timing checked),
+    # and that four changes of the view in one event-loop turn cost one render.
     add_test(NAME bench.slider_smoke
-      COMMAND ${BASH} -c "${XVFB_RUN} -a -s '-screen 0 1280x1024x24' $<TARGET_FILE:fieldcal_bench_slider> --steps 4 --json | python3 -c 'import json,sys; d=json.load(sys.stdin); keys=(\"fit\",\"eval\",\"worker\",\"queue\",\"scene\",\"slots\",\"vtk_render\",\"present\",\"total\",\"not_raster\",\"renders\",\"frames\"); assert d[\"nodes\"] == 144 and d[\"steps\"] >= 1 and all(\"median_ms\" in d[k] and \"p90_ms\" in d[k] for k in keys), d'")
+      COMMAND ${BASH} -c "${XVFB_RUN} -a -s '-screen 0 1280x1024x24' $<TARGET_FILE:fieldcal_bench_slider> --steps 4 --json | python3 -c 'import json,sys; d=json.load(sys.stdin); keys=(\"fit\",\"eval\",\"worker\",\"queue\",\"scene\",\"slots\",\"vtk_render\",\"present\",\"total\",\"drawing\",\"not_raster\",\"renders\",\"frames\"); assert d[\"nodes\"] == 144 and d[\"burst_renders\"] == 1 and d[\"steps\"] >= 1 and all(\"median_ms\" in d[k] and \"p90_ms\" in d[k] for k in keys), d'")
     # Two `xvfb-run -a` starting at once can pick the same display number; the user's
     # settings stay untouched.
     set_tests_properties(bench.slider_smoke PROPERTIES RESOURCE_LOCK xvfb TIMEOUT 180 LABELS gui

@@ -12,13 +12,20 @@
 //   rendering the render window's Render() started and returned (vtkCommand::Start/EndEvent),
 //             the first render that ended after `updated`
 //   shown     the window was composed with that render (QOpenGLWidget::frameSwapped)
+// and, between t0 and shown, the time spent drawing pixels: inside Render() or inside the
+// window's repaints (QEvent::UpdateRequest: Qt paints the widgets and llvmpipe composes
+// the window); llvmpipe finishes a render's rasterisation lazily, often in the next
+// composition, so only their sum is the rasterisation's cost.
 // --drag <ms> instead sets the slider every <ms> without waiting and prints how many fits
-// reached the view and how many renders and frames they cost (coalescing).
+// reached the view and how many renders and frames they cost (coalescing). --hide and
+// --multisamples are for finding what the render's time goes to. FIELDCAL_BENCH_TRACE=1
+// prints each step's events.
 // The worker's fit and track evaluation are timed by the document (FitState::elapsedMs);
 // their split is measured by running the same core calls again, after the step, with
 // the same request (document.cpp's runFit, copied: see replayFit).
 #include <QApplication>
 #include <QCommandLineParser>
+#include <QEvent>
 #include <QEventLoop>
 #include <QSlider>
 #include <QSurfaceFormat>
@@ -122,7 +129,8 @@ const std::vector<std::pair<std::string, std::string>> kParts = {
     {"vtk_render", "inside the render window's Render(): rasterisation (Start/EndEvent)"},
     {"present", "Render() returned -> window composed on screen (frameSwapped)"},
     {"total", "slider value set -> window composed with the new render"},
-    {"not_raster", "total - vtk_render - present: everything but drawing pixels"},
+    {"drawing", "of total: in Render() or in the window's repaints (Qt paints, composes)"},
+    {"not_raster", "total - drawing: everything but drawing pixels"},
     {"renders", "Render() calls from the step until the document is idle (count)"},
     {"frames", "windows composed from the step until the document is idle (count)"},
 };
@@ -132,6 +140,42 @@ struct FrameLog {
   std::vector<qint64> swaps;
 };
 
+// The top-level windows' repaints (QEvent::UpdateRequest: the widgets paint into the
+// backing store, which llvmpipe composes with the 3D view's texture), timed as the
+// application delivers them.
+std::vector<std::pair<qint64, qint64>> gRepaints;
+DistortionView* gView = nullptr;  // the window's, for the report
+
+class BenchApp : public QApplication {
+ public:
+  using QApplication::QApplication;
+  bool notify(QObject* receiver, QEvent* event) override {
+    if (event->type() != QEvent::UpdateRequest || !receiver->isWidgetType() ||
+        !static_cast<QWidget*>(receiver)->isWindow())
+      return QApplication::notify(receiver, event);
+    const qint64 start = nowNs();
+    const bool done = QApplication::notify(receiver, event);
+    gRepaints.emplace_back(start, nowNs());
+    return done;
+  }
+};
+
+// The time within [from, to] covered by any of the intervals (a render inside a repaint
+// counts once).
+double coveredMs(std::vector<std::pair<qint64, qint64>> spans, qint64 from, qint64 to) {
+  std::sort(spans.begin(), spans.end());
+  qint64 covered = 0, reached = from;
+  for (auto [a, b] : spans) {
+    a = std::max(a, reached);
+    b = std::min(b, to);
+    if (b > a) {
+      covered += b - a;
+      reached = b;
+    }
+  }
+  return ms(covered);
+}
+
 // One slider step; false when it timed out. Adds its parts to `parts`.
 bool step(MainWindow& w, RenderLog& log, FrameLog& frames, int position,
           std::map<std::string, std::vector<double>>& parts) {
@@ -139,6 +183,7 @@ bool step(MainWindow& w, RenderLog& log, FrameLog& frames, int position,
   Document* doc = w.document();
   log.renders.clear();
   frames.swaps.clear();
+  gRepaints.clear();
   qint64 shown = 0;
   QEventLoop loop;
   QTimer timeout;
@@ -179,6 +224,12 @@ bool step(MainWindow& w, RenderLog& log, FrameLog& frames, int position,
     }
   const auto [fit, eval] = replayFit(*doc, state->request);
   const double total = ms(shown - t0), inRender = ms(render.second - render.first), present = ms(shown - render.second);
+  if (qEnvironmentVariableIsSet("FIELDCAL_BENCH_TRACE")) {  // each step's events, ms from t0
+    std::fprintf(stderr, "received %.1f updated %.1f", ms(t.received - t0), ms(t.sceneUpdated - t0));
+    for (const auto& r : log.renders) std::fprintf(stderr, " render %.1f-%.1f", ms(r.first - t0), ms(r.second - t0));
+    for (qint64 f : frames.swaps) std::fprintf(stderr, " frame %.1f", ms(f - t0));
+    std::fprintf(stderr, "\n");
+  }
   parts["fit"].push_back(fit);
   parts["eval"].push_back(eval);
   parts["worker"].push_back(state->elapsedMs);
@@ -188,7 +239,11 @@ bool step(MainWindow& w, RenderLog& log, FrameLog& frames, int position,
   parts["vtk_render"].push_back(inRender);
   parts["present"].push_back(present);
   parts["total"].push_back(total);
-  parts["not_raster"].push_back(total - inRender - present);
+  auto drawing = gRepaints;
+  drawing.insert(drawing.end(), log.renders.begin(), log.renders.end());
+  const double drawn = coveredMs(drawing, t0, shown);
+  parts["drawing"].push_back(drawn);
+  parts["not_raster"].push_back(total - drawn);
   parts["renders"].push_back(static_cast<double>(log.renders.size()));
   parts["frames"].push_back(static_cast<double>(frames.swaps.size()));
   return true;
@@ -225,17 +280,38 @@ void drag(MainWindow& w, RenderLog& log, FrameLog& frames, int steps, int interv
               ms(nowNs() - t0));
 }
 
-void printTable(const std::map<std::string, std::vector<double>>& parts, int steps) {
-  std::printf("slider step -> repainted 3D view, sample site ac (144 nodes), %d steps\n", steps);
+// Four changes of the view in one turn of the event loop (two layers off and on again):
+// how many renders they cost (the view coalesces them into one).
+std::size_t burstRenders(MainWindow& w, RenderLog& log) {
+  log.renders.clear();
+  for (DistortionView::Layer l : {DistortionView::Axes, DistortionView::TrueLattice}) {
+    w.view()->setLayerVisible(l, false);
+    w.view()->setLayerVisible(l, true);
+  }
+  QEventLoop loop;
+  QTimer::singleShot(200, &loop, &QEventLoop::quit);
+  loop.exec();
+  return log.renders.size();
+}
+
+void printTable(const std::map<std::string, std::vector<double>>& parts, int steps, int multisamples,
+                std::size_t burst) {
+  const int* size = gView->vtkWindow()->GetSize();
+  std::printf("slider step -> repainted 3D view, sample site ac (144 nodes), %d steps, view %dx%d px, %d multisamples\n",
+              steps, size[0], size[1], multisamples);
   std::printf("%-11s %10s %10s  %s\n", "part", "median ms", "p90 ms", "spans");
   for (const auto& [name, what] : kParts) {
     const Stats s = stats(parts.at(name));
     std::printf("%-11s %10.2f %10.2f  %s\n", name.c_str(), s.median, s.p90, what.c_str());
   }
+  std::printf("renders for 4 view changes in one event-loop turn: %zu\n", burst);
 }
 
-void printJson(const std::map<std::string, std::vector<double>>& parts, int steps, int nodes) {
-  std::printf("{\"nodes\": %d, \"steps\": %d", nodes, steps);
+void printJson(const std::map<std::string, std::vector<double>>& parts, int steps, int nodes, int multisamples,
+               std::size_t burst) {
+  const int* size = gView->vtkWindow()->GetSize();
+  std::printf("{\"nodes\": %d, \"steps\": %d, \"multisamples\": %d, \"view_px\": [%d, %d], \"burst_renders\": %zu",
+              nodes, steps, multisamples, size[0], size[1], burst);
   for (const auto& [name, what] : kParts) {
     const Stats s = stats(parts.at(name));
     std::printf(", \"%s\": {\"median_ms\": %.4f, \"p90_ms\": %.4f}", name.c_str(), s.median, s.p90);
@@ -247,7 +323,7 @@ void printJson(const std::map<std::string, std::vector<double>>& parts, int step
 
 int main(int argc, char** argv) {
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
-  QApplication app(argc, argv);
+  BenchApp app(argc, argv);
   QApplication::setApplicationName(QStringLiteral("fieldcal-bench-slider"));
   QCommandLineParser parser;
   parser.setApplicationDescription(QStringLiteral("R^2 slider step -> repainted 3D view, by part"));
@@ -287,6 +363,7 @@ int main(int argc, char** argv) {
   QTimer::singleShot(500, &settle, &QEventLoop::quit);  // first frames, the curves
   settle.exec();
 
+  gView = w.view();
   RenderLog log;
   auto observer = vtkSmartPointer<vtkCallbackCommand>::New();
   observer->SetClientData(&log);
@@ -304,6 +381,7 @@ int main(int argc, char** argv) {
     drag(w, log, frames, steps, std::max(1, parser.value(dragOpt).toInt()), lo, hi);
     return 0;
   }
+  const std::size_t burst = burstRenders(w, log);
   std::map<std::string, std::vector<double>> parts;
   int done = 0;
   for (int i = 0; i < steps; ++i) {
@@ -313,7 +391,8 @@ int main(int argc, char** argv) {
   }
   if (done == 0) return 1;
   const int nodes = static_cast<int>(w.document()->snapshot()->nodes.size());
-  if (parser.isSet(jsonOpt)) printJson(parts, done, nodes);
-  else printTable(parts, done);
+  const int samples = w.view()->vtkWindow()->GetMultiSamples();
+  if (parser.isSet(jsonOpt)) printJson(parts, done, nodes, samples, burst);
+  else printTable(parts, done, samples, burst);
   return 0;
 }
