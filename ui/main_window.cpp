@@ -79,6 +79,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   QDockWidget* panelDock = createPanelDock();
   QDockWidget* plotDock = createPlotDock();
   QDockWidget* nodeDock = createNodeDock(plotDock);
+  plotDock_ = plotDock;
+  nodeDock_ = nodeDock;
   // The calibration dock runs the full height so the deviation table has room.
   setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
 
@@ -299,6 +301,14 @@ bool MainWindow::setLayerByName(const QString& name, bool visible) {
     }
   }
   return false;
+}
+
+bool MainWindow::showBottomTab(const QString& name) {
+  QDockWidget* dock = name == QLatin1String("plots") ? plotDock_ : name == QLatin1String("nodes") ? nodeDock_ : nullptr;
+  if (!dock) return false;
+  dock->show();
+  dock->raise();
+  return true;
 }
 
 bool MainWindow::exportCalibration(const QString& path) {

@@ -81,6 +81,8 @@ class MainWindow : public QMainWindow {
   // (measured, true, vectors, tracks, comparison, axes, transmitter, orientation, trust;
   // kLayerKeys); false if unknown.
   bool setLayerByName(const QString& name, bool visible);
+  // Raises the tab below the 3D view: "plots" or "nodes"; false if unknown.
+  bool showBottomTab(const QString& name);
 
   QStringList recentFiles() const { return recent_; }
   QAction* layerAction(int layer) const { return layerActions_[static_cast<std::size_t>(layer)]; }
@@ -132,6 +134,8 @@ class MainWindow : public QMainWindow {
   ControlPanel* panel_;
   PlotPanel* plots_;
   NodeTable* nodes_ = nullptr;
+  QDockWidget* plotDock_ = nullptr;
+  QDockWidget* nodeDock_ = nullptr;
   QLabel* fitLabel_;
   BusyIndicator* busy_ = nullptr;
   std::function<void()> afterExport_;  // what a background export continues with

@@ -58,14 +58,15 @@ void NodeTable::rebuild() {
   const QSignalBlocker block(table_);
   table_->setSortingEnabled(false);
   const QString u = doc_->unitName();
-  table_->setHorizontalHeaderLabels({tr("#"), tr("i,j,k"), tr("true x"), tr("true y"), tr("true z"),
+  // "node" is the 0-based index the 3D label, the status bar and --pick use.
+  table_->setHorizontalHeaderLabels({tr("node"), tr("i,j,k"), tr("true x"), tr("true y"), tr("true z"),
                                      tr("meas. x"), tr("meas. y"), tr("meas. z"), tr("error (%1)").arg(u)});
   const Snapshot* snap = doc_->snapshot();
   table_->setRowCount(snap ? static_cast<int>(snap->nodes.size()) : 0);
   if (snap) {
     for (int r = 0; r < table_->rowCount(); ++r) {
       const SnapshotNode& n = snap->nodes[static_cast<std::size_t>(r)];
-      auto* index = new NumberItem(r + 1, 0);
+      auto* index = new NumberItem(r, 0);
       index->setData(kNodeRole, r);
       table_->setItem(r, Index, index);
       table_->setItem(r, Lattice, new QTableWidgetItem(

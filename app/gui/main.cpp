@@ -147,12 +147,22 @@ bool applyPick(const QCommandLineParser& parser, const Options& o, MainWindow& w
   return true;
 }
 
+// --tab plots|nodes.
+bool applyTab(const QCommandLineParser& parser, const Options& o, MainWindow& window) {
+  if (!parser.isSet(o.tab)) return true;
+  if (!window.showBottomTab(parser.value(o.tab))) {
+    std::fprintf(stderr, "fieldcal: --tab expects plots or nodes (got '%s')\n", parser.value(o.tab).toLocal8Bit().constData());
+    return false;
+  }
+  return true;
+}
+
 // The options that need the opened files, in this order; false at the first bad one.
 bool applyOptionsAfterOpening(const QCommandLineParser& parser, const Options& o,
                               const fieldcal::gui::ModelRequest& model, MainWindow& window) {
   return fieldcal::gui::applyModelRequestAfterOpening(model, *window.document()) &&
          applyLayers(parser, o.hide, "--hide", false, window) && applyLayers(parser, o.show, "--show", true, window) &&
-         applySlice(parser, o, window) && applyPick(parser, o, window);
+         applySlice(parser, o, window) && applyPick(parser, o, window) && applyTab(parser, o, window);
 }
 
 // The mode, or nullopt (after a message) for a command line that asks for two jobs.

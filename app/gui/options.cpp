@@ -26,6 +26,7 @@ Options::Options()
       hide(option("hide", "Hide layers: comma-separated measured, true, vectors, tracks, comparison, axes, transmitter, orientation, trust.", "LAYERS")),
       show(option("show", "Show layers: comma-separated, the same names as --hide (orientation and trust are off by default).", "LAYERS")),
       slice(option("slice", "Trust map slice: AXIS[:FRACTION], e.g. z:0.5 (axis x, y or z; fraction 0..1 of the padded node box).", "AXIS[:F]")),
+      tab(option("tab", "The tab shown below the 3D view: plots (the default) or nodes (the node table).", "TAB")),
       model(option("model", "The model's form: auto (chosen, the default), interpolant, none, rigid or affine.", "FORM")),
       kernel(option("kernel", "Basis function: hmq (the default), rmq, mq (with --mu), r or r3.", "KERNEL")),
       mu(option("mu", "Multiquadric exponent M: phi = (r^2 + R^2)^M (--kernel mq).", "M")),
@@ -57,7 +58,7 @@ void configure(QCommandLineParser& parser, const Options& o) {
   parser.addPositionalArgument(QStringLiteral("tracks"), QStringLiteral("Straight-line tracks CSV (default: tracks.csv beside the snapshot)"), QStringLiteral("[TRACKS.csv]]"));
   parser.addOptions({o.compare, o.screenshot, o.exportCalibration, o.size, o.sample, o.model, o.kernel, o.mu, o.r2,
                      o.target, o.poly, o.smoothing, o.selectionRule, o.folds, o.foldSeed, o.pick, o.hide, o.show,
-                     o.slice});
+                     o.slice, o.tab});
 }
 
 ModelRequest modelRequest(const QCommandLineParser& parser, const Options& o) {

@@ -13,7 +13,7 @@ namespace fieldcal::gui {
 struct Options {
   Options();
 
-  QCommandLineOption compare, screenshot, exportCalibration, size, sample, pick, hide, show, slice;
+  QCommandLineOption compare, screenshot, exportCalibration, size, sample, pick, hide, show, slice, tab;
   // The model: fieldcal-cli fit's options, with its value names.
   QCommandLineOption model, kernel, mu, r2, target, poly, smoothing, selectionRule, folds, foldSeed;
 };
