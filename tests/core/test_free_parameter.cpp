@@ -6,6 +6,9 @@
 #include <limits>
 
 #include "brute_force.h"
+#include "fieldcal/base/errors.h"
+#include "fieldcal/io/snapshot.h"
+#include "fieldcal/io/snapshot_problem.h"
 #include "fieldcal/select/free_parameter.h"
 #include "synthetic.h"
 
@@ -71,4 +74,21 @@ TEST(FreeParameter, UsableRangeSkipsFailedEnds) {
   EXPECT_EQ(r->first, 2.0);
   EXPECT_EQ(r->second, 4.0);
   EXPECT_FALSE(usableRange(R2Curve{{1, 2}, {inf, inf}}));
+}
+
+TEST(FreeParameter, UsableRangeIsWhereTheFitSucceeds) {
+  // The bundled AC sample: at HMQ's largest R^2 ((10 h)^2 = 1.3e5 cm^2) Rippa's closed form
+  // still gives a leave-one-out figure, but the fit itself is refused (node residual
+  // 3.9e-4). The curve marks it failed, and every value of usableRange fits.
+  const Snapshot s = readSnapshotFile(std::string(FIELDCAL_SAMPLES_DIR) + "/ac/snapshot.csv");
+  const FitProblem p = makeFitProblem(s);
+  FitOptions base;  // hmq, displacement, linear tail
+  const R2Curve c = scanLoocv(p, base, FreeParameter::R2, 25);
+  EXPECT_FALSE(std::isfinite(c.objective.back()));
+  EXPECT_THROW(p.fit(withParameter(base, FreeParameter::R2, c.r2.back())), FitError);
+  const auto usable = usableRange(c);
+  ASSERT_TRUE(usable);
+  EXPECT_LT(usable->second, c.r2.back());
+  EXPECT_NO_THROW(p.fit(withParameter(base, FreeParameter::R2, usable->first)));
+  EXPECT_NO_THROW(p.fit(withParameter(base, FreeParameter::R2, usable->second)));
 }

@@ -131,11 +131,14 @@ class TestParameterSlider : public QObject {
   }
 
   void hmqSliderRangeIsWhereFitsSucceed() {
+    // The bundled AC sample, where the old top of the slider (R^2 = (10 h)^2 = 1.3e5 cm^2)
+    // failed: "node residual 0.00039".
     MainWindow w;
     w.setInteractive(false);
     w.resize(1280, 860);
     w.show();
-    test::openTestSite(w);
+    QVERIFY(w.openSnapshotFile(test::sampleFile("ac/snapshot.csv"), true));
+    QVERIFY(w.document()->waitForIdle(60000));
     ControlPanel* panel = w.controlPanel();
     Document* doc = w.document();
     panel->kernelBox()->setCurrentIndex(panel->kernelBox()->findData(QStringLiteral("hmq")));
@@ -150,6 +153,8 @@ class TestParameterSlider : public QObject {
     // Once the scan is in, the range is where its fits succeeded, and every position of
     // the slider fits (the report: the top of the slider failed).
     QVERIFY(doc->curves().usable);
+    // The scan's top failed here, so the range was narrowed below core's search range.
+    QVERIFY(panel->sliderRange().second < doc->r2Range().second);
     PlotWidget* plot = w.plotPanel()->objectivePlot();
     QCOMPARE(plot->failedX().isEmpty(), doc->curves().usable->second >= doc->curves().loocv.r2.back() &&
                                              doc->curves().usable->first <= doc->curves().loocv.r2.front());

@@ -1,6 +1,9 @@
 #include "fieldcal/select/free_parameter.h"
 
 #include <cmath>
+#include <limits>
+
+#include "fieldcal/base/errors.h"
 
 namespace fieldcal {
 
@@ -46,9 +49,39 @@ std::pair<double, double> parameterRange(const FitProblem& problem, const Kernel
   return {1e-3 * s, 1e2 * s};
 }
 
+namespace {
+// Whether the full fit succeeds (Rippa's leave-one-out does not check the node residual,
+// which the fit refuses at e.g. HMQ's largest R^2 on the AC sample).
+bool fits(const FitProblem& problem, const FitOptions& o) {
+  try {
+    return problem.fit(o).diagnostics.rcond >= kSelectionMinRcond;
+  } catch (const FitError&) {
+    return false;
+  }
+}
+
+// Marks the ends of the curve whose fit fails as failed, from each end inwards up to the
+// first value that fits: what the slider's range is made of (usableRange), for two or
+// three fits instead of one per value.
+void markFailingEnds(const FitProblem& problem, const FitOptions& base, FreeParameter p, R2Curve& c) {
+  auto check = [&](std::size_t k) {
+    if (!std::isfinite(c.objective[k])) return false;
+    if (fits(problem, withParameter(base, p, c.r2[k]))) return true;
+    c.objective[k] = std::numeric_limits<double>::infinity();
+    return false;
+  };
+  for (std::size_t k = c.r2.size(); k-- > 0;)
+    if (check(k)) break;
+  for (std::size_t k = 0; k < c.r2.size(); ++k)
+    if (check(k)) break;
+}
+}  // namespace
+
 R2Curve scanLoocv(const FitProblem& problem, const FitOptions& base, FreeParameter p, int n) {
-  return scanRange(parameterRange(problem, base.kernel, p), n,
-                   [&](double v) { return loocvObjective(problem, withParameter(base, p, v)); });
+  R2Curve c = scanRange(parameterRange(problem, base.kernel, p), n,
+                        [&](double v) { return loocvObjective(problem, withParameter(base, p, v)); });
+  markFailingEnds(problem, base, p, c);
+  return c;
 }
 
 R2Curve scanTracks(const FitProblem& problem, const FitOptions& base, FreeParameter p,

@@ -36,7 +36,9 @@ std::pair<double, double> parameterRange(const FitProblem& problem, const Kernel
 
 // Leave-one-out RMS and straight-line maximum deviation on `n` log-spaced values of the
 // parameter over parameterRange, the rest of the model as in `base`; +inf where the fit
-// fails or is refused (rcond below kSelectionMinRcond).
+// fails or is refused (rcond below kSelectionMinRcond). For the leave-one-out curve, whose
+// closed form does not run the fit's own checks, the values at its ends are also fitted,
+// inwards up to the first that fits, so that usableRange() is where fits succeed.
 R2Curve scanLoocv(const FitProblem& problem, const FitOptions& base, FreeParameter p, int n);
 R2Curve scanTracks(const FitProblem& problem, const FitOptions& base, FreeParameter p,
                    const TrackSet& tracks, int n);
