@@ -17,6 +17,7 @@ echo "$H" > header_only.csv
 { echo "$H"; good_rows; echo "99,99,99,1,1,2"; } > duplicate.csv
 { echo "# units: parsecs"; echo "$H"; good_rows; } > units.csv
 head -c 3000 /dev/urandom > garbage.csv; printf '\0' >> garbage.csv
+{ echo "track,axis,meas_x,meas_y,meas_z,true_x,true_y,true_z"; good_rows | sed 's/^/t1,x,/'; } > tracks_as_snapshot.csv
 mkdir -p adir
 
 echo "previous calibration" > keep.json
@@ -30,6 +31,7 @@ for case in "empty.csv:empty.csv: file is empty" \
             "short_row.csv:short_row.csv:10:10: expected 6 fields, got 5" \
             "duplicate.csv:duplicate.csv:10: duplicate node" \
             "units.csv:units.csv:1:10: unknown units 'parsecs'" \
+            "tracks_as_snapshot.csv:tracks_as_snapshot.csv:1: this is a tracks file" \
             "garbage.csv:garbage.csv" \
             "adir:adir: is a directory" \
             "missing.csv:missing.csv: cannot open"; do

@@ -86,6 +86,12 @@ Snapshot parseSnapshot(std::string_view text, const std::string& source) {
     else if (!c.key.empty() && c.key != "units" && c.key != "unit")
       s.metadata.emplace_back(c.key, c.value);
   }
+  // A tracks file has the snapshot's columns too, and would be read as a snapshot of its
+  // samples: name the mistake instead (its track and axis columns, and no i,j,k).
+  if (detail::findColumn(t.header, "track") >= 0 && detail::findColumn(t.header, "axis") >= 0 &&
+      detail::findColumn(t.header, "i") < 0)
+    throw InputError(source, t.headerLine, 0,
+                     "this is a tracks file (columns track, axis, ...), not a snapshot: give it as the tracks");
   auto req = [&](const char* n) { return detail::requireColumn(t, n, source); };
   std::array<int, 3> tc{req("true_x"), req("true_y"), req("true_z")};
   std::array<int, 3> mc{req("meas_x"), req("meas_y"), req("meas_z")};
