@@ -62,6 +62,21 @@ QString displayName(const QString& path) {
   return fi.absoluteDir().dirName() + QLatin1Char('/') + fi.fileName();
 }
 
+// The fit summary in the status bar has a fixed size, changed only when its text no longer
+// fits or leaves much room: a label that may resize asks its parents for a new layout at
+// every new text, and the main window answers every new layout by repainting its dock
+// separators, which composes the whole window once more (through GL, for the 3D view)
+// after every fit of the slider.
+void setStatusText(QLabel* label, const QString& text) {
+  if (label->text() == text) return;
+  label->setText(text);
+  const QSize hint = label->sizeHint();
+  const int slack = label->fontMetrics().averageCharWidth() * 6;
+  const int w = label->minimumWidth();
+  if (hint.width() > w || hint.width() < w - 2 * slack || hint.height() != label->minimumHeight())
+    label->setFixedSize(hint.width() + slack, hint.height());
+}
+
 }  // namespace
 
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
@@ -89,6 +104,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   statusBar()->addPermanentWidget(busy_);
   fitLabel_ = new QLabel(this);
   fitLabel_->setObjectName(QStringLiteral("fitSummary"));
+  fitLabel_->setAlignment(Qt::AlignRight | Qt::AlignVCenter);  // its spare width on the left
   statusBar()->addPermanentWidget(fitLabel_);
 
   createActions();
@@ -441,7 +457,7 @@ void MainWindow::updateActions() {
 void MainWindow::updateStatus() {
   const auto state = doc_->fitState();
   if (!doc_->hasSnapshot()) {
-    fitLabel_->setText(tr("Open a snapshot (Ctrl+O) or drop a CSV file here"));
+    setStatusText(fitLabel_, tr("Open a snapshot (Ctrl+O) or drop a CSV file here"));
     return;
   }
   const QString u = doc_->unitName();
@@ -457,7 +473,7 @@ void MainWindow::updateStatus() {
     text += tr(" · tracks max %1 → %2 %3").arg(state->evaluation->before.max, 0, 'f', 2)
                 .arg(state->evaluation->after.max, 0, 'f', 2).arg(u);
   if (state && !state->ok()) text += tr(" · fit failed");
-  fitLabel_->setText(text);
+  setStatusText(fitLabel_, text);
 }
 
 void MainWindow::showFitNotes() {
