@@ -41,6 +41,9 @@ DistortionView::DistortionView(QWidget* parent) : QVTKOpenGLNativeWidget(parent)
   for (auto& t : legend_) renderer_->AddViewProp(t);
   createPicker();
   applyTextScale();
+  still_.setSingleShot(true);
+  still_.setInterval(kStillDelayMs);
+  connect(&still_, &QTimer::timeout, this, &DistortionView::requestRender);
   rebuildScene();
 }
 
@@ -268,23 +271,44 @@ void DistortionView::resetCamera() {
 // posted event) that the other widgets' changes of the same fit ask for, so one
 // composition of the window shows them all and the new render.
 void DistortionView::requestRender() {
+  interactivePending_ = false;  // another change of the same turn wants full quality
   if (renderPending_) return;
   renderPending_ = true;
   QMetaObject::invokeMethod(this, &DistortionView::renderNow, Qt::QueuedConnection);
 }
 
+// A render already queued for another change stays at full quality.
+void DistortionView::requestInteractiveRender() {
+  const bool queued = renderPending_, interactive = interactivePending_;
+  requestRender();
+  interactivePending_ = !queued || interactive;
+}
+
 // The render window's frame asks the widget for a paint, which shows this render without
 // rendering again (QVTKOpenGLNativeWidget's paintGL); update() covers a window that
-// cannot render yet (not shown), whose first paint renders.
+// cannot render yet (not shown), whose first paint renders. An interactive render turns
+// multisampling off for itself only: every other render (a screenshot, a first paint, a
+// camera move) keeps the window's setting.
 void DistortionView::renderNow() {
   if (!renderPending_) return;  // renderImage() rendered meanwhile
   renderPending_ = false;
-  if (window_) window_->Render();
+  const bool interactive = interactivePending_;
+  interactivePending_ = false;
+  if (interactive) still_.start();
+  else still_.stop();  // this render is the still one
+  if (window_) {
+    const int samples = window_->GetMultiSamples();
+    if (interactive) window_->SetMultiSamples(0);
+    window_->Render();
+    window_->SetMultiSamples(samples);
+  }
   update();
 }
 
 QImage DistortionView::renderImage() {
   renderPending_ = false;  // this render shows everything asked for so far
+  interactivePending_ = false;
+  still_.stop();  // and at full quality
   window_->Render();
   return grabFramebuffer().convertToFormat(QImage::Format_RGB32);
 }

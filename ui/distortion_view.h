@@ -10,6 +10,7 @@
 
 #include <QImage>
 #include <QPoint>
+#include <QTimer>
 #include <QVTKOpenGLNativeWidget.h>
 
 #include <vtkSmartPointer.h>
@@ -110,6 +111,11 @@ class DistortionView : public QVTKOpenGLNativeWidget {
     qint64 sceneUpdated = 0;  // the props' data were updated, the render not yet done
   };
   const FitTiming& fitTiming() const { return fitTiming_; }
+  // A fit's render (the slider moving) is drawn without multisampling, which is most of
+  // a frame's cost in a software renderer; this long after the last one the view
+  // renders once more at full quality (ParaView's interactive and still renders).
+  static constexpr int kStillDelayMs = 200;
+  bool stillRenderPending() const { return still_.isActive(); }
 
  public slots:
   void resetCamera();
@@ -156,6 +162,8 @@ class DistortionView : public QVTKOpenGLNativeWidget {
   // before it (fits faster than frames), the view renders once, and never inside the
   // slot that made the change.
   void requestRender();
+  // As requestRender, for a fit's data: drawn at interactive quality, then still.
+  void requestInteractiveRender();
   void renderNow();
   void placeColourBars();
   void createLegend();
@@ -207,6 +215,8 @@ class DistortionView : public QVTKOpenGLNativeWidget {
   // The inputs of correctedTracks_ and untrusted_, refilled by every fit (fillFitTracks).
   vtkSmartPointer<vtkPolyData> correctedData_, untrustedData_;
   bool renderPending_ = false;  // requestRender's call is queued
+  bool interactivePending_ = false;  // and it may be drawn at interactive quality
+  QTimer still_;  // the full-quality render after the last interactive one
   // Legend entries (top left): measured and true lattice, error vectors, comparison
   // lattice; raw, corrected, true line; orientation glyphs; hull boundary and fold outline
   // of the trust map.

@@ -232,7 +232,7 @@ void DistortionView::updateFit() {
   applyVisibility();
   const auto state = document_ ? document_->fitState() : nullptr;
   fitTiming_ = {state ? state->generation : 0, received, steadyNs()};
-  requestRender();
+  requestInteractiveRender();
 }
 
 void DistortionView::updateTrustMap() {

@@ -16,10 +16,15 @@
 // window's repaints (QEvent::UpdateRequest: Qt paints the widgets and llvmpipe composes
 // the window); llvmpipe finishes a render's rasterisation lazily, often in the next
 // composition, so only their sum is the rasterisation's cost.
+// A fit's render is the view's interactive one (no multisampling); --still also waits,
+// after each step, for the full-quality render the view makes once the slider stops
+// (DistortionView::kStillDelayMs) and times it.
 // --drag <ms> instead sets the slider every <ms> without waiting and prints how many fits
-// reached the view and how many renders and frames they cost (coalescing). --hide and
-// --multisamples are for finding what the render's time goes to. FIELDCAL_BENCH_TRACE=1
-// prints each step's events.
+// reached the view and how many renders and frames they cost (coalescing). --hide,
+// --multisamples (the window's setting, which the still renders use) and --fxaa are for
+// finding what the render's time goes to. FIELDCAL_BENCH_TRACE=1 prints each step's
+// events, and which widgets were laid out and painted in each of the window's repaints
+// (to find who asks for one).
 // The worker's fit and track evaluation are timed by the document (FitState::elapsedMs);
 // their split is measured by running the same core calls again, after the step, with
 // the same request (document.cpp's runFit, copied: see replayFit).
@@ -35,6 +40,7 @@
 #include <vtkCallbackCommand.h>
 #include <vtkCommand.h>
 #include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkRenderer.h>
 
 #include <algorithm>
 #include <chrono>
@@ -133,6 +139,7 @@ const std::vector<std::pair<std::string, std::string>> kParts = {
     {"not_raster", "total - drawing: everything but drawing pixels"},
     {"renders", "Render() calls from the step until the document is idle (count)"},
     {"frames", "windows composed from the step until the document is idle (count)"},
+    {"still", "with --still: the full-quality render after the slider stopped, Render() -> composed"},
 };
 
 // The window's compositions, as QOpenGLWidget::frameSwapped reports them.
@@ -145,11 +152,20 @@ struct FrameLog {
 // application delivers them.
 std::vector<std::pair<qint64, qint64>> gRepaints;
 DistortionView* gView = nullptr;  // the window's, for the report
+// With FIELDCAL_BENCH_TRACE: the widgets painted in each repaint, to find who asks for one.
+std::vector<std::pair<qint64, std::string>> gPainted;
+const bool gTrace = qEnvironmentVariableIsSet("FIELDCAL_BENCH_TRACE");
 
 class BenchApp : public QApplication {
  public:
   using QApplication::QApplication;
   bool notify(QObject* receiver, QEvent* event) override {
+    const auto t = event->type();
+    if (gTrace && receiver->isWidgetType() &&
+        (t == QEvent::Paint || t == QEvent::LayoutRequest || t == QEvent::Resize || t == QEvent::Move ||
+         t == QEvent::Show || t == QEvent::Hide || t == QEvent::UpdateRequest || t == QEvent::StatusTip))
+      gPainted.emplace_back(nowNs(), std::to_string(int(t)) + " " + receiver->metaObject()->className() +
+                                         std::string(":") + receiver->objectName().toStdString());
     if (event->type() != QEvent::UpdateRequest || !receiver->isWidgetType() ||
         !static_cast<QWidget*>(receiver)->isWindow())
       return QApplication::notify(receiver, event);
@@ -176,14 +192,29 @@ double coveredMs(std::vector<std::pair<qint64, qint64>> spans, qint64 from, qint
   return ms(covered);
 }
 
+// The view's full-quality render once the slider has stopped (DistortionView::kStillDelayMs
+// after the last fit): from its Render() to the window composed with it, in ms; -1 if none.
+double stillRender(DistortionView* view, RenderLog& log, FrameLog& frames) {
+  const std::size_t renders = log.renders.size();
+  QEventLoop loop;
+  QTimer::singleShot(DistortionView::kStillDelayMs + 400, &loop, &QEventLoop::quit);
+  loop.exec();
+  if (view->stillRenderPending() || log.renders.size() <= renders) return -1;
+  const auto [start, end] = log.renders[renders];
+  for (qint64 f : frames.swaps)
+    if (f >= end) return ms(f - start);
+  return -1;
+}
+
 // One slider step; false when it timed out. Adds its parts to `parts`.
-bool step(MainWindow& w, RenderLog& log, FrameLog& frames, int position,
+bool step(MainWindow& w, RenderLog& log, FrameLog& frames, int position, bool still,
           std::map<std::string, std::vector<double>>& parts) {
   DistortionView* view = w.view();
   Document* doc = w.document();
   log.renders.clear();
   frames.swaps.clear();
   gRepaints.clear();
+  gPainted.clear();
   qint64 shown = 0;
   QEventLoop loop;
   QTimer timeout;
@@ -228,7 +259,9 @@ bool step(MainWindow& w, RenderLog& log, FrameLog& frames, int position,
     std::fprintf(stderr, "received %.1f updated %.1f", ms(t.received - t0), ms(t.sceneUpdated - t0));
     for (const auto& r : log.renders) std::fprintf(stderr, " render %.1f-%.1f", ms(r.first - t0), ms(r.second - t0));
     for (qint64 f : frames.swaps) std::fprintf(stderr, " frame %.1f", ms(f - t0));
+    for (const auto& r : gRepaints) std::fprintf(stderr, " repaint %.1f-%.1f", ms(r.first - t0), ms(r.second - t0));
     std::fprintf(stderr, "\n");
+    for (const auto& [at, who] : gPainted) std::fprintf(stderr, "  paint %.1f %s\n", ms(at - t0), who.c_str());
   }
   parts["fit"].push_back(fit);
   parts["eval"].push_back(eval);
@@ -246,6 +279,7 @@ bool step(MainWindow& w, RenderLog& log, FrameLog& frames, int position,
   parts["not_raster"].push_back(total - drawn);
   parts["renders"].push_back(static_cast<double>(log.renders.size()));
   parts["frames"].push_back(static_cast<double>(frames.swaps.size()));
+  if (still) parts["still"].push_back(stillRender(view, log, frames));
   return true;
 }
 
@@ -297,10 +331,12 @@ std::size_t burstRenders(MainWindow& w, RenderLog& log) {
 void printTable(const std::map<std::string, std::vector<double>>& parts, int steps, int multisamples,
                 std::size_t burst) {
   const int* size = gView->vtkWindow()->GetSize();
-  std::printf("slider step -> repainted 3D view, sample site ac (144 nodes), %d steps, view %dx%d px, %d multisamples\n",
+  std::printf("slider step -> repainted 3D view, sample site ac (144 nodes), %d steps, view %dx%d px, "
+              "%d multisamples at rest (none while the slider moves)\n",
               steps, size[0], size[1], multisamples);
   std::printf("%-11s %10s %10s  %s\n", "part", "median ms", "p90 ms", "spans");
   for (const auto& [name, what] : kParts) {
+    if (!parts.count(name)) continue;
     const Stats s = stats(parts.at(name));
     std::printf("%-11s %10.2f %10.2f  %s\n", name.c_str(), s.median, s.p90, what.c_str());
   }
@@ -313,6 +349,7 @@ void printJson(const std::map<std::string, std::vector<double>>& parts, int step
   std::printf("{\"nodes\": %d, \"steps\": %d, \"multisamples\": %d, \"view_px\": [%d, %d], \"burst_renders\": %zu",
               nodes, steps, multisamples, size[0], size[1], burst);
   for (const auto& [name, what] : kParts) {
+    if (!parts.count(name)) continue;
     const Stats s = stats(parts.at(name));
     std::printf(", \"%s\": {\"median_ms\": %.4f, \"p90_ms\": %.4f}", name.c_str(), s.median, s.p90);
   }
@@ -339,6 +376,12 @@ int main(int argc, char** argv) {
                                    QStringLiteral("keys"));
   const QCommandLineOption samplesOpt(QStringLiteral("multisamples"),
                                       QStringLiteral("the render window's multisamples (default: VTK's)"), QStringLiteral("n"));
+  const QCommandLineOption fxaaOpt(QStringLiteral("fxaa"), QStringLiteral("the renderer's FXAA on (1) or off (0)"),
+                                   QStringLiteral("0|1"));
+  const QCommandLineOption stillOpt(QStringLiteral("still"),
+                                    QStringLiteral("after each step, wait for the view's full-quality render and time it"));
+  parser.addOption(fxaaOpt);
+  parser.addOption(stillOpt);
   parser.addOption(stepsOpt);
   parser.addOption(jsonOpt);
   parser.addOption(dragOpt);
@@ -359,6 +402,7 @@ int main(int argc, char** argv) {
   for (const QString& key : parser.value(hideOpt).split(QLatin1Char(','), Qt::SkipEmptyParts))
     if (!w.setLayerByName(key, false)) std::fprintf(stderr, "unknown layer %s\n", qPrintable(key));
   if (parser.isSet(samplesOpt)) w.view()->vtkWindow()->SetMultiSamples(parser.value(samplesOpt).toInt());
+  if (parser.isSet(fxaaOpt)) w.view()->renderer()->SetUseFXAA(parser.value(fxaaOpt).toInt() != 0);
   QEventLoop settle;
   QTimer::singleShot(500, &settle, &QEventLoop::quit);  // first frames, the curves
   settle.exec();
@@ -386,7 +430,7 @@ int main(int argc, char** argv) {
   int done = 0;
   for (int i = 0; i < steps; ++i) {
     const int pos = lo + (hi - lo) * (i % 2 ? steps - i : i) / std::max(1, steps);
-    if (step(w, log, frames, pos == slider->value() ? pos + 1 : pos, parts)) ++done;
+    if (step(w, log, frames, pos == slider->value() ? pos + 1 : pos, parser.isSet(stillOpt), parts)) ++done;
     else std::fprintf(stderr, "step %d (slider %d) timed out or asked no fit\n", i, pos);
   }
   if (done == 0) return 1;

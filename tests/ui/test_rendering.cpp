@@ -10,6 +10,12 @@
 #include <QSurfaceFormat>
 #include <QVTKOpenGLNativeWidget.h>
 
+#include <vtkCallbackCommand.h>
+#include <vtkCommand.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+
+#include <vector>
+
 #include "distortion_view.h"
 #include "document.h"
 #include "test_support.h"
@@ -140,6 +146,36 @@ class TestRendering : public QObject {
     QVERIFY(QTest::qWaitForWindowExposed(&view));
     view.resetCamera();
     checkAgainstBaseline(view, QStringLiteral("trust_map_view"));
+  }
+
+  // A fit (the slider moving) is drawn without multisampling, and once more at the
+  // window's setting when no fit follows; the setting itself stays (screenshots and the
+  // baselines above use it).
+  void aFitRendersInteractivelyThenStill() {
+    Document doc;
+    load(doc, false);
+    DistortionView view;
+    view.setFixedSize(kSize);
+    view.setDocument(&doc);
+    view.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&view));
+    QTRY_VERIFY(!view.stillRenderPending());
+    std::vector<int> samples;  // each render's multisamples, as it starts
+    auto observer = vtkSmartPointer<vtkCallbackCommand>::New();
+    observer->SetClientData(&samples);
+    observer->SetCallback([](vtkObject* caller, unsigned long, void* log, void*) {
+      static_cast<std::vector<int>*>(log)->push_back(static_cast<vtkRenderWindow*>(caller)->GetMultiSamples());
+    });
+    view.vtkWindow()->AddObserver(vtkCommand::StartEvent, observer);
+    const int still = view.vtkWindow()->GetMultiSamples();
+    doc.setR2(1700.0, false);
+    QVERIFY(doc.waitForIdle(20000));
+    QTRY_VERIFY(!samples.empty() && !view.stillRenderPending());
+    QTRY_VERIFY(samples.size() >= 2);
+    QCOMPARE(samples.front(), 0);
+    QCOMPARE(samples.back(), still);
+    QCOMPARE(view.vtkWindow()->GetMultiSamples(), still);
+    view.vtkWindow()->RemoveObserver(observer);
   }
 
   void baselineComparisonDetectsAMissingLayer() {
