@@ -167,7 +167,7 @@ void PlotPanel::updateMarker() {
     isAuto = std::abs(chosen - value) <= 1e-9 * std::abs(chosen);
     if (!isAuto) guides.push_back({chosen, tr("auto"), QColor(120, 60, 170), Qt::DashDotLine});
   }
-  objective_->setMarker(value, isAuto ? tr("%1 = %2 (auto)").arg(name, QString::number(value, 'g', 4))
+  objective_->setMarker(value, isAuto ? tr("%1 = %2 (auto)").arg(name, QString::number(value, 'g', 3))
                                       : tr("%1 = %2").arg(name, QString::number(value, 'g', 4)));
   if (std::isfinite(c.loocvBest))
     guides.push_back({c.loocvBest, tr("LOO min"), QColor(40, 90, 190), Qt::DotLine});

@@ -62,6 +62,15 @@ QString tickLabel(double v) {
   return QString::number(v, 'g', 3);
 }
 
+// Where a label of width w goes beside the vertical line at x: right of it, else left of
+// it, else (a narrow plot) as far inside the plot as it fits, so it is never clipped.
+QRectF labelBeside(double x, const QRectF& plot, double w, double top, double h) {
+  double left = x + 4;
+  if (left + w > plot.right()) left = x - 4 - w;
+  if (left < plot.left()) left = std::max(plot.left() + 2, plot.right() - 2 - w);
+  return QRectF(left, top, w + 1, h);
+}
+
 }  // namespace
 
 PlotWidget::PlotWidget(QWidget* parent) : QWidget(parent) {
@@ -251,9 +260,8 @@ void PlotWidget::drawData(QPainter& p, const Mapping& m, int th) const {
     p.drawLine(QPointF(x, plot.top()), QPointF(x, plot.bottom()));
     if (!markerLabel_.isEmpty()) {
       p.setPen(QColor(200, 30, 30));
-      const bool right = x < plot.center().x();
-      p.drawText(QRectF(right ? x + 4 : x - 204, plot.bottom() - th - 2, 200, th),
-                 (right ? Qt::AlignLeft : Qt::AlignRight) | Qt::AlignVCenter, markerLabel_);
+      p.drawText(labelBeside(x, plot, p.fontMetrics().horizontalAdvance(markerLabel_), plot.bottom() - th - 2, th),
+                 Qt::AlignLeft | Qt::AlignVCenter, markerLabel_);
     }
   }
 }
@@ -272,9 +280,8 @@ void PlotWidget::drawGuides(QPainter& p, const Mapping& m, int th) const {
     const bool crowded = std::any_of(taken.begin(), taken.end(), [&](double t) { return std::abs(t - x) < 10.0; });
     if (g.label.isEmpty() || crowded) continue;
     taken.push_back(x);
-    const bool right = x < m.plot.center().x();
-    p.drawText(QRectF(right ? x + 4 : x - 204, m.plot.bottom() - 2 * th - 4, 200, th),
-               (right ? Qt::AlignLeft : Qt::AlignRight) | Qt::AlignVCenter, g.label);
+    p.drawText(labelBeside(x, m.plot, p.fontMetrics().horizontalAdvance(g.label), m.plot.bottom() - 2 * th - 4, th),
+               Qt::AlignLeft | Qt::AlignVCenter, g.label);
   }
 }
 
