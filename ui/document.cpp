@@ -395,8 +395,8 @@ void Document::startFit() {
   job.problem = problem_;
   job.tracks = tracks_;
   job.request = spec_;
-  // The live R^2 preview (method fixed) skips the leave-one-out figure of the record; the
-  // export fits once more with it.
+  // A fixed model (the live R^2 preview) has no leave-one-out figure, as `fieldcal-cli fit
+  // --r2 VALUE` without --loocv: the export writes the shown fit as it is.
   job.options = recommendOptions(spec_.method != R2Method::Fixed);
   job.reuse = carryOver_ ? carryOver_ : reusable(fitState_);
   carryOver_.reset();

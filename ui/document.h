@@ -199,8 +199,9 @@ class Document : public QObject {
   ModelSpec committedSpec() const { return modified_ ? committedSpec_ : spec_; }
 
   // --- exports (atomic writes; false + *error on failure)
-  // Synchronous: computes (when the shown fit lacks the leave-one-out figure, an O(N^3)
-  // refit) and writes, then returns. For --export-calibration and scripts.
+  // Synchronous: computes (when the shown fit does not answer the specification yet, a
+  // refit) and writes, then returns. For --export-calibration and scripts. A fixed model
+  // is written without its leave-one-out figure, as `fieldcal-cli fit --r2 VALUE` does.
   bool exportCalibration(const QString& path, QString* error);
   // The same in the background (File > Export Calibration, the close's Save): returns at
   // once (false when an export is already running) and emits exportStarted, then
@@ -218,8 +219,8 @@ class Document : public QObject {
   bool exportCorrectedTracks(const QString& path, QString* error) const;
   bool exportPolyData(const QString& path, QString* error) const;
   // The calibration that exportCalibration writes: core makeCalibration of exactly what
-  // recommendFit returns for spec() with the leave-one-out figure (the shown fit when it
-  // is that, else fitted again here, synchronously), as `fieldcal-cli fit` writes it.
+  // recommendFit returns for spec() (the shown fit when it is that, else fitted again
+  // here, synchronously), as `fieldcal-cli fit` writes it.
   std::optional<Calibration> makeCurrentCalibration(QString* error) const;
 
  signals:

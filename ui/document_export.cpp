@@ -1,7 +1,9 @@
 // The Document's calibration export (document.h): what File > Export Calibration writes,
 // exactly what `fieldcal-cli fit` writes for the same specification. The interactive
-// export runs in the background, because a model that needs its leave-one-out figure
-// fitted again is O(N^3); the synchronous one serves --export-calibration and the tests.
+// export runs in the background, because when the shown fit does not answer the
+// specification yet (a fit still runs) it is fitted again, which is O(N^3) with the
+// leave-one-out figure of a choice; the synchronous one serves --export-calibration and
+// the tests.
 #include <QtConcurrent/QtConcurrentRun>
 
 #include "document.h"
@@ -49,10 +51,12 @@ bool Document::prepareExport(ExportRequest& out, QString* error) const {
   }
   out.problem = problem_;
   out.spec = spec_;
-  // The shown fit when it answers this specification with the leave-one-out figure;
-  // else recommendFit once more, with it.
-  if (fitIsCurrent() && fitState_->withLoocv) out.reuse = fitState_->recommended;
-  out.options = recommendOptions(true);
+  // As `fieldcal-cli fit` without --loocv: a fixed model (the slider's) is written
+  // without its O(N^3) leave-one-out figure, every choice with it. The shown fit when it
+  // was computed so (always, once it answers this specification); else recommendFit again.
+  const bool withLoocv = spec_.method != R2Method::Fixed;
+  if (fitIsCurrent() && fitState_->withLoocv == withLoocv) out.reuse = fitState_->recommended;
+  out.options = recommendOptions(withLoocv);
   out.tracks = tracks_;
   out.unit = snapshot_->unit;
   out.sourcePath = toLocal(snapshotPath_);

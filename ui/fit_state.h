@@ -30,8 +30,8 @@ struct FitState {
   // What core recommendFit returned for `request`: the resolved spec, the fit, the record
   // of how it was chosen and the notes for the user. Null when the fit failed.
   std::shared_ptr<const RecommendedFit> recommended;
-  // Whether `recommended` was computed with RecommendOptions::computeLoocv (the live
-  // R^2 preview skips the leave-one-out figure; the export then fits once more with it).
+  // Whether `recommended` was computed with RecommendOptions::computeLoocv (not for a
+  // fixed model, the slider's, as the CLI without --loocv).
   bool withLoocv = false;
   FitOptions options;  // the fitted model's options (the resolved spec's)
   std::shared_ptr<const FitResult> fit;         // recommended->fit; null when the fit failed

@@ -63,6 +63,9 @@ const char* kUsage =
     "                            1se: the simplest within one standard error of the best)\n"
     "  --folds K                 folds of the cross-validation (default 10)\n"
     "  --fold-seed S             seed of the fold assignment (default 1997)\n"
+    "  --loocv                   also compute the leave-one-out RMS error of a fixed model\n"
+    "                            (--r2 VALUE: O(N^3), skipped unless asked; every choice\n"
+    "                            computes it)\n"
     "  --json                    print the fit summary as JSON on stdout\n";
 }  // namespace
 
@@ -76,6 +79,7 @@ struct FitRequest {
   OptionText tracksPath;
   ModelSpec spec;  // what is named is the user's, the rest is chosen (model_spec.h)
   bool json = false;
+  bool loocv = false;  // --loocv: the leave-one-out figure of a fixed model too
 };
 
 // The command line's words, before they are checked. The model options are the core's
@@ -84,7 +88,7 @@ struct FitFlags {
   std::vector<std::string> files;
   OptionText output, tracks;
   ModelOptions model;
-  bool json = false;
+  bool json = false, loocv = false;
 };
 
 bool readFitFlags(int argc, char** argv, FitFlags& f) {
@@ -103,6 +107,7 @@ bool readFitFlags(int argc, char** argv, FitFlags& f) {
   cl.option("--folds", f.model.folds);
   cl.option("--fold-seed", f.model.foldSeed);
   cl.flag("--json", f.json);
+  cl.flag("--loocv", f.loocv);
   return cl.parse(argc, argv, kFirstOption);
 }
 
@@ -116,6 +121,7 @@ bool parseFit(int argc, char** argv, FitRequest& req) {
   req.output = *f.output;
   req.tracksPath = f.tracks;
   req.json = f.json;
+  req.loocv = f.loocv;
   ModelSpec& spec = req.spec = recommendedSpec();
   if (const std::string refused = applyModelOptions(f.model, spec); !refused.empty())
     throw UsageError(refused);
@@ -150,6 +156,9 @@ FitRun chooseFit(const FitRequest& req) {
   RecommendOptions options;
   options.tracks = tracks ? &*tracks : nullptr;
   options.units = unitName(snap.unit);
+  // A fixed model's leave-one-out figure is an O(N^3) extra that nothing needs to fit it:
+  // only on --loocv (the desktop app exports a fixed model without it too).
+  options.computeLoocv = req.spec.method != R2Method::Fixed || req.loocv;
   RecommendedFit result = recommendFit(problem, req.spec, options);
   double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return FitRun{std::move(snap), std::move(tracks), std::move(problem), std::move(result), seconds};
@@ -239,8 +248,13 @@ void printFitText(const FitRequest& req, const FitRun& run) {
   std::printf("  model: %s\n", describeSpec(spec, u, h).c_str());
   if (!info.candidates.empty()) printCandidateTable(info, run.tracks.has_value());
   for (const std::string& note : run.result.notes) std::printf("  note: %s\n", note.c_str());
-  if (spec.form.value == ModelForm::Interpolant)
+  if (spec.form.value == ModelForm::Interpolant && std::isfinite(info.loocvRms))
     std::printf("  leave-one-out RMS error %.4g %s; node residual %.3g; rcond %.3g\n", info.loocvRms, u,
+                fit.diagnostics.maxNodeResidual, fit.diagnostics.rcond);
+  else if (spec.form.value == ModelForm::Interpolant)
+    std::printf("  leave-one-out %s; node residual %.3g; rcond %.3g\n",
+                req.spec.method == R2Method::Fixed && !req.loocv ? "not computed (a fixed model: --loocv computes it)"
+                                                                 : "not available (the system is too ill-conditioned)",
                 fit.diagnostics.maxNodeResidual, fit.diagnostics.rcond);
   if (fit.model.orientation) std::printf("  orientation error field fitted too (same basis)\n");
   else if (run.problem.hasOrientations())

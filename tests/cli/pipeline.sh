@@ -42,6 +42,14 @@ checks=$((checks + 1)); grep -q '"format": "fieldcal-calibration"' cal.json || f
 checks=$((checks + 1)); grep -q '"method": "auto"' cal.json || fail "default r2 method is auto"
 for m in franke loocv 250; do expect_ok "fit --r2 $m" "$CLI" fit snap.csv -o cal_$m.json --r2 $m; done
 expect_ok "fit --r2 tracks" "$CLI" fit snap.csv -o cal_tracks.json --r2 tracks --tracks tracks.csv
+# A fixed model skips its O(N^3) leave-one-out figure unless asked (--loocv) and says so;
+# every choice computes it.
+checks=$((checks + 1)); "$CLI" fit snap.csv -o cal_fixed.json --r2 250 --json |
+  python3 -c 'import json,sys; d=json.load(sys.stdin); assert d["loocv_rms"] is None, d["loocv_rms"]' || fail "fixed fit without --loocv"
+checks=$((checks + 1)); "$CLI" fit snap.csv -o cal_fixed.json --r2 250 | grep -q "leave-one-out not computed (a fixed model: --loocv computes it)" || fail "fixed fit says it skipped leave-one-out"
+checks=$((checks + 1)); "$CLI" fit snap.csv -o cal_fixed_loo.json --r2 250 --loocv --json |
+  python3 -c 'import json,sys; d=json.load(sys.stdin); assert d["loocv_rms"] > 0, d["loocv_rms"]' || fail "fixed fit with --loocv"
+checks=$((checks + 1)); python3 -c 'import json,sys; a=json.load(open("cal_fixed.json")); b=json.load(open("cal_fixed_loo.json")); assert a["selection"]["loocv_rms"] is None and b["selection"]["loocv_rms"] > 0 and a["coefficients"] == b["coefficients"]' || fail "--loocv changes only the figure"
 expect_ok "fit json" "$CLI" fit snap.csv -o cal2.json --json --kernel rmq --target position --poly none --smoothing 0.01
 checks=$((checks + 1)); "$CLI" fit snap.csv -o cal3.json --json | python3 -c 'import json,sys; d=json.load(sys.stdin); assert d["r2_method"]=="auto" and d["nodes"]==144' || fail "fit --json fields"
 # The selection: recorded in the file with every candidate's K-fold figures; the minimum

@@ -1,6 +1,6 @@
 // Nothing heavy on the GUI thread (issue 13, item 4), under Xvfb: File > Export
-// Calibration and the close's Save export in the background (the refit with the
-// leave-one-out figure is O(N^3)), with the status bar's progress and Cancel; a cancelled
+// Calibration and the close's Save export in the background (when the shown fit does not
+// answer the model yet, the export fits it, O(N^3)), with the status bar's progress and Cancel; a cancelled
 // export writes nothing; Best model can be cancelled back to the shown model. Before the
 // change Document::makeCurrentCalibration ran on the GUI thread and nothing could be
 // cancelled.
@@ -36,12 +36,19 @@ QByteArray withoutCreated(QByteArray json) {
   return json.remove(at, end - at);
 }
 
-// Sets R^2 by hand (the slider's path): the shown fit then has no leave-one-out figure,
-// so the export must fit once more.
+// Sets R^2 by hand (the slider's path) and waits for its fit.
 void setR2ByHand(Document& doc) {
   doc.setR2(doc.nodeSpacing() * doc.nodeSpacing());  // R = h
   QVERIFY(doc.waitForIdle(20000));
   QVERIFY(!doc.fitState()->withLoocv);
+}
+
+// Moves R^2 again without waiting: the shown fit no longer answers the specification, so
+// an export started now has to fit in the background (its result comes through the event
+// loop, which the test does not run until it waits).
+void moveR2(Document& doc) {
+  doc.setR2(1.5 * doc.nodeSpacing() * doc.nodeSpacing());
+  QVERIFY(!doc.fitIsCurrent());
 }
 
 void waitForExport(Document& doc) {
@@ -67,8 +74,7 @@ class TestBackgroundJobs : public QObject {
     const QString sync = test::outputFile(QStringLiteral("bg_sync.json"));
     const QString bg = test::outputFile(QStringLiteral("bg_async.json"));
     QFile::remove(bg);
-    QVERIFY(w.exportCalibration(sync));
-    doc->setModified(true);
+    moveR2(*doc);
     QSignalSpy finished(doc, &Document::exportFinished);
     QVERIFY(w.exportCalibrationInBackground(bg));
     // It returned before anything was written: the refit runs on the pool, the file is
@@ -80,6 +86,9 @@ class TestBackgroundJobs : public QObject {
     QCOMPARE(finished.count(), 1);
     QVERIFY(finished[0][0].toBool());
     QVERIFY(!doc->isModified());
+    // What the synchronous export writes for the same model, once its fit is shown.
+    QVERIFY(doc->waitForIdle(20000));
+    QVERIFY(w.exportCalibration(sync));
     QCOMPARE(withoutCreated(readAll(bg)), withoutCreated(readAll(sync)));
     QVERIFY(w.busyIndicator()->activity().isEmpty());
   }
@@ -98,6 +107,7 @@ class TestBackgroundJobs : public QObject {
       QVERIFY(old.open(QIODevice::WriteOnly));
       old.write("the old file\n");
     }
+    moveR2(*doc);
     QVERIFY(w.exportCalibrationInBackground(path));
     QVERIFY(doc->exportRunning());
     // The status bar's Cancel, as a user would click it.
@@ -117,6 +127,7 @@ class TestBackgroundJobs : public QObject {
     setR2ByHand(*doc);
     const QString path = test::outputFile(QStringLiteral("bg_close.json"));
     QFile::remove(path);
+    moveR2(*doc);
     QVERIFY(w.exportCalibrationInBackground(path));
     // Closing while it runs does not block and does not close yet.
     QVERIFY(!w.close());

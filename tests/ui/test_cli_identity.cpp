@@ -146,8 +146,8 @@ class TestCliIdentity : public QObject {
   }
 
   void previewThenExportIsTheCliFitToo() {
-    // The R^2 slider's preview skips the leave-one-out figure; the export fits again with
-    // it, so the file is still the CLI's (here `--kernel hmq --r2 777` after the default).
+    // The R^2 slider's preview is a fixed model, written without the leave-one-out figure,
+    // as the CLI writes `--kernel hmq --r2 777` without --loocv.
     const QString snapshot = test::sampleFile("ac/snapshot.csv");
     if (!QFileInfo::exists(snapshot)) QSKIP("bundled sample not present");
     QTemporaryDir dir;
@@ -178,7 +178,7 @@ class TestCliIdentity : public QObject {
     const QByteArray a = readAll(cliOut), b = readAll(guiOut);
     if (a != b) qWarning("the calibrations differ at %s", qPrintable(firstDifference(a, b)));
     QCOMPARE(b, a);
-    QVERIFY(std::isfinite(readCalibrationFile(guiOut.toStdString()).selection.loocvRms));
+    QVERIFY(std::isnan(readCalibrationFile(guiOut.toStdString()).selection.loocvRms));
   }
 };
 

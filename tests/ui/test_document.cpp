@@ -307,7 +307,8 @@ class TestDocument : public QObject {
     QCOMPARE(loaded.provenance.sourceSha256, doc.snapshot()->sha256);
     QCOMPARE(loaded.selection.method, std::string("fixed"));
     QCOMPARE(loaded.spec.r2.origin, PartOrigin::User);
-    QVERIFY(std::isfinite(loaded.selection.loocvRms));  // the export adds it to the preview
+    // A fixed model: no leave-one-out figure, as `fieldcal-cli fit --r2 2500` writes it.
+    QVERIFY(std::isnan(loaded.selection.loocvRms));
     const Corrector fromFile(loaded.model);
     const Corrector& live = *doc.fitState()->corrector;
 
