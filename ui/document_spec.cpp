@@ -3,6 +3,7 @@
 // chosen here: the request only says which parts are the user's and how the rest is
 // chosen (core recommendFit does the choosing).
 #include "document.h"
+#include "fieldcal/model/model_options.h"
 
 #include <algorithm>
 
@@ -12,20 +13,8 @@ namespace {
 
 // Every part that is not the user's back to its default, for a request that chooses
 // again (method auto): what the last fit chose is then chosen afresh, and the request
-// says no more than the user did (as the command line's would).
-void freeUnfixed(ModelSpec& s) {
-  const ModelSpec d = recommendedSpec();
-  if (!s.form.fixed()) s.form = d.form;
-  if (!s.kernel.fixed()) s.kernel = d.kernel;
-  if (!s.target.fixed()) s.target = d.target;
-  if (!s.tail.fixed()) {
-    s.tail = d.tail;
-    s.tailInPlane = d.tailInPlane;
-  }
-  s.planeNormal = d.planeNormal;  // resolved by the fit from the nodes
-  if (!s.r2.fixed()) s.r2 = d.r2;
-  if (!s.smoothing.fixed()) s.smoothing = d.smoothing;
-}
+// says no more than the user did (as the command line's would: core's own function).
+void freeUnfixed(ModelSpec& s) { resetUnfixedParts(s); }
 
 // A kernel, target, tail or smoothing asks for an interpolant: a simple form the user
 // fixed earlier gives way (the command line refuses the combination instead).

@@ -148,7 +148,20 @@ void allowInterpolant(const ModelOptions& o, ModelSpec& s) {
 
 // Method auto chooses every part that is not the user's: those go back to their defaults.
 void freeUnfixed(ModelSpec& s) {
-  if (s.method != R2Method::Auto) return;
+  if (s.method == R2Method::Auto) resetUnfixedParts(s);
+}
+
+// A simple form named with a part it does not have (lambda is not refused: the CLI never
+// did). A simple form the user fixed earlier instead gives way (allowInterpolant), except
+// to --r2 auto, which chooses around it.
+void refuseSimpleFormParts(const ModelOptions& o, const ModelSpec& s) {
+  if (o.model && isSimple(s.form.value) && (o.kernel || o.mu || o.target || o.poly || o.r2))
+    throw Refusal(std::string("--model ") + modelFormName(s.form.value) + " has no kernel, target, tail or R^2 to set");
+}
+
+}  // namespace
+
+void resetUnfixedParts(ModelSpec& s) {
   const ModelSpec d = recommendedSpec();
   if (!s.form.fixed()) s.form = d.form;
   if (!s.kernel.fixed()) s.kernel = d.kernel;
@@ -161,16 +174,6 @@ void freeUnfixed(ModelSpec& s) {
   if (!s.r2.fixed()) s.r2 = d.r2;
   if (!s.smoothing.fixed()) s.smoothing = d.smoothing;
 }
-
-// A simple form named with a part it does not have (lambda is not refused: the CLI never
-// did). A simple form the user fixed earlier instead gives way (allowInterpolant), except
-// to --r2 auto, which chooses around it.
-void refuseSimpleFormParts(const ModelOptions& o, const ModelSpec& s) {
-  if (o.model && isSimple(s.form.value) && (o.kernel || o.mu || o.target || o.poly || o.r2))
-    throw Refusal(std::string("--model ") + modelFormName(s.form.value) + " has no kernel, target, tail or R^2 to set");
-}
-
-}  // namespace
 
 bool ModelOptions::any() const {
   return model || kernel || mu || r2 || target || poly || smoothing || rule || folds || foldSeed;

@@ -48,4 +48,9 @@ struct ModelOptions {
 // options (--tracks) are the tool's.
 [[nodiscard]] std::string applyModelOptions(const ModelOptions& options, ModelSpec& spec);
 
+// Every part of `spec` that is not the user's back to its default (the plane normal too,
+// which the fit resolves from the nodes): what a request that chooses again (method auto)
+// says, no more than the user did. The desktop app's edits and applyModelOptions share it.
+void resetUnfixedParts(ModelSpec& spec);
+
 }  // namespace fieldcal
