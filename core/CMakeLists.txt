@@ -18,7 +18,8 @@ add_library(fieldcal_objects OBJECT
   # model/: kernels, the model and its specification, the fit and its solver
   src/model/kernel.cpp
   src/model/fit.cpp
-  src/model/dense_lu.cpp
+  src/model/model_eval.cpp
+  src/model/saddle_solver.cpp
   src/model/model_spec.cpp
   src/model/model_options.cpp
   src/model/simple_models.cpp
@@ -66,6 +67,14 @@ target_link_libraries(fieldcal_objects PUBLIC Eigen3::Eigen
 # without -ffast-math (no OpenMP runtime is linked); -fno-math-errno lets sqrt vectorise
 # (the core never reads errno after a math call).
 target_compile_options(fieldcal_objects PRIVATE -fopenmp-simd -fno-math-errno)
+# LAPACK serves the fits' dense factorisations (model/saddle_solver.cpp). It is linked
+# privately: the C API's header needs nothing of it, and a host that never fits only
+# carries an idle OpenBLAS thread.
+if(FIELDCAL_USE_LAPACK)
+  target_compile_definitions(fieldcal_objects PRIVATE FIELDCAL_HAVE_LAPACK=1)
+else()
+  target_compile_definitions(fieldcal_objects PRIVATE FIELDCAL_HAVE_LAPACK=0)
+endif()
 # Clang reports an `omp simd` loop it could not vectorise as a warning (an error in CI):
 # the general-mu kernel calls pow, and sanitizer/fuzzer builds disable vectorisation.
 # The pragma is a request, so that is expected there.
@@ -88,7 +97,8 @@ set_target_properties(fieldcal_core PROPERTIES
   EXPORT_NAME core)
 target_include_directories(fieldcal_core PUBLIC ${FIELDCAL_CORE_INCLUDES}
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(fieldcal_core PUBLIC Eigen3::Eigen PRIVATE Threads::Threads)
+target_link_libraries(fieldcal_core PUBLIC Eigen3::Eigen PRIVATE Threads::Threads
+  $<$<BOOL:${FIELDCAL_USE_LAPACK}>:LAPACK::LAPACK>)
 target_link_options(fieldcal_core PRIVATE
   -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/libfieldcal.map)
 set_property(TARGET fieldcal_core APPEND PROPERTY LINK_DEPENDS
@@ -97,7 +107,8 @@ set_property(TARGET fieldcal_core APPEND PROPERTY LINK_DEPENDS
 add_library(fieldcal_internal STATIC $<TARGET_OBJECTS:fieldcal_objects>)
 add_library(fieldcal::internal ALIAS fieldcal_internal)
 target_include_directories(fieldcal_internal PUBLIC ${FIELDCAL_CORE_INCLUDES})
-target_link_libraries(fieldcal_internal PUBLIC Eigen3::Eigen Threads::Threads ${CMAKE_DL_LIBS})
+target_link_libraries(fieldcal_internal PUBLIC Eigen3::Eigen Threads::Threads
+  $<$<BOOL:${FIELDCAL_USE_LAPACK}>:LAPACK::LAPACK>)
 
 # ---- install: headers, library, CMake package, pkg-config ----
 include(CMakePackageConfigHelpers)

@@ -2,6 +2,7 @@
 add_executable(fieldcal_core_tests
   test_csv.cpp
   test_fit.cpp
+  test_fit_large.cpp
   test_corrector.cpp
   test_calibration.cpp
   test_r2_select.cpp
@@ -24,7 +25,7 @@ target_link_libraries(fieldcal_core_tests PRIVATE fieldcal::internal GTest::gtes
 fieldcal_warnings(fieldcal_core_tests)
 gtest_discover_tests(fieldcal_core_tests DISCOVERY_TIMEOUT 60)
 
-# The fit's fallback when no LAPACK can be loaded (Eigen's LU for every size).
+# The fit's Eigen path at every size (FIELDCAL_NO_LAPACK=1: what a build without LAPACK runs).
 add_test(NAME core.fit_without_lapack
-  COMMAND fieldcal_core_tests --gtest_filter=Fit*:R2Select*:Calibration*:CliReference*)
+  COMMAND fieldcal_core_tests --gtest_filter=Fit*:FitLarge*:R2Select*:Calibration*:CliReference*)
 set_tests_properties(core.fit_without_lapack PROPERTIES ENVIRONMENT "FIELDCAL_NO_LAPACK=1")

@@ -5,13 +5,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 #include <string>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 #include "fieldcal/base/errors.h"
 #include "fieldcal/base/io_util.h"
 #include "fieldcal/base/rotation.h"
-#include "model/dense_lu.h"
+#include "model/saddle_solver.h"
 #include "model/fit_system.h"
 
 namespace fieldcal {
@@ -58,26 +63,6 @@ std::optional<ModelForm> parseModelForm(std::string_view s) {
 
 int polyTermCount(PolyTail p) { return p == PolyTail::None ? 0 : p == PolyTail::Constant ? 1 : 4; }
 
-Eigen::Vector3d Model::evaluate(const Eigen::Vector3d& p) const {
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < centers.size(); ++i)
-    sum += coefficients[i] * kernel((p - centers[i]).squaredNorm(), r2);
-  sum += polyCoefficients.row(0).transpose();
-  sum += polyCoefficients.bottomRows<3>().transpose() * p;
-  if (target == Target::Displacement) sum += p;
-  return sum;
-}
-
-Eigen::Quaterniond Model::evaluateRotation(const Eigen::Vector3d& p) const {
-  if (!orientation) return Eigen::Quaterniond::Identity();
-  Eigen::Vector3d g = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < centers.size(); ++i)
-    g += orientation->coefficients[i] * kernel((p - centers[i]).squaredNorm(), r2);
-  g += orientation->polyCoefficients.row(0).transpose();
-  g += orientation->polyCoefficients.bottomRows<3>().transpose() * p;
-  return orientation->reference * rotationExp(g);
-}
-
 std::optional<std::pair<std::size_t, std::size_t>> findCoincidentPoints(
     const std::vector<Eigen::Vector3d>& points, double tolerance) {
   // Sweep in x order: only points within `tolerance` in x can coincide.
@@ -118,21 +103,73 @@ void validateFitOptions(const FitOptions& o, std::size_t nodes, int tailTerms, b
                    FitRemedy::TailInPlane);
 }
 
-void assembleSystem(const Eigen::MatrixXd& dist2, const std::vector<Eigen::Vector3d>& measured,
-                    const FitOptions& o, const Eigen::Matrix3Xd& tailAxes, ScaledSystem& sys) {
-  const long n = dist2.rows();
+namespace {
+// Large matrices on transparent huge pages where the kernel offers them only on request
+// (THP "madvise", Debian's default): 2 MB pages cut the first-touch page faults of a
+// 130 MB system 512-fold (measured at N = 4096: faults were 15 % of a fit's time).
+void adviseHugePages(void* data, std::size_t bytes) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  constexpr std::uintptr_t kHuge = std::uintptr_t(2) << 20;
+  if (bytes < 4 * kHuge) return;
+  const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
+  const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(kHuge - 1);
+  if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advice only
+#else
+  (void)data;
+  (void)bytes;
+#endif
+}
+
+// phi(|P_i - P_j|) for i >= j into M's lower triangle; returns the largest |phi|. The
+// common kernels get their own loop (the same expressions as Kernel::operator(), without
+// its per-call dispatch), so the sqrt vectorises.
+template <class Phi>
+double fillLower(const std::vector<Eigen::Vector3d>& pts, Eigen::MatrixXd& M, Phi phi) {
+  const long n = long(pts.size());
+  double maxAbs = 0;
+  for (long j = 0; j < n; ++j) {
+    const Eigen::Vector3d pj = pts[size_t(j)];
+    double* col = M.col(j).data();
+#pragma omp simd reduction(max : maxAbs)
+    for (long i = j; i < n; ++i) {
+      const double v = phi((pts[size_t(i)] - pj).squaredNorm());
+      col[i] = v;
+      maxAbs = std::max(maxAbs, std::abs(v));
+    }
+  }
+  return maxAbs;
+}
+
+double fillKernelLower(const Kernel& k, double r2, const std::vector<Eigen::Vector3d>& pts,
+                       Eigen::MatrixXd& M) {
+  if (k.family == KernelFamily::Polyharmonic && k.exponent == 1.0)
+    return fillLower(pts, M, [](double d2) { return std::sqrt(d2); });
+  if (k.family == KernelFamily::Polyharmonic && k.exponent == 3.0)
+    return fillLower(pts, M, [](double d2) { return d2 * std::sqrt(d2); });
+  if (k.family == KernelFamily::Multiquadric && k.exponent == 0.5)
+    return fillLower(pts, M, [r2](double d2) { return std::sqrt(d2 + r2); });
+  if (k.family == KernelFamily::Multiquadric && k.exponent == -0.5)
+    return fillLower(pts, M, [r2](double d2) { return 1.0 / std::sqrt(d2 + r2); });
+  return fillLower(pts, M, [&k, r2](double d2) { return k(d2, r2); });
+}
+}  // namespace
+
+void assembleSystem(const std::vector<Eigen::Vector3d>& measured, const FitOptions& o,
+                    const Eigen::Matrix3Xd& tailAxes, ScaledSystem& sys) {
+  const long n = long(measured.size());
   const long axes = o.poly == PolyTail::Linear ? tailAxes.cols() : 0;
   const long m = o.poly == PolyTail::None ? 0 : 1 + axes;
   Eigen::MatrixXd& M = sys.matrix;
-  M.setZero(n + m, n + m);
-  double maxKernel = 0;
-  for (long j = 0; j < n; ++j)
-    for (long i = j; i < n; ++i) {
-      double v = o.kernel(dist2(i, j), o.r2);
-      M(i, j) = v;
-      M(j, i) = v;
-      maxKernel = std::max(maxKernel, std::abs(v));
-    }
+  // The lower triangle is all the solver reads. No setZero: on a fresh 130 MB matrix
+  // (N = 4096) zeroing costs as much as the assembly, in page faults.
+  if (M.rows() != n + m || M.cols() != n + m) {
+    M.resize(n + m, n + m);
+    adviseHugePages(M.data(), std::size_t(M.size()) * sizeof(double));
+  }
+  M.bottomRightCorner(m, m).setZero();
+  // The kernel block column by column (contiguous), from the points: at N = 4096
+  // computing |P_i - P_j|^2 again is cheaper than reading a cached 130 MB matrix.
+  double maxKernel = fillKernelLower(o.kernel, o.r2, measured, M);
   if (o.smoothing > 0)
     M.topLeftCorner(n, n).diagonal().array() += o.kernel.definitenessSign() * o.smoothing;
   sys.scale = Eigen::VectorXd::Ones(n + m);
@@ -144,11 +181,29 @@ void assembleSystem(const Eigen::MatrixXd& dist2, const std::vector<Eigen::Vecto
     for (const auto& p : measured) maxAbs = std::max(maxAbs, std::abs(tailAxes.col(k).dot(p)));
     sys.scale(n + 1 + k) = maxAbs > 0 ? maxKernel / maxAbs : 1.0;
   }
-  for (long i = 0; i < n; ++i) {
-    M(i, n) = M(n, i) = sys.scale(n);
+  for (long i = 0; i < n; ++i) {  // P^T below the kernel block (P itself is not needed)
+    M(n, i) = sys.scale(n);
     for (long k = 0; k < axes; ++k)
-      M(i, n + 1 + k) = M(n + 1 + k, i) = tailAxes.col(k).dot(measured[size_t(i)]) * sys.scale(n + 1 + k);
+      M(n + 1 + k, i) = tailAxes.col(k).dot(measured[size_t(i)]) * sys.scale(n + 1 + k);
   }
+}
+
+void refillSystem(const std::vector<Eigen::Vector3d>& measured, const FitOptions& o,
+                  const Eigen::Matrix3Xd& tailAxes, Eigen::MatrixXd& matrix) {
+  ScaledSystem sys;
+  sys.matrix = std::move(matrix);
+  assembleSystem(measured, o, tailAxes, sys);
+  matrix = std::move(sys.matrix);
+}
+
+bool tailCoversKernelOrder(const Kernel& k, PolyTail tail) {
+  // The order of conditional positive definiteness: ceil(mu) for the multiquadric with
+  // mu > 0, 0 (positive definite) for mu < 0, (k + 1) / 2 for r^k; a tail of degree d
+  // covers order d + 1.
+  int order = 0;
+  if (k.family == KernelFamily::Polyharmonic) order = (int(k.exponent) + 1) / 2;
+  else if (k.exponent > 0) order = int(std::ceil(k.exponent));
+  return int(tail) + 1 >= order;
 }
 
 Eigen::MatrixXd assembleTargets(const std::vector<Eigen::Vector3d>& measured,
@@ -167,6 +222,27 @@ Eigen::MatrixXd assembleTargets(const std::vector<Eigen::Vector3d>& measured,
 }  // namespace detail
 
 namespace {
+// Each point's distance to its nearest other point: a sweep in x order that stops once
+// the x gap alone exceeds the best distance (near O(N log N) on a lattice, not O(N^2)).
+std::vector<double> nearestNeighbourDistances(const std::vector<Eigen::Vector3d>& pts) {
+  const std::size_t n = pts.size();
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), std::size_t(0));
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return pts[a].x() < pts[b].x(); });
+  std::vector<double> best2(n, std::numeric_limits<double>::infinity());
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = a + 1; b < n; ++b) {
+      const double dx = pts[order[b]].x() - pts[order[a]].x();
+      if (dx * dx > best2[order[a]]) break;  // the rest of a's candidates are farther in x
+      const double d2 = (pts[order[a]] - pts[order[b]]).squaredNorm();
+      best2[order[a]] = std::min(best2[order[a]], d2);
+      best2[order[b]] = std::min(best2[order[b]], d2);
+    }
+  std::vector<double> out(n);
+  for (std::size_t i = 0; i < n; ++i) out[i] = std::sqrt(best2[i]);
+  return out;
+}
+
 // Small systems reuse one matrix per thread: the interactive R^2 slider refits many times
 // a second, and a fresh ~200 KB buffer per fit costs more in page faults than the LU.
 constexpr long kWorkspaceReuseLimit = 400;
@@ -186,21 +262,21 @@ FitProblem::FitProblem(std::vector<Eigen::Vector3d> measured, std::vector<Eigen:
     if (!measured_[i].allFinite() || !truth_[i].allFinite())
       throw FitError("node " + std::to_string(i + 1) + " has a non-finite coordinate");
   const long n = long(measured_.size());
-  dist2_.resize(n, n);
+  // No N x N matrix here: a snapshot past the dense limit costs O(N) memory until a
+  // dense fit assembles its system.
+  double maxD2 = 0;
   for (long j = 0; j < n; ++j)
-    for (long i = 0; i < n; ++i) dist2_(i, j) = (measured_[size_t(i)] - measured_[size_t(j)]).squaredNorm();
-  double maxD2 = dist2_.maxCoeff();
+    for (long i = j + 1; i < n; ++i)
+      maxD2 = std::max(maxD2, (measured_[size_t(i)] - measured_[size_t(j)]).squaredNorm());
   diameter_ = std::sqrt(maxD2);
   double tol = 1e-9 * std::max(1.0, diameter_);
+  const std::vector<double> nearest = nearestNeighbourDistances(measured_);
   double sumNN = 0;
   for (long i = 0; i < n; ++i) {
-    double best = std::numeric_limits<double>::infinity();
-    for (long j = 0; j < n; ++j)
-      if (j != i) best = std::min(best, dist2_(i, j));
-    if (std::sqrt(best) <= tol)
+    if (nearest[size_t(i)] <= tol)
       throw FitError("two nodes have the same measured position (node " + std::to_string(i + 1) +
                      "): the interpolation system would be singular");
-    sumNN += std::sqrt(best);
+    sumNN += nearest[size_t(i)];
   }
   meanNN_ = sumNN / double(n);
   // Interior nodes, for the leave-one-out figure that ignores extrapolation at the hull.
@@ -210,12 +286,7 @@ FitProblem::FitProblem(std::vector<Eigen::Vector3d> measured, std::vector<Eigen:
   std::vector<double> offsets;
   convexHullPlanes(truth_, normals, offsets);
   double trueSpacing = 0;  // mean nearest-neighbour distance of the true points
-  for (std::size_t i = 0; i < truth_.size(); ++i) {
-    double best = std::numeric_limits<double>::infinity();
-    for (std::size_t j = 0; j < truth_.size(); ++j)
-      if (j != i) best = std::min(best, (truth_[i] - truth_[j]).squaredNorm());
-    trueSpacing += std::sqrt(best) / double(truth_.size());
-  }
+  for (double d : nearestNeighbourDistances(truth_)) trueSpacing += d / double(truth_.size());
   interior_.assign(measured_.size(), false);
   if (!normals.empty()) {
     for (std::size_t i = 0; i < measured_.size(); ++i) {
@@ -292,7 +363,8 @@ FitResult FitProblem::fit(const FitOptions& o) const {
   const bool reuse = n + m < kWorkspaceReuseLimit;
   detail::ScaledSystem sys;
   if (reuse) sys.matrix = std::move(threadWorkspace());
-  detail::assembleSystem(dist2_, measured_, o, axes, sys);
+  detail::assembleSystem(measured_, o, axes, sys);
+  const auto refill = [&](Eigen::MatrixXd& M) { detail::refillSystem(measured_, o, axes, M); };
   // The targets' polynomial rows are zero, so D y = y.
   Eigen::MatrixXd Y = detail::assembleTargets(measured_, truth_, o.target, m);
   const bool rot = hasOrientations();
@@ -301,22 +373,37 @@ FitResult FitProblem::fit(const FitOptions& o) const {
     Y.rightCols<3>().setZero();
     for (long i = 0; i < n; ++i) Y.block<1, 3>(i, 3) = rotationTargets_[size_t(i)].transpose();
   }
-  detail::DenseLU lu(std::move(sys.matrix));  // in place: one N x N matrix besides dist2
-  Eigen::MatrixXd Z = lu.solve(Y);  // one factorisation, all right-hand sides
+  // In place: one N x N matrix besides dist2.
+  detail::SaddleSolver solver(std::move(sys.matrix), n, o.kernel.definitenessSign(),
+                              detail::tailCoversKernelOrder(o.kernel, o.poly), refill);
+  Eigen::MatrixXd Z = solver.solve(Y);  // one factorisation, all right-hand sides
   Eigen::MatrixXd X = sys.scale.asDiagonal() * Z;
-  const double rcond = lu.rcond();
-  if (reuse) threadWorkspace() = lu.release();
+  const double rcond = solver.rcond();
+  if (reuse) threadWorkspace() = solver.release();
   FitResult r;
   r.diagnostics.rcond = rcond;
   if (!X.allFinite() || !(r.diagnostics.rcond >= detail::kMinRcond))
     throw FitError("the interpolation system is singular or too ill-conditioned (rcond " +
                    formatDouble(r.diagnostics.rcond) + "); try a smaller R^2, smoothing, or " +
                    "a different kernel/polynomial");
-  // Residual of the node equations, recomputed from the distances (O(N^2), no matrix).
+  // Residual of the node equations, recomputed from the points (O(N^2), no matrix):
+  // E = K X - Y, accumulated a column of K at a time (contiguous) over its lower triangle.
+  Eigen::MatrixXd E = -Y.topLeftCorner(n, 3);
+  for (long j = 0; j < n; ++j) {
+    const Eigen::Vector3d pj = measured_[size_t(j)];
+    const Eigen::RowVector3d xj = X.block<1, 3>(j, 0);
+    Eigen::RowVector3d fromLower = Eigen::RowVector3d::Zero();
+    E.row(j) += o.kernel(0.0, o.r2) * xj;
+    for (long i = j + 1; i < n; ++i) {
+      const double k = o.kernel((measured_[size_t(i)] - pj).squaredNorm(), o.r2);
+      E.row(i) += k * xj;                          // K(i, j) X_j
+      fromLower += k * X.block<1, 3>(i, 0);        // K(j, i) X_i
+    }
+    E.row(j) += fromLower;
+  }
   double maxRes = 0, sumSq = 0;
   for (long i = 0; i < n; ++i) {
-    Eigen::RowVector3d e = -Y.block<1, 3>(i, 0);
-    for (long j = 0; j < n; ++j) e += o.kernel(dist2_(i, j), o.r2) * X.block<1, 3>(j, 0);
+    Eigen::RowVector3d e = E.row(i);
     e += o.kernel.definitenessSign() * o.smoothing * X.block<1, 3>(i, 0);
     if (m >= 1) e += X.block<1, 3>(n, 0);
     for (long k = 0; k + 1 < m; ++k) e += axes.col(k).dot(measured_[size_t(i)]) * X.block<1, 3>(n + 1 + k, 0);
@@ -430,16 +517,20 @@ GroupsOut leaveGroupsOutFrom(const InvertedSystem& inv, const std::vector<std::v
 SystemInverse FitProblem::invert(const FitOptions& o) const {
   const int m = tailTermCount(o);
   detail::validateFitOptions(o, size(), m, measuredCoplanar_);
+  const Eigen::Matrix3Xd& axes = tailAxes(o.tailInPlane);
   detail::ScaledSystem sys;
-  detail::assembleSystem(dist2_, measured_, o, tailAxes(o.tailInPlane), sys);
+  detail::assembleSystem(measured_, o, axes, sys);
+  const auto refill = [&](Eigen::MatrixXd& M) { detail::refillSystem(measured_, o, axes, M); };
   Eigen::MatrixXd Y = detail::assembleTargets(measured_, truth_, o.target, m);
-  detail::DenseLU lu(std::move(sys.matrix));  // in place: no second N x N matrix
-  if (!(lu.rcond() >= detail::kMinRcond))
+  // In place: no second N x N matrix.
+  detail::SaddleSolver solver(std::move(sys.matrix), long(size()), o.kernel.definitenessSign(),
+                              detail::tailCoversKernelOrder(o.kernel, o.poly), refill);
+  if (!(solver.rcond() >= detail::kMinRcond))
     throw FitError("the interpolation system is singular or too ill-conditioned");
   SystemInverse inv;
-  inv.coefficients = lu.solve(Y);
-  inv.rcond = lu.rcond();
-  inv.inverse = lu.takeInverse();
+  inv.coefficients = solver.solve(Y);
+  inv.rcond = solver.rcond();
+  inv.inverse = solver.takeKernelInverse();
   return inv;
 }
 

@@ -32,8 +32,17 @@ struct ScaledSystem {
 
 // Fills `sys` (reusing its matrix's storage when the size matches). The linear tail's
 // columns are the coordinates along `tailAxes` (3 axes, or the 2 in-plane axes).
-void assembleSystem(const Eigen::MatrixXd& dist2, const std::vector<Eigen::Vector3d>& measured,
-                    const FitOptions& options, const Eigen::Matrix3Xd& tailAxes, ScaledSystem& sys);
+void assembleSystem(const std::vector<Eigen::Vector3d>& measured, const FitOptions& options,
+                    const Eigen::Matrix3Xd& tailAxes, ScaledSystem& sys);
+
+// assembleSystem into `matrix` alone (the scale is the same): the solver's refill.
+void refillSystem(const std::vector<Eigen::Vector3d>& measured, const FitOptions& options,
+                  const Eigen::Matrix3Xd& tailAxes, Eigen::MatrixXd& matrix);
+
+// Whether the tail's degree covers the kernel's order of conditional positive
+// definiteness, so that s * A is positive definite on the null space of P^T and the
+// projected system can be factorised by Cholesky (saddle_solver.h).
+bool tailCoversKernelOrder(const Kernel& kernel, PolyTail tail);
 
 // Right-hand sides (N + m) x 3: the targets, then zeros for the side conditions.
 Eigen::MatrixXd assembleTargets(const std::vector<Eigen::Vector3d>& measured,

@@ -5,7 +5,6 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include <memory>
 #include <array>
 #include <optional>
 #include <string>
@@ -59,8 +58,8 @@ struct CrossValidation {
   GroupsOut groups;  // empty without groups
 };
 
-// The nodes of a fit, validated once, with their pairwise squared distances cached so
-// that scans over R^2 do not recompute them.
+// The nodes of a fit, validated once. It holds no N x N matrix: each fit assembles its
+// system from the points (cheaper at large N than reading cached distances).
 class FitProblem {
  public:
   // Throws FitError when sizes differ, values are not finite, there are fewer than two
@@ -123,7 +122,6 @@ class FitProblem {
 
  private:
   std::vector<Eigen::Vector3d> measured_, truth_;
-  Eigen::MatrixXd dist2_;
   Eigen::Quaterniond rotationReference_ = Eigen::Quaterniond::Identity();
   std::vector<Eigen::Vector3d> rotationTargets_;  // log(reference^-1 G_i)
   double meanNN_ = 0.0;

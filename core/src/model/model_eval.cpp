@@ -1,0 +1,29 @@
+// Model::evaluate and evaluateRotation: the straightforward scalar evaluation of a fitted
+// model, the reference that the fast Corrector (runtime/) is tested against.
+#include "fieldcal/model/model.h"
+
+#include "fieldcal/base/rotation.h"
+
+namespace fieldcal {
+
+Eigen::Vector3d Model::evaluate(const Eigen::Vector3d& p) const {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < centers.size(); ++i)
+    sum += coefficients[i] * kernel((p - centers[i]).squaredNorm(), r2);
+  sum += polyCoefficients.row(0).transpose();
+  sum += polyCoefficients.bottomRows<3>().transpose() * p;
+  if (target == Target::Displacement) sum += p;
+  return sum;
+}
+
+Eigen::Quaterniond Model::evaluateRotation(const Eigen::Vector3d& p) const {
+  if (!orientation) return Eigen::Quaterniond::Identity();
+  Eigen::Vector3d g = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < centers.size(); ++i)
+    g += orientation->coefficients[i] * kernel((p - centers[i]).squaredNorm(), r2);
+  g += orientation->polyCoefficients.row(0).transpose();
+  g += orientation->polyCoefficients.bottomRows<3>().transpose() * p;
+  return orientation->reference * rotationExp(g);
+}
+
+}  // namespace fieldcal

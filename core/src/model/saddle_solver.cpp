@@ -1,0 +1,332 @@
+#include "model/saddle_solver.h"
+
+#include <Eigen/QR>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+
+#include "fieldcal/base/errors.h"
+#include "model/lapack_api.h"
+
+namespace fieldcal::detail {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+int lapackInt(Eigen::Index n) {
+  if (n > Eigen::Index(std::numeric_limits<int>::max() / 8))
+    throw FitError("system too large for the dense solver");
+  return int(n);
+}
+
+// S <- B^T S B for B = I - V T V^T and symmetric S (lower triangle only, read and
+// written): with Y = S V and K = Y T - 1/2 V T^T (V^T Y) T, B^T S B = S - (K V^T + V K^T),
+// one symmetric rank-2m update (BLAS dsyr2k, a pass over half of S) instead of 2m
+// Householder passes over all of it.
+void congruence(Eigen::Ref<Eigen::MatrixXd> S, const Eigen::MatrixXd& V, const Eigen::MatrixXd& T,
+                bool lapack) {
+  const Eigen::Index n = S.rows(), m = V.cols();
+  if (m == 0) return;
+  Eigen::MatrixXd Y(n, m);
+#if FIELDCAL_HAVE_LAPACK
+  const int nn = int(n), mm = int(m), lds = int(S.outerStride());
+  const double one = 1.0, zero = 0.0, minusOne = -1.0;
+  if (lapack) dsymm_("L", "L", &nn, &mm, &one, S.data(), &lds, V.data(), &nn, &zero, Y.data(), &nn, 1, 1);
+  else Y.noalias() = S.selfadjointView<Eigen::Lower>() * V;
+#else
+  (void)lapack;
+  Y.noalias() = S.selfadjointView<Eigen::Lower>() * V;
+#endif
+  const Eigen::MatrixXd VtY = V.transpose() * Y;
+  const Eigen::MatrixXd K = Y * T - 0.5 * V * (T.transpose() * VtY * T);
+#if FIELDCAL_HAVE_LAPACK
+  if (lapack) {
+    dsyr2k_("L", "N", &nn, &mm, &minusOne, K.data(), &nn, V.data(), &nn, &one, S.data(), &lds, 1, 1);
+    return;
+  }
+#endif
+  Eigen::MatrixXd U(n, 2 * m), W(n, 2 * m);
+  U << V, K;
+  W << K, V;
+  S.triangularView<Eigen::Lower>() -= U * W.transpose();
+}
+
+// Copies the lower triangle of the square block `S` onto its upper triangle, in tiles (a
+// plain transposed copy of a 130 MB matrix misses the cache on every element).
+void symmetrizeFromLower(Eigen::Ref<Eigen::MatrixXd> S) {
+  const Eigen::Index n = S.rows(), b = 64;
+  for (Eigen::Index j = 0; j < n; j += b) {
+    const Eigen::Index bj = std::min(b, n - j);
+    auto diag = S.block(j, j, bj, bj);
+    diag.triangularView<Eigen::StrictlyUpper>() = diag.transpose();
+    for (Eigen::Index i = j + bj; i < n; i += b) {
+      const Eigen::Index bi = std::min(b, n - i);
+      S.block(j, i, bj, bi) = S.block(i, j, bi, bj).transpose();
+    }
+  }
+}
+
+// The 1-norm (largest column sum) of a symmetric matrix from its lower triangle.
+double symmetricNorm1(const Eigen::MatrixXd& M) {
+  const Eigen::Index N = M.rows();
+  Eigen::VectorXd sums = Eigen::VectorXd::Zero(N);
+  for (Eigen::Index j = 0; j < N; ++j) {
+    const auto below = M.col(j).tail(N - j - 1).cwiseAbs();
+    sums(j) += std::abs(M(j, j)) + below.sum();
+    sums.tail(N - j - 1) += below;
+  }
+  return N ? sums.maxCoeff() : 0.0;
+}
+
+// Hager-Higham estimate of |M^-1|_1 for symmetric M (LAPACK's dlacn2 without the
+// reverse communication), from a handful of solves.
+double inverseNorm1Estimate(Eigen::Index n, const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& solve) {
+  if (n == 0) return 0.0;
+  Eigen::VectorXd x = Eigen::VectorXd::Constant(n, 1.0 / double(n));
+  double est = 0;
+  Eigen::Index last = -1;
+  for (int iter = 0; iter < 5; ++iter) {
+    const Eigen::VectorXd y = solve(x);
+    if (!y.allFinite()) return std::numeric_limits<double>::infinity();
+    const double norm = y.lpNorm<1>();
+    if (iter > 0 && norm <= est) break;
+    est = norm;
+    const Eigen::VectorXd xi = y.unaryExpr([](double v) { return v >= 0 ? 1.0 : -1.0; });
+    const Eigen::VectorXd z = solve(xi);  // M^-T xi = M^-1 xi
+    if (!z.allFinite()) return std::numeric_limits<double>::infinity();
+    Eigen::Index j = 0;
+    z.cwiseAbs().maxCoeff(&j);
+    if (iter > 0 && (j == last || z.cwiseAbs().maxCoeff() <= z.dot(x))) break;
+    last = j;
+    x.setZero();
+    x(j) = 1.0;
+  }
+  // Higham's extra vector guards against the iteration's worst cases.
+  Eigen::VectorXd alt(n);
+  for (Eigen::Index i = 0; i < n; ++i)
+    alt(i) = (i % 2 ? -1.0 : 1.0) * (1.0 + double(i) / double(std::max<Eigen::Index>(1, n - 1)));
+  const Eigen::VectorXd y = solve(alt);
+  if (!y.allFinite()) return std::numeric_limits<double>::infinity();
+  return std::max(est, 2.0 * y.lpNorm<1>() / (3.0 * double(n)));
+}
+
+}  // namespace
+
+bool lapackAvailable() {
+#if FIELDCAL_HAVE_LAPACK
+  static const bool off = std::getenv("FIELDCAL_NO_LAPACK") != nullptr;
+  return !off;
+#else
+  return false;
+#endif
+}
+
+SaddleSolver::SaddleSolver(Eigen::MatrixXd matrix, Eigen::Index n, int sign, bool projectable,
+                           const std::function<void(Eigen::MatrixXd&)>& refill)
+    : storage_(std::move(matrix)), n_(n), m_(storage_.rows() - n), sign_(sign < 0 ? -1 : 1) {
+  if (storage_.rows() != storage_.cols() || n_ < 0 || m_ < 0)
+    throw FitError("SaddleSolver: the system is not square");
+  lapack_ = lapackAvailable() && size() >= kLapackMinSize;
+  const Eigen::Index N = size();
+  const double anorm = symmetricNorm1(storage_);
+  if (!(anorm > 0) || !std::isfinite(anorm)) {
+    singular_ = true;
+    return;
+  }
+  if (!(projectable && factorProjected())) factorIndefinite(refill);
+  if (singular_) return;
+  const double inverseNorm =
+      inverseNorm1Estimate(N, [this](const Eigen::VectorXd& b) -> Eigen::VectorXd { return solve(b); });
+  rcond_ = inverseNorm > 0 && std::isfinite(inverseNorm) ? 1.0 / (anorm * inverseNorm) : 0.0;
+  if (!std::isfinite(rcond_)) rcond_ = 0.0;
+}
+
+bool SaddleSolver::factorProjected() {
+  path_ = SolverPath::ProjectedCholesky;
+  const Eigen::Index n = n_, m = m_, k = n - m;
+  if (k <= 0) return false;
+  if (m > 0) {
+    Eigen::HouseholderQR<Eigen::MatrixXd> qr(storage_.bottomLeftCorner(m, n).transpose());
+    const Eigen::MatrixXd& F = qr.matrixQR();
+    R_ = F.topRows(m).triangularView<Eigen::Upper>();
+    const double rmax = R_.diagonal().cwiseAbs().maxCoeff();
+    if (!(R_.diagonal().cwiseAbs().minCoeff() > 1e-13 * rmax)) {  // P^T c = 0 is degenerate
+      singular_ = true;
+      return true;
+    }
+    // V: unit lower trapezoidal; T: the upper triangular factor with Q = I - V T V^T
+    // (LAPACK's dlarft, forward and columnwise).
+    V_ = Eigen::MatrixXd::Zero(n, m);
+    T_ = Eigen::MatrixXd::Zero(m, m);
+    for (Eigen::Index j = 0; j < m; ++j) {
+      V_(j, j) = 1.0;
+      V_.col(j).tail(n - j - 1) = F.col(j).tail(n - j - 1);
+      const double tau = qr.hCoeffs()(j);
+      T_(j, j) = tau;
+      if (j > 0) {
+        const Eigen::VectorXd w = V_.leftCols(j).transpose() * V_.col(j);
+        const Eigen::VectorXd tw = T_.topLeftCorner(j, j).triangularView<Eigen::Upper>() * w;
+        T_.col(j).head(j) = -tau * tw;
+      }
+    }
+    touched_ = true;
+    congruence(storage_.topLeftCorner(n, n), V_, T_, lapack_);  // W = Q^T A Q
+  }
+  touched_ = true;
+  auto G = storage_.block(m, m, k, k);
+  if (sign_ < 0) G.triangularView<Eigen::Lower>() = -G;
+  if (lapack_) {
+    const int kk = lapackInt(k), lda = lapackInt(size());
+    int info = 0;
+#if FIELDCAL_HAVE_LAPACK
+    dpotrf_("L", &kk, G.data(), &lda, &info, 1);
+#endif
+    if (info != 0) return false;
+  } else {
+    llt_.emplace(G);  // in place
+    if (llt_->info() != Eigen::Success) {
+      llt_.reset();
+      return false;
+    }
+  }
+  return true;
+}
+
+void SaddleSolver::factorIndefinite(const std::function<void(Eigen::MatrixXd&)>& refill) {
+  path_ = SolverPath::SymmetricIndefinite;
+  V_.resize(0, 0);
+  T_.resize(0, 0);
+  R_.resize(0, 0);
+  if (touched_ && refill) refill(storage_);
+  const int N = lapackInt(size());
+  if (lapack_) {
+#if FIELDCAL_HAVE_LAPACK
+    pivots_.resize(std::size_t(N));
+    int info = 0, lwork = -1;
+    double query = 0;
+    dsytrf_("L", &N, storage_.data(), &N, pivots_.data(), &query, &lwork, &info, 1);
+    lwork = std::max(1, int(query));
+    std::vector<double> work(static_cast<std::size_t>(lwork));
+    dsytrf_("L", &N, storage_.data(), &N, pivots_.data(), work.data(), &lwork, &info, 1);
+    if (info < 0) throw FitError("LAPACK dsytrf rejected its arguments");
+    singular_ = info > 0;
+#endif
+    return;
+  }
+  symmetrizeFromLower(storage_);  // LU reads both triangles
+  lu_.emplace(storage_);  // in place
+  const auto& lu = lu_->matrixLU();
+  for (Eigen::Index i = 0; i < lu.rows(); ++i)
+    if (lu(i, i) == 0.0 || !std::isfinite(lu(i, i))) singular_ = true;
+}
+
+Eigen::MatrixXd SaddleSolver::solve(const Eigen::MatrixXd& rhs) const {
+  if (singular_ || rhs.rows() != size()) return Eigen::MatrixXd::Constant(size(), rhs.cols(), kNaN);
+  return path_ == SolverPath::ProjectedCholesky ? solveProjected(rhs) : solveIndefinite(rhs);
+}
+
+// With Q^T b1 = [beta1; beta2] and c = Q [a; u]: the side conditions give R^T a = b2,
+// the projected equations G u = beta2 - W21 a, the tail rows R d = beta1 - W11 a - W12 u.
+Eigen::MatrixXd SaddleSolver::solveProjected(const Eigen::MatrixXd& rhs) const {
+  const Eigen::Index n = n_, m = m_, k = n - m, cols = rhs.cols();
+  Eigen::MatrixXd beta = rhs.topRows(n);
+  if (m > 0) beta.noalias() -= V_ * (T_.transpose() * (V_.transpose() * beta));
+  Eigen::MatrixXd a(m, cols);
+  if (m > 0) a = R_.transpose().triangularView<Eigen::Lower>().solve(rhs.bottomRows(m));
+  Eigen::MatrixXd u = beta.bottomRows(k);
+  const auto W21 = storage_.block(m, 0, k, m);  // W12 = W21^T: only the lower triangle is kept
+  if (m > 0) u.noalias() -= W21 * a;
+  if (lapack_) {
+#if FIELDCAL_HAVE_LAPACK
+    const int kk = int(k), nrhs = int(cols), lda = int(size()), ldb = int(k);
+    int info = 0;
+    dpotrs_("L", &kk, &nrhs, storage_.data() + m * size() + m, &lda, u.data(), &ldb, &info, 1);
+    if (info != 0) return Eigen::MatrixXd::Constant(size(), cols, kNaN);
+#endif
+  } else {
+    u = llt_->solve(u);
+  }
+  if (sign_ < 0) u = -u;
+  Eigen::MatrixXd out(size(), cols);
+  if (m > 0) {
+    Eigen::MatrixXd t = beta.topRows(m);
+    t.noalias() -= storage_.topLeftCorner(m, m).selfadjointView<Eigen::Lower>() * a;
+    t.noalias() -= W21.transpose() * u;
+    out.bottomRows(m) = R_.triangularView<Eigen::Upper>().solve(t);
+    out.topRows(m) = a;
+  }
+  out.middleRows(m, k) = u;
+  auto c = out.topRows(n);
+  if (m > 0) c.noalias() -= V_ * (T_ * (V_.transpose() * c));
+  return out;
+}
+
+Eigen::MatrixXd SaddleSolver::solveIndefinite(const Eigen::MatrixXd& rhs) const {
+  if (!lapack_) return lu_->solve(rhs);
+  Eigen::MatrixXd x = rhs;
+#if FIELDCAL_HAVE_LAPACK
+  const int N = int(size()), nrhs = lapackInt(rhs.cols());
+  int info = 0;
+  dsytrs_("L", &N, &nrhs, storage_.data(), &N, pivots_.data(), x.data(), &N, &info, 1);
+  if (info != 0) x.setConstant(kNaN);
+#endif
+  return x;
+}
+
+Eigen::MatrixXd SaddleSolver::takeKernelInverse() {
+  const Eigen::Index n = n_, m = m_, N = size();
+  if (singular_) {
+    storage_.setConstant(kNaN);
+    return release();
+  }
+  if (path_ == SolverPath::ProjectedCholesky) {
+    const Eigen::Index k = n - m;
+    auto G = storage_.block(m, m, k, k);
+    if (lapack_) {
+#if FIELDCAL_HAVE_LAPACK
+      const int kk = int(k), lda = int(N);
+      int info = 0;
+      dpotri_("L", &kk, G.data(), &lda, &info, 1);
+      if (info != 0) G.setConstant(kNaN);
+#endif
+    } else {
+      Eigen::MatrixXd inv = llt_->solve(Eigen::MatrixXd::Identity(k, k));
+      llt_.reset();
+      G = inv;
+    }
+    if (sign_ < 0) G.triangularView<Eigen::Lower>() = -G;
+    storage_.topRows(m).setZero();
+    storage_.leftCols(m).setZero();
+    // Q [0 0; 0 G^-1] Q^T, then both triangles for the callers' arbitrary blocks.
+    congruence(storage_.topLeftCorner(n, n), V_, T_.transpose(), lapack_);
+    symmetrizeFromLower(storage_.topLeftCorner(n, n));
+  } else if (lapack_) {
+#if FIELDCAL_HAVE_LAPACK
+    const int NN = int(N);
+    int info = 0;
+    std::vector<double> work(static_cast<std::size_t>(N));
+    dsytri_("L", &NN, storage_.data(), &NN, pivots_.data(), work.data(), &info, 1);
+    if (info != 0) storage_.setConstant(kNaN);
+    symmetrizeFromLower(storage_);
+#endif
+  } else {
+    Eigen::MatrixXd inv = lu_->inverse();
+    lu_.reset();
+    storage_ = std::move(inv);
+  }
+  storage_.bottomRows(m).setConstant(kNaN);
+  storage_.rightCols(m).setConstant(kNaN);
+  return release();
+}
+
+Eigen::MatrixXd SaddleSolver::release() {
+  llt_.reset();
+  lu_.reset();
+  singular_ = true;  // the factors are gone
+  return std::move(storage_);
+}
+
+}  // namespace fieldcal::detail

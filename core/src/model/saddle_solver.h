@@ -1,0 +1,96 @@
+// Internal: the dense solver of a fit's collocation system (fit_system.h)
+//
+//   M = [ A   P ]    A: n x n kernel block (symmetric, smoothing on its diagonal)
+//       [ P^T 0 ]    P: n x m polynomial tail (equilibrated columns)
+//
+// solved as what it is: symmetric, and for a conditionally positive definite kernel whose
+// order the tail covers, s * A is positive definite on the null space of P^T (s the
+// kernel's definiteness sign). With P = Q [R; 0] (Householder, m <= 4 reflectors) and
+// W = Q^T A Q, the projected block G = W[m:, m:] = Z^T A Z is factorised by Cholesky:
+// n^3/3 flops, half of LU's, and the fastest dense factorisation BLAS has. Leave-one-out
+// needs the kernel block of M^-1, which is Z G^-1 Z^T = Q [0 0; 0 G^-1] Q^T: a Cholesky
+// inverse (dpotri) and one congruence, n^3 flops in all where LU and its inverse took 2 n^3.
+//
+// Other systems (the multiquadric without a tail, whose matrix is indefinite, or a
+// projected block that is not numerically positive definite) are factorised as symmetric
+// indefinite, LDL^T with Bunch-Kaufman pivoting (dsytrf), or Eigen's partial-pivoting LU
+// without LAPACK.
+//
+// The condition number reported is that of M itself (1-norm, Hager-Higham estimate, the
+// algorithm of LAPACK's dgecon/dsycon): the same quantity for every path, so thresholds
+// on it mean the same whichever factorisation served.
+//
+// Below kLapackMinSize unknowns, or without LAPACK, Eigen factorises: for small systems a
+// threaded LAPACK's start-up costs more than the whole factorisation, and the interactive
+// slider refits at that size many times a second.
+#pragma once
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/LU>
+
+#include <functional>
+#include <optional>
+#include <vector>
+
+namespace fieldcal::detail {
+
+inline constexpr Eigen::Index kLapackMinSize = 400;
+
+// Built with LAPACK (FIELDCAL_USE_LAPACK) and not switched off with FIELDCAL_NO_LAPACK=1
+// in the environment (for testing the Eigen path in the same build).
+bool lapackAvailable();
+
+enum class SolverPath {
+  ProjectedCholesky,   // Cholesky of Z^T (s A) Z
+  SymmetricIndefinite  // LDL^T (LAPACK) or partial-pivoting LU (Eigen)
+};
+
+class SaddleSolver {
+ public:
+  // Factorises `matrix` ((n + m)^2; only its lower triangle is read; taken over and
+  // factorised in place) with `n` kernel rows. `sign`: the kernel's definiteness sign; `projectable`:
+  // the tail covers the kernel's order, so Cholesky of the projected block is tried.
+  // `refill` assembles the system again into its argument: the projection overwrites the
+  // kernel block, so the indefinite fallback needs it afresh.
+  SaddleSolver(Eigen::MatrixXd matrix, Eigen::Index n, int sign, bool projectable,
+               const std::function<void(Eigen::MatrixXd&)>& refill);
+  SaddleSolver(const SaddleSolver&) = delete;  // the Eigen factorisations refer into storage_
+  SaddleSolver& operator=(const SaddleSolver&) = delete;
+
+  // 1-norm reciprocal condition estimate of M (0 when singular).
+  double rcond() const { return rcond_; }
+  SolverPath path() const { return path_; }
+  // M^-1 rhs, rhs (n + m) x k; NaN when the system is singular.
+  Eigen::MatrixXd solve(const Eigen::MatrixXd& rhs) const;
+  // The kernel block of M^-1 in the top-left n x n of an (n + m)^2 matrix (the storage,
+  // reused: no second matrix), its tail rows and columns NaN. The factors are then gone.
+  Eigen::MatrixXd takeKernelInverse();
+  // Gives the storage back (for reuse); the factorisation is then gone.
+  Eigen::MatrixXd release();
+
+ private:
+  bool factorProjected();
+  void factorIndefinite(const std::function<void(Eigen::MatrixXd&)>& refill);
+  Eigen::MatrixXd solveProjected(const Eigen::MatrixXd& rhs) const;
+  Eigen::MatrixXd solveIndefinite(const Eigen::MatrixXd& rhs) const;
+  Eigen::Index size() const { return n_ + m_; }
+
+  Eigen::MatrixXd storage_;
+  Eigen::Index n_ = 0, m_ = 0;
+  int sign_ = 1;
+  bool lapack_ = false;
+  bool singular_ = false;
+  bool touched_ = false;  // the projection has overwritten the kernel block
+  SolverPath path_ = SolverPath::ProjectedCholesky;
+  double rcond_ = 0.0;
+  // Projected path: Q = I - V T V^T (compact WY form of the tail's QR), R, and G's factor
+  // (in storage_, LAPACK; or Eigen's in-place LLT).
+  Eigen::MatrixXd V_, T_, R_;
+  std::optional<Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower>> llt_;
+  // Indefinite path: LAPACK's pivots, or Eigen's in-place LU.
+  std::vector<int> pivots_;
+  std::optional<Eigen::PartialPivLU<Eigen::Ref<Eigen::MatrixXd>>> lu_;
+};
+
+}  // namespace fieldcal::detail
