@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -85,7 +86,8 @@ HeldOut finish(std::vector<double> errors) {
 }
 }  // namespace
 
-TunedKFold tunedKFold(const FitProblem& problem, const std::vector<FitOptions>& grid, const Folds& folds) {
+TunedKFold tunedKFold(const FitProblem& problem, const std::vector<FitOptions>& grid, const Folds& folds,
+                      Work* work, const std::string& label, int threads) {
   const std::size_t n = problem.size();
   const std::size_t G = grid.size(), K = folds.size();
   TunedKFold out;
@@ -94,18 +96,21 @@ TunedKFold tunedKFold(const FitProblem& problem, const std::vector<FitOptions>& 
   out.effectiveDof.assign(G, kNaN);
   std::vector<std::vector<double>> held(G, std::vector<double>(n, kNaN));
   std::vector<std::vector<double>> inner(G, std::vector<double>(K, kInf));
-  std::vector<char> inFold(n);
-  for (std::size_t g = 0; g < G; ++g) {
+  std::vector<std::string> errorOf(G);  // why grid value g failed ("" when it did not)
+  std::atomic<std::size_t> scored{0};
+  // One grid value: writes only its own slots, so any order gives the serial result.
+  auto scoreValue = [&](std::size_t g) {
+    if (work) work->check();
     SystemInverse inv;
     try {
       inv = problem.invert(grid[g]);
     } catch (const FitError& e) {
-      out.error = e.what();
-      continue;
+      errorOf[g] = e.what();
+      return;
     }
     if (!(inv.rcond >= kSelectionMinRcond)) {
-      out.error = "the system is too ill-conditioned";
-      continue;
+      errorOf[g] = "the system is too ill-conditioned";
+      return;
     }
     const Eigen::MatrixXd& Minv = inv.inverse;
     const Eigen::MatrixXd& C = inv.coefficients;
@@ -116,11 +121,12 @@ TunedKFold tunedKFold(const FitProblem& problem, const std::vector<FitOptions>& 
       sum += e;
       sq += e * e;
     }
-    if (!std::isfinite(sum)) continue;
+    if (!std::isfinite(sum)) return;
     out.loocvMean[g] = sum / double(n);
     out.loocvRms[g] = std::sqrt(sq / double(n));
     out.effectiveDof[g] = double(n) - grid[g].kernel.definitenessSign() * grid[g].smoothing *
                                           Minv.topLeftCorner(long(n), long(n)).diagonal().sum();
+    std::vector<char> inFold(n);
     for (std::size_t f = 0; f < K; ++f) {
       const std::vector<std::size_t>& S = folds[f];
       std::fill(inFold.begin(), inFold.end(), 0);
@@ -147,7 +153,14 @@ TunedKFold tunedKFold(const FitProblem& problem, const std::vector<FitOptions>& 
       inner[g][f] = score;
       for (std::size_t a = 0; a < S.size(); ++a) held[g][S[a]] = eS.row(long(a)).norm();
     }
-  }
+  };
+  parallelFor(G, threads, work, [&](std::size_t g) {
+    scoreValue(g);
+    const std::size_t k = ++scored;
+    if (work) work->step(label + " " + std::to_string(k) + "/" + std::to_string(G));
+  });
+  for (const std::string& e : errorOf)
+    if (!e.empty()) out.error = e;  // the last failure, as the serial loop kept it
   out.chosen = std::size_t(std::min_element(out.loocvMean.begin(), out.loocvMean.end()) - out.loocvMean.begin());
   if (G == 0 || !std::isfinite(out.loocvMean[out.chosen])) {
     if (out.error.empty()) out.error = "no parameter value gives a usable fit";

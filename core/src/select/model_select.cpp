@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <thread>
 
 #include "fieldcal/runtime/corrector.h"
 #include "fieldcal/base/errors.h"
@@ -44,7 +45,13 @@ double pairedStandardError(const std::vector<double>& a, const std::vector<doubl
 }
 
 // Scores one family by K-fold; its options are tuned on all nodes.
-ModelCandidate scoreFamily(const FitProblem& problem, const CandidateFamily& fam, const Folds& folds) {
+std::size_t familyUnits(const CandidateFamily& fam) {
+  return fam.form == ModelForm::Interpolant ? std::max<std::size_t>(fam.grid.size(), 1) : 1;
+}
+
+ModelCandidate scoreFamily(const FitProblem& problem, const CandidateFamily& fam, const Folds& folds, Work* work,
+                           int threads) {
+  if (work) work->check();
   ModelCandidate c;
   c.name = familyName(fam);
   c.form = fam.form;
@@ -58,9 +65,13 @@ ModelCandidate scoreFamily(const FitProblem& problem, const CandidateFamily& fam
     c.heldOutErrors = h.errors;
     c.effectiveDof = simpleDof(fam.form, problem);
     if (!std::isfinite(c.heldOut.mean)) c.error = "too few nodes in a training fold";
+    if (work) work->step(c.name);
     return c;
   }
-  const TunedKFold t = tunedKFold(problem, fam.grid, folds);
+  const std::string label =
+      c.name + (fam.tuned == "r2" ? ": R^2" : fam.tuned == "smoothing" ? ": smoothing" : ":");
+  const TunedKFold t = tunedKFold(problem, fam.grid, folds, work, label, threads);
+  if (work && fam.grid.empty()) work->step(label);
   c.heldOut = t.heldOut.summary;
   c.heldOutErrors = t.heldOut.errors;
   if (!t.error.empty()) {
@@ -222,15 +233,55 @@ std::vector<CandidateFamily> candidateFamilies(const FitProblem& problem, const 
   return out;
 }
 
+// Threads for the candidates: one per core below the size where the dense solver leaves
+// Eigen (single-threaded) for LAPACK, one above it. There the factorisation already runs
+// on every core (OpenBLAS's threads), and two of them at once oversubscribe the cores and
+// are slower than one after the other. Measured with `fieldcal-cli fit` of `simulate
+// --profile ac --seed 1 --lattice L` (FIELDCAL_THREADS=1 or 2, the fastest of 5 runs,
+// 2-core machine shared with other builds):
+//   N = 144 (6x6x4)      1 thread 0.13 s, 2 threads 0.11 s  (the CLI's whole run)
+//   N = 512 (8x8x8)      1 thread 0.60 s, 2 threads 0.76 s
+//   N = 1000 (10x10x10)  1 thread 4.58 s, 2 threads 5.34 s
+// (2 threads with OPENBLAS_NUM_THREADS=1 came out fastest at N = 1000, 1.60 s once, but
+// the selection does not own the BLAS's thread count.)
+constexpr std::size_t kParallelBelowUnknowns = 400;  // the solver's LAPACK threshold
+
+int selectionThreads(std::size_t unknowns, int requested) {
+  if (requested > 0) return requested;
+  if (unknowns >= kParallelBelowUnknowns) return 1;
+  return int(std::clamp(std::thread::hardware_concurrency(), 1u, 8u));
+}
+
+std::size_t selectionUnits(const std::vector<CandidateFamily>& families) {
+  std::size_t units = 0;
+  for (const CandidateFamily& f : families) units += familyUnits(f);
+  return units;
+}
+
 ModelSelection selectModel(const FitProblem& problem, const std::vector<CandidateFamily>& families,
-                           SelectionRule rule, const Folds& folds) {
+                           SelectionRule rule, const Folds& folds, Work* work, int threads) {
   if (families.empty()) throw FitError("model selection needs at least one candidate");
   ModelSelection sel;
   sel.criterion = "kfold_mean_error";
   sel.folds = int(folds.size());
+  // The families are independent: each is scored into its own slot, the costly ones
+  // first (longest first balances the threads: 15 + 7 against 15 + 7 grid values on two).
+  // With a single tuned family the threads go to its grid values instead.
+  std::vector<ModelCandidate> scored(families.size());
+  std::vector<std::size_t> order(families.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return familyUnits(families[a]) > familyUnits(families[b]);
+  });
+  const std::size_t tuned = std::size_t(std::count_if(families.begin(), families.end(),
+                                                      [](const CandidateFamily& f) { return familyUnits(f) > 1; }));
+  const int familyThreads = tuned > 1 ? threads : 1, gridThreads = tuned > 1 ? 1 : threads;
+  parallelFor(order.size(), familyThreads, work, [&](std::size_t k) {
+    const std::size_t i = order[k];
+    scored[i] = scoreFamily(problem, families[i], folds, work, gridThreads);
+  });
   double bestSe = 0, best = kInf;
-  for (const CandidateFamily& fam : families) {
-    ModelCandidate c = scoreFamily(problem, fam, folds);
+  for (ModelCandidate& c : scored) {
     c.score = c.heldOut.mean;
     if (c.score < best) best = c.score, bestSe = c.heldOut.se;
     sel.candidates.push_back(std::move(c));
@@ -249,15 +300,18 @@ std::pair<TrackSet, TrackSet> splitTracks(const TrackSet& tracks) {
 }
 
 ModelSelection selectModelByTracks(const FitProblem& problem, const TrackSet& tracks,
-                                   const std::vector<CandidateFamily>& families, const Folds& folds) {
+                                   const std::vector<CandidateFamily>& families, const Folds& folds, Work* work,
+                                   int threads) {
   if (tracks.tracks.empty()) throw FitError("model selection by tracks needs at least one track");
-  ModelSelection sel = selectModel(problem, families, SelectionRule::Minimum, folds);
+  ModelSelection sel = selectModel(problem, families, SelectionRule::Minimum, folds, work, threads);
   sel.criterion = "track_max_deviation";
-  for (ModelCandidate& c : sel.candidates) {
+  parallelFor(sel.candidates.size(), threads, work, [&](std::size_t i) {
+    ModelCandidate& c = sel.candidates[i];
     c.trackDeviation = kInf;
     if (!c.error.empty()) {
       c.score = kInf;
-      continue;
+      if (work) work->step(c.name + ": tracks");
+      return;
     }
     try {
       if (c.form == ModelForm::Interpolant) {
@@ -270,7 +324,8 @@ ModelSelection selectModelByTracks(const FitProblem& problem, const TrackSet& tr
       c.error = e.what();
     }
     c.score = std::isfinite(c.trackDeviation) ? c.trackDeviation : kInf;
-  }
+    if (work) work->step(c.name + ": tracks");
+  });
   try {
     finishSelection(sel, SelectionRule::Minimum, 0.0);
   } catch (const FitError&) {

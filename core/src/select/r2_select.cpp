@@ -11,6 +11,7 @@ namespace fieldcal {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int kScanPoints = 25, kGoldenIterations = 30;
 
 template <class Objective>
 R2Curve scan(double lo, double hi, int n, Objective&& f) {
@@ -29,7 +30,7 @@ R2Curve scan(double lo, double hi, int n, Objective&& f) {
 // search on log R^2 inside the bracket around the best scan point.
 template <class Objective>
 std::pair<double, double> minimise(double lo, double hi, Objective&& f, R2Curve& curve) {
-  curve = scan(lo, hi, 25, f);
+  curve = scan(lo, hi, kScanPoints, f);
   std::size_t best = 0;
   for (std::size_t k = 1; k < curve.r2.size(); ++k)
     if (curve.objective[k] < curve.objective[best]) best = k;
@@ -41,7 +42,7 @@ std::pair<double, double> minimise(double lo, double hi, Objective&& f, R2Curve&
   const double g = (std::sqrt(5.0) - 1) / 2;
   double x1 = b - g * (b - a), x2 = a + g * (b - a);
   double f1 = f(std::exp(x1)), f2 = f(std::exp(x2));
-  for (int it = 0; it < 30 && b - a > 1e-4; ++it) {
+  for (int it = 0; it < kGoldenIterations && b - a > 1e-4; ++it) {
     if (f1 < f2) {
       b = x2; x2 = x1; f2 = f1;
       x1 = b - g * (b - a); f1 = f(std::exp(x1));
@@ -107,8 +108,13 @@ R2Curve scanTracks(const FitProblem& problem, const FitOptions& base, const Trac
   });
 }
 
+std::size_t r2SelectionUnits(const FitOptions& base, R2Method method) {
+  if (method != R2Method::Loocv && method != R2Method::Tracks) return 0;
+  return base.kernel.usesR2() ? std::size_t(kScanPoints + 2 + kGoldenIterations) : 1;
+}
+
 R2Selection selectR2(const FitProblem& problem, const FitOptions& base, R2Method method,
-                     const TrackSet* tracks) {
+                     const TrackSet* tracks, Work* work) {
   R2Selection sel;
   sel.method = method;
   sel.r2 = base.r2;
@@ -122,10 +128,15 @@ R2Selection selectR2(const FitProblem& problem, const FitOptions& base, R2Method
   }
   const bool byTracks = method == R2Method::Tracks;
   sel.objectiveName = byTracks ? "track_max_deviation" : "loocv_rms";
+  const std::string label = std::string("R^2 by ") + (byTracks ? "tracks" : "leave-one-out");
+  int evaluations = 0;
   auto objective = [&](double r2) {
+    if (work) work->check();
     FitOptions o = base;
     o.r2 = r2;
-    return byTracks ? tracksObjective(problem, o, *tracks) : loocvObjective(problem, o);
+    const double v = byTracks ? tracksObjective(problem, o, *tracks) : loocvObjective(problem, o);
+    if (work) work->step(label + " " + std::to_string(++evaluations));
+    return v;
   };
   if (!base.kernel.usesR2()) {  // polyharmonic: nothing to choose
     sel.objective = objective(base.r2);
@@ -133,6 +144,7 @@ R2Selection selectR2(const FitProblem& problem, const FitOptions& base, R2Method
   }
   auto [lo, hi] = r2SearchRange(problem);
   auto [r2, value] = minimise(lo, hi, objective, sel.curve);
+  if (work) work->step(label, r2SelectionUnits(base, method) - std::size_t(evaluations));
   sel.r2 = r2;
   sel.objective = value;
   return sel;

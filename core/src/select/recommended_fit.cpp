@@ -164,24 +164,35 @@ void recordSelection(const ModelSelection& sel, const std::string& units, Recomm
 
 // Method Auto: the whole model chosen by K-fold cross-validation over the candidate
 // families, or by the straightness of half the tracks when tracks are given.
+// The threads for a problem's choice (progress.h).
+int threadsFor(const FitProblem& problem, const SelectControl& control) {
+  const std::size_t tail = std::size_t(problem.tailAxes(problem.planar()).cols()) + 1;
+  return selectionThreads(problem.size() + tail, control.threads);
+}
+
 void chooseModel(const FitProblem& problem, ModelSpec& s, const TrackSet* tracks,
-                 const std::string& units, RecommendedFit& out) {
+                 const std::string& units, const SelectControl& control, RecommendedFit& out) {
   const std::vector<CandidateFamily> families = candidateFamilies(problem, s);
   const Folds folds = makeFolds(problem.size(), s.folds, s.foldSeed);
+  // Units: the candidates, their track evaluations, the final fit.
+  Work work(control, selectionUnits(families) + (tracks ? families.size() : 0) + 1);
+  const int threads = threadsFor(problem, control);
   ModelSelection sel;
   if (tracks) {
     auto [choose, report] = splitTracks(*tracks);
-    sel = selectModelByTracks(problem, choose, families, folds);
+    sel = selectModelByTracks(problem, choose, families, folds, &work, threads);
     for (const auto& t : choose.tracks) out.choosingTracks.push_back(t.name);
     for (const auto& t : report.tracks) out.heldOutTracks.push_back(t.name);
   } else {
-    sel = selectModel(problem, families, s.rule, folds);
+    sel = selectModel(problem, families, s.rule, folds, &work, threads);
   }
+  work.check();
   sel.foldSeed = s.foldSeed;
   resolveFromSelection(s, sel, families);
   const ModelCandidate& c = sel.chosenCandidate();
   if (c.form == ModelForm::Interpolant) out.fit = problem.fit(c.options);
   else out.fit.model = fitSimpleModel(problem, c.form);
+  work.finish("fitted " + c.name);
   recordSelection(sel, units, out);
   if (tracks) {
     std::string used, held;
@@ -196,7 +207,7 @@ void chooseModel(const FitProblem& problem, ModelSpec& s, const TrackSet* tracks
 // Methods Fixed, Franke, Loocv, Tracks: the model's parts as requested (defaults where
 // unset), only R^2 chosen (not at all for Fixed).
 void fitWithR2Method(const FitProblem& problem, ModelSpec& s, const TrackSet* tracks,
-                     bool computeLoocv, RecommendedFit& out) {
+                     bool computeLoocv, const SelectControl& control, RecommendedFit& out) {
   SelectionInfo& rec = out.record;
   applyDefaults(s);
   if (s.tail.origin == PartOrigin::Default) {
@@ -204,21 +215,30 @@ void fitWithR2Method(const FitProblem& problem, ModelSpec& s, const TrackSet* tr
     s.tailInPlane = s.tail.value == PolyTail::Linear && problem.measuredCoplanar();
   }
   FitOptions o = s.fitOptions();
+  // Units: the R^2 choice, the fit, its leave-one-out figure (progress only for a choice).
+  const std::size_t choice = o.kernel.usesR2() ? r2SelectionUnits(o, s.method) : 0;
+  SelectControl quiet = control;
+  if (choice == 0) quiet.progress = nullptr;  // a fit that chooses nothing: cancel only
+  Work work(std::move(quiet), choice + 1 + (computeLoocv ? 1 : 0));
   if (s.method == R2Method::Fixed) {
     if (o.kernel.usesR2() && !s.r2.fixed()) throw FitError("a fixed R^2 needs a value");
   } else if (o.kernel.usesR2()) {
-    const R2Selection r = selectR2(problem, o, s.method, tracks);
+    const R2Selection r = selectR2(problem, o, s.method, tracks, &work);
     o.r2 = r.r2;
     s.r2.choose(r.r2, s.method == R2Method::Franke ? std::string("franke") : r.objectiveName);
     rec.objective = r.objectiveName;
     rec.objectiveValue = r.objectiveName.empty() ? kNaN : r.objective;
   }
   if (!o.kernel.usesR2()) s.r2 = {0.0, PartOrigin::Default, ""};
+  work.check();
   out.fit = problem.fit(s.fitOptions());
+  work.step("fitted " + modelName(s.fitOptions()));
   if (computeLoocv) {
+    work.check();
     const double loo = loocvObjective(problem, s.fitOptions());
     rec.loocvRms = std::isfinite(loo) ? loo : kNaN;
   }
+  work.finish("fitted " + modelName(s.fitOptions()));
 }
 
 // Whether the tail lies in the nodes' plane, and a note saying what that means.
@@ -255,9 +275,13 @@ RecommendedFit recommendFit(const FitProblem& problem, const ModelSpec& request,
   rec.threshold = kNaN;
   const bool simpleFixed = s.form.value != ModelForm::Interpolant &&
                            (s.form.fixed() || (s.form.origin == PartOrigin::Chosen && s.method != R2Method::Auto));
+  SelectControl control;
+  control.progress = opts.progress;
+  control.cancel = opts.cancel;
+  control.threads = opts.threads;
   if (simpleFixed) fitSimpleAsIs(problem, s, out);
-  else if (s.method == R2Method::Auto) chooseModel(problem, s, tracks, opts.units, out);
-  else fitWithR2Method(problem, s, tracks, opts.computeLoocv, out);
+  else if (s.method == R2Method::Auto) chooseModel(problem, s, tracks, opts.units, control, out);
+  else fitWithR2Method(problem, s, tracks, opts.computeLoocv, control, out);
   if (out.fit.model.form != ModelForm::Interpolant) {
     out.fit.diagnostics.maxNodeResidual = out.fit.diagnostics.rmsNodeResidual = kNaN;
     out.fit.diagnostics.rcond = kNaN;

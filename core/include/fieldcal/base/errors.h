@@ -64,4 +64,14 @@ class FIELDCAL_EXPORT FitError : public Error {
   FitRemedy remedy_;
 };
 
+/// A long computation (the automatic model choice) stopped because its caller asked it
+/// to (a cancel flag, e.g. Ctrl-C or the desktop app's Cancel): nothing was produced. Not
+/// a FitError, so that code which skips a candidate that cannot be fitted does not
+/// swallow it.
+class FIELDCAL_EXPORT FitCancelled : public Error {
+ public:
+  /// The message is "cancelled".
+  FitCancelled() : Error("cancelled") {}
+};
+
 }  // namespace fieldcal

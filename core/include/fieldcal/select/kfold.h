@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "fieldcal/model/fit.h"
+#include "fieldcal/select/progress.h"
 
 namespace fieldcal {
 
@@ -64,8 +65,11 @@ struct TunedKFold {
 };
 
 // Grid values whose system is singular, ill-conditioned (rcond < kSelectionMinRcond) or
-// whose training systems cannot be solved are skipped.
-TunedKFold tunedKFold(const FitProblem& problem, const std::vector<FitOptions>& grid, const Folds& folds);
+// whose training systems cannot be solved are skipped. With `work`, every grid value is
+// one step ("<label> g/G") and a cancel stops between grid values (FitCancelled); the
+// grid values are scored on `threads` threads, with the serial loop's result.
+TunedKFold tunedKFold(const FitProblem& problem, const std::vector<FitOptions>& grid, const Folds& folds,
+                      Work* work = nullptr, const std::string& label = "", int threads = 1);
 
 // The same for a simple model (ModelForm None, Rigid or Affine), refitted per fold.
 HeldOut simpleKFold(const FitProblem& problem, ModelForm form, const Folds& folds);

@@ -85,17 +85,26 @@ struct ModelSelection {
   const ModelCandidate& chosenCandidate() const { return candidates[chosen]; }
 };
 
+// The units of work (progress.h) selectModel counts for `families`: one per simple
+// family, one per grid value of an interpolant family.
+std::size_t selectionUnits(const std::vector<CandidateFamily>& families);
+
 // Scores every family by K-fold cross-validation over `folds` and returns the one `rule`
-// chooses. Throws FitError when no candidate can be fitted.
+// chooses. Throws FitError when no candidate can be fitted. With `work`, reports
+// selectionUnits(families) steps and throws FitCancelled when cancelled. Independent
+// families (or, for a single tuned family, its grid values) are scored on `threads`
+// threads; the result is bit for bit that of one thread.
 ModelSelection selectModel(const FitProblem& problem, const std::vector<CandidateFamily>& families,
-                           SelectionRule rule, const Folds& folds);
+                           SelectionRule rule, const Folds& folds, Work* work = nullptr, int threads = 1);
 
 // The paper's own proposal (§4.2): the candidates (each interpolant's parameter tuned by
 // leave-one-out on all nodes) ranked by the largest straight-line deviation on `tracks`
 // instead; the smallest wins. The tracks used to choose must not be the ones reported:
 // see splitTracks. The K-fold figures are computed too, for the record.
+// With `work`: selectionUnits(families) + families.size() steps (one per track evaluation).
 ModelSelection selectModelByTracks(const FitProblem& problem, const TrackSet& tracks,
-                                   const std::vector<CandidateFamily>& families, const Folds& folds);
+                                   const std::vector<CandidateFamily>& families, const Folds& folds,
+                                   Work* work = nullptr, int threads = 1);
 
 // Splits tracks into those used to choose (even positions in file order: 1st, 3rd, ...)
 // and those held out for reporting (2nd, 4th, ...).

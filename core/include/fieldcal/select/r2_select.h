@@ -11,6 +11,7 @@
 #include "fieldcal/model/fit.h"
 #include "fieldcal/model/model_spec.h"
 #include "fieldcal/io/tracks.h"
+#include "fieldcal/select/progress.h"
 
 namespace fieldcal {
 
@@ -46,8 +47,13 @@ double tracksObjective(const FitProblem& problem, const FitOptions& options,
 
 // Selects R^2 with `method` for the other options in `base`. Tracks is required for
 // R2Method::Tracks. Fixed returns base.r2. Throws FitError if no R^2 gives a usable fit.
+// With `work`: r2SelectionUnits steps (one per objective evaluation, the rest at the end)
+// and FitCancelled between evaluations when cancelled.
 R2Selection selectR2(const FitProblem& problem, const FitOptions& base, R2Method method,
-                     const TrackSet* tracks = nullptr);
+                     const TrackSet* tracks = nullptr, Work* work = nullptr);
+// The units of work selectR2 counts: the 25-value scan, and at most 32 evaluations of
+// the golden-section refinement, for Loocv and Tracks on a multiquadric; else 0 or 1.
+std::size_t r2SelectionUnits(const FitOptions& base, R2Method method);
 
 // Scan of an objective over the search range (n log-spaced values).
 R2Curve scanLoocv(const FitProblem& problem, const FitOptions& base, int n = 25);

@@ -3,6 +3,8 @@
 // same model, the same record of how it was chosen, and the same calibration file.
 #pragma once
 
+#include <atomic>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -13,6 +15,7 @@
 #include "fieldcal/model/model_spec.h"
 #include "fieldcal/model/selection_record.h"
 #include "fieldcal/select/model_select.h"
+#include "fieldcal/select/progress.h"
 
 namespace fieldcal {
 
@@ -36,6 +39,16 @@ struct RecommendOptions {
   // cross-validation; off for the desktop app's live preview (then NaN).
   bool computeLoocv = true;
   std::string units;  // the length unit's name, for the notes
+  // Called after each unit of work of a choice (a grid value, a candidate, the final fit;
+  // progress.h), possibly from a worker thread, one call at a time with `done` rising to
+  // `total`; it must not block. Not called for a fit that chooses nothing.
+  std::function<void(const Progress&)> progress;
+  // Polled between units of work: once it is true, recommendFit throws FitCancelled and
+  // returns nothing.
+  const std::atomic<bool>* cancel = nullptr;
+  // Threads for independent candidates: 0 chooses by the problem's size
+  // (selectionThreads), 1 is serial. The result does not depend on it.
+  int threads = 0;
 };
 
 // Fits `problem` as `request` asks. Parts with origin User are kept. With method Auto
@@ -48,7 +61,7 @@ struct RecommendOptions {
 // smoothing). A simple form (none, rigid, affine) that is the user's, or was chosen and
 // is not to be chosen again, is fitted as it is. Throws FitError when nothing can be
 // fitted or the request is inconsistent (R^2 by tracks without tracks, a fixed R^2
-// without a value, a kernel without the tail it needs).
+// without a value, a kernel without the tail it needs), FitCancelled when `cancel` is set.
 RecommendedFit recommendFit(const FitProblem& problem, const ModelSpec& request,
                             const RecommendOptions& options = {});
 
