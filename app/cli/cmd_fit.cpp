@@ -1,9 +1,15 @@
 // fieldcal-cli fit: snapshot -> calibration file.
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <optional>
-#include <cstdio>
+
+#include <sys/ioctl.h>
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -66,7 +72,11 @@ const char* kUsage =
     "  --loocv                   also compute the leave-one-out RMS error of a fixed model\n"
     "                            (--r2 VALUE: O(N^3), skipped unless asked; every choice\n"
     "                            computes it)\n"
-    "  --json                    print the fit summary as JSON on stdout\n";
+    "  --json                    print the fit summary as JSON on stdout\n"
+    "\n"
+    "While it chooses, the fit shows its progress on one line of stderr when stderr is a\n"
+    "terminal. Ctrl-C (SIGINT) or SIGTERM stops it: it exits with 130 or 143 and writes\n"
+    "nothing (an existing CAL.json stays as it was).\n";
 }  // namespace
 
 namespace {
@@ -132,6 +142,102 @@ bool parseFit(int argc, char** argv, FitRequest& req) {
   return true;
 }
 
+// ---- interrupt and progress: Ctrl-C stops the choice, and nothing is written ----
+
+// SIGINT and SIGTERM set the core's cancel flag (recommendFit stops between units of
+// work and throws FitCancelled); the command then exits 128 + the signal and writes
+// nothing. No file exists until the write, so a second signal while the choice still
+// runs ends the process at once; during the write (the temporary file exists) signals
+// are only recorded, and the temporary is removed unless the write is committed.
+std::atomic<bool> gCancel{false};
+volatile std::sig_atomic_t gSignal = 0;
+volatile std::sig_atomic_t gWriting = 0;
+
+extern "C" void onFitSignal(int sig) {
+  if (gSignal != 0 && !gWriting) ::_exit(128 + gSignal);
+  if (gSignal == 0) gSignal = sig;
+  gCancel.store(true);
+}
+
+// Installs the handlers for the command's lifetime.
+class InterruptGuard {
+ public:
+  InterruptGuard() {
+    struct sigaction sa {};
+    sa.sa_handler = onFitSignal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = 0;
+    ::sigaction(SIGINT, &sa, &oldInt_);
+    ::sigaction(SIGTERM, &sa, &oldTerm_);
+  }
+  ~InterruptGuard() {
+    ::sigaction(SIGINT, &oldInt_, nullptr);
+    ::sigaction(SIGTERM, &oldTerm_, nullptr);
+  }
+  InterruptGuard(const InterruptGuard&) = delete;
+  InterruptGuard& operator=(const InterruptGuard&) = delete;
+  static bool interrupted() { return gCancel.load(); }
+  static int exitCode() { return 128 + (gSignal != 0 ? int(gSignal) : SIGINT); }
+
+ private:
+  struct sigaction oldInt_ {}, oldTerm_ {};
+};
+
+// The choice's progress on one line of stderr, rewritten with \r and cleared at the end:
+// only when stderr is a terminal (FIELDCAL_PROGRESS=1 forces it, for the tests), so that
+// redirected output never holds it.
+class ProgressLine {
+ public:
+  ProgressLine() {
+    const char* force = std::getenv("FIELDCAL_PROGRESS");
+    on_ = force ? std::string(force) == "1" : ::isatty(STDERR_FILENO) == 1;
+    struct winsize ws {};
+    if (on_ && ::ioctl(STDERR_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 10) width_ = ws.ws_col - 1;
+  }
+  ~ProgressLine() { clear(); }
+  ProgressLine(const ProgressLine&) = delete;
+  ProgressLine& operator=(const ProgressLine&) = delete;
+  bool on() const { return on_; }
+  void show(const Progress& p) {
+    char head[64];
+    std::snprintf(head, sizeof head, "fieldcal-cli fit: choosing %zu/%zu ", p.done, p.total);
+    std::string line = head + p.what;
+    if (line.size() > width_) line.resize(width_);  // a wrapped line could not be rewritten
+    std::fprintf(stderr, "\r%s\033[K", line.c_str());
+    std::fflush(stderr);
+    shown_ = true;
+  }
+  void clear() {
+    if (!shown_) return;
+    std::fprintf(stderr, "\r\033[K");
+    std::fflush(stderr);
+    shown_ = false;
+  }
+
+ private:
+  bool on_ = false, shown_ = false;
+  std::size_t width_ = 79;
+};
+
+// The calibration written atomically (io_util.h AtomicFile): false, with nothing left
+// behind, when a signal came before the commit.
+bool writeUnlessInterrupted(const Calibration& cal, const std::string& path) {
+  if (InterruptGuard::interrupted()) return false;
+  const std::string text = calibrationToJson(cal);
+  gWriting = 1;
+  AtomicFile file(path);  // an uncommitted one removes its temporary when destroyed
+  file.write(text);
+  // The tests' stand-in for a Ctrl-C that lands during the write (tests/cli/interrupt.sh).
+  if (std::getenv("FIELDCAL_TEST_SIGNAL_IN_WRITE")) std::raise(SIGINT);
+  if (InterruptGuard::interrupted()) {
+    gWriting = 0;
+    return false;
+  }
+  file.commit();  // the rename: from here on the job is done, and a late signal too late
+  gWriting = 0;
+  return true;
+}
+
 // ---- choose: the recommended fit of the core (recommended_fit.h) ----
 
 struct FitRun {
@@ -142,7 +248,7 @@ struct FitRun {
   double seconds = 0;
 };
 
-FitRun chooseFit(const FitRequest& req) {
+FitRun chooseFit(const FitRequest& req, ProgressLine& progress) {
   Snapshot snap = readSnapshotFile(req.snapshotPath);
   std::optional<TrackSet> tracks;
   if (req.tracksPath) {
@@ -159,7 +265,12 @@ FitRun chooseFit(const FitRequest& req) {
   // A fixed model's leave-one-out figure is an O(N^3) extra that nothing needs to fit it:
   // only on --loocv (the desktop app exports a fixed model without it too).
   options.computeLoocv = req.spec.method != R2Method::Fixed || req.loocv;
+  options.cancel = &gCancel;
+  if (progress.on()) options.progress = [&progress](const Progress& p) { progress.show(p); };
+  // FIELDCAL_THREADS=N sets the threads of the choice (1: serial), for measurements.
+  if (const char* t = std::getenv("FIELDCAL_THREADS")) options.threads = std::max(0, std::atoi(t));
   RecommendedFit result = recommendFit(problem, req.spec, options);
+  progress.clear();
   double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return FitRun{std::move(snap), std::move(tracks), std::move(problem), std::move(result), seconds};
 }
@@ -268,10 +379,23 @@ int cmdFit(int argc, char** argv) {
   return guarded("fieldcal-cli fit", kUsage, [&]() -> int {
     FitRequest req;
     if (!parseFit(argc, argv, req)) return 0;
-    const FitRun run = chooseFit(req);
-    writeCalibrationFile(makeCalibration(run.result, run.snapshot.unit,
-                                         makeProvenance(req.snapshotPath, run.snapshot.sha256)),
-                         req.output);
+    const InterruptGuard interrupt;
+    ProgressLine progress;
+    std::optional<FitRun> chosen;
+    try {
+      chosen.emplace(chooseFit(req, progress));
+    } catch (const FitCancelled&) {
+      progress.clear();
+      std::fprintf(stderr, "fieldcal-cli fit: interrupted; %s was not written\n", req.output.c_str());
+      return InterruptGuard::exitCode();
+    }
+    const FitRun& run = *chosen;
+    if (!writeUnlessInterrupted(makeCalibration(run.result, run.snapshot.unit,
+                                                makeProvenance(req.snapshotPath, run.snapshot.sha256)),
+                                req.output)) {
+      std::fprintf(stderr, "fieldcal-cli fit: interrupted; %s was not written\n", req.output.c_str());
+      return InterruptGuard::exitCode();
+    }
     if (req.json) printFitJson(req, run);
     else printFitText(req, run);
     return 0;
