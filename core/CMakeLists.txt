@@ -19,6 +19,7 @@ add_library(fieldcal_objects OBJECT
   src/model/kernel.cpp
   src/model/fit.cpp
   src/model/model_eval.cpp
+  src/model/local_fit.cpp
   src/model/saddle_solver.cpp
   src/model/model_spec.cpp
   src/model/model_options.cpp
@@ -43,6 +44,7 @@ add_library(fieldcal_objects OBJECT
   src/select/free_parameter.cpp
   src/select/model_select.cpp
   src/select/recommended_fit.cpp
+  src/select/local_recommended.cpp
   src/select/trust_map.cpp
   # capi/: the C API (fieldcal/fieldcal.h)
   src/capi/c_api.cpp

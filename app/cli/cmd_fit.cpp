@@ -22,6 +22,7 @@
 #include "fieldcal/select/model_select.h"
 #include "fieldcal/select/r2_select.h"
 #include "fieldcal/select/recommended_fit.h"
+#include "fieldcal/select/local_recommended.h"
 #include "fieldcal/io/snapshot.h"
 #include "fieldcal/io/snapshot_problem.h"
 #include "fieldcal/io/tracks.h"
@@ -72,6 +73,9 @@ const char* kUsage =
     "  --loocv                   also compute the leave-one-out RMS error of a fixed model\n"
     "                            (--r2 VALUE: O(N^3), skipped unless asked; every choice\n"
     "                            computes it)\n"
+    "  --local                   fit the local model (a partition of unity over boxes of a\n"
+    "                            few hundred nodes; automatic past 5000 nodes, where the model's\n"
+    "                            parts are chosen on the central box's nodes)\n"
     "  --json                    print the fit summary as JSON on stdout\n"
     "\n"
     "While it chooses, the fit shows its progress on one line of stderr when stderr is a\n"
@@ -90,6 +94,7 @@ struct FitRequest {
   ModelSpec spec;  // what is named is the user's, the rest is chosen (model_spec.h)
   bool json = false;
   bool loocv = false;  // --loocv: the leave-one-out figure of a fixed model too
+  bool local = false;  // --local: the partition-of-unity fit below the dense limit too
 };
 
 // The command line's words, before they are checked. The model options are the core's
@@ -98,7 +103,7 @@ struct FitFlags {
   std::vector<std::string> files;
   OptionText output, tracks;
   ModelOptions model;
-  bool json = false, loocv = false;
+  bool json = false, loocv = false, local = false;
 };
 
 bool readFitFlags(int argc, char** argv, FitFlags& f) {
@@ -118,6 +123,7 @@ bool readFitFlags(int argc, char** argv, FitFlags& f) {
   cl.option("--fold-seed", f.model.foldSeed);
   cl.flag("--json", f.json);
   cl.flag("--loocv", f.loocv);
+  cl.flag("--local", f.local);
   return cl.parse(argc, argv, kFirstOption);
 }
 
@@ -132,6 +138,7 @@ bool parseFit(int argc, char** argv, FitRequest& req) {
   req.tracksPath = f.tracks;
   req.json = f.json;
   req.loocv = f.loocv;
+  req.local = f.local;
   ModelSpec& spec = req.spec = recommendedSpec();
   if (const std::string refused = applyModelOptions(f.model, spec); !refused.empty())
     throw UsageError(refused);
@@ -269,7 +276,11 @@ FitRun chooseFit(const FitRequest& req, ProgressLine& progress) {
   if (progress.on()) options.progress = [&progress](const Progress& p) { progress.show(p); };
   // FIELDCAL_THREADS=N sets the threads of the choice (1: serial), for measurements.
   if (const char* t = std::getenv("FIELDCAL_THREADS")) options.threads = std::max(0, std::atoi(t));
-  RecommendedFit result = recommendFit(problem, req.spec, options);
+  // Past the dense limit (or on --local) the local fit, from the snapshot's nodes with
+  // their orientations (local_recommended.h).
+  RecommendedFit result = req.local || fitsLocally(snap.nodes.size())
+                              ? recommendLocalFit(localNodesOf(snap), req.spec, options)
+                              : recommendFit(problem, req.spec, options);
   progress.clear();
   double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return FitRun{std::move(snap), std::move(tracks), std::move(problem), std::move(result), seconds};
@@ -364,7 +375,8 @@ void printFitText(const FitRequest& req, const FitRun& run) {
                 fit.diagnostics.maxNodeResidual, fit.diagnostics.rcond);
   else if (spec.form.value == ModelForm::Interpolant)
     std::printf("  leave-one-out %s; node residual %.3g; rcond %.3g\n",
-                req.spec.method == R2Method::Fixed && !req.loocv ? "not computed (a fixed model: --loocv computes it)"
+                fit.model.local ? "not computed (a local fit)"
+                : req.spec.method == R2Method::Fixed && !req.loocv ? "not computed (a fixed model: --loocv computes it)"
                                                                  : "not available (the system is too ill-conditioned)",
                 fit.diagnostics.maxNodeResidual, fit.diagnostics.rcond);
   if (fit.model.orientation) std::printf("  orientation error field fitted too (same basis)\n");

@@ -14,6 +14,11 @@ foreach(script bad_inputs pipeline streaming trustmap interrupt)
             ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work-${script})
 endforeach()
 
+# The local fit past the dense limit (a 19 600-node snapshot, about 10 s).
+add_test(NAME cli.local_fit
+  COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/local_fit.sh $<TARGET_FILE:fieldcal-cli>
+          ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work-local_fit)
+
 # A C program built against the installed package, through find_package and pkg-config.
 add_test(NAME consumer.c_api_installed
   COMMAND ${BASH} ${PROJECT_SOURCE_DIR}/tests/consumer/run_consumer_test.sh

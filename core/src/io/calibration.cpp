@@ -11,6 +11,8 @@
 #include "fieldcal/base/errors.h"
 #include "fieldcal/base/io_util.h"
 #include "fieldcal/version.h"
+#include "fieldcal/model/local_fit.h"
+#include "io/local_calibration.h"
 #include "model/model_spec_json.h"
 
 namespace fieldcal {
@@ -75,6 +77,13 @@ Calibration makeCalibration(const FitResult& fit, Unit unit, SelectionInfo selec
     c.boundsMax = c.boundsMax.cwiseMax(p);
   }
   double sumNN = 0;
+  if (c.model.local) {
+    // O(N) on a hash grid: a local model has too many nodes for the pairwise loop.
+    c.meanNodeSpacing = meanNearestNeighbourDistance(c.model.centers);
+    if (c.model.orientation)
+      for (const auto& p : c.model.centers) c.nodeRotations.push_back(c.model.evaluateRotation(p));
+    return c;
+  }
   for (std::size_t i = 0; i < c.model.centers.size(); ++i) {
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t j = 0; j < c.model.centers.size(); ++j)
@@ -115,7 +124,7 @@ std::string calibrationToJson(const Calibration& c) {
     poly.push_back(json::array({m.polyCoefficients(r, 0), m.polyCoefficients(r, 1), m.polyCoefficients(r, 2)}));
   json j = {
       {"format", kCalibrationFormat},
-      {"version", kCalibrationVersion},
+      {"version", m.local ? kLocalCalibrationVersion : kCalibrationVersion},
       {"units", unitName(c.unit)},
       {"model_form", modelFormName(m.form)},
       {"model_spec", detail::modelSpecJson(c.spec)},
@@ -171,6 +180,7 @@ std::string calibrationToJson(const Calibration& c) {
   } else {
     j["orientation"] = nullptr;
   }
+  if (m.local) j["local"] = detail::localModelJson(m);
   return j.dump(1) + "\n";
 }
 
@@ -178,11 +188,76 @@ void writeCalibrationFile(const Calibration& c, const std::string& path) {
   writeFileAtomically(path, calibrationToJson(c));
 }
 
+namespace detail {
+
+double centresExtent(const Model& m) {
+  if (m.centers.empty()) return 1.0;
+  Eigen::Vector3d lo = m.centers.front(), hi = lo;
+  for (const auto& p : m.centers) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  return std::max(1.0, (hi - lo).norm());
+}
+
+double localBoxTolerance(const Model& m, std::size_t b, double extent) {
+  const LocalBox& box = m.local->boxes[b];
+  double termSum = 0;
+  for (std::uint32_t k : box.nodes) {
+    double s = 0;
+    for (std::size_t i = 0; i < box.nodes.size(); ++i)
+      s += box.coefficients[i].cwiseAbs().maxCoeff() *
+           std::abs(m.kernel((m.centers[k] - m.centers[box.nodes[i]]).squaredNorm(), m.r2));
+    termSum = std::max(termSum, s);
+  }
+  return std::min(1e-9 * extent + 1e-11 * termSum, 1e-6 * extent);
+}
+
+json localModelJson(const Model& m) {
+  const LocalModel& l = *m.local;
+  auto rows = [](const Eigen::Matrix<double, 4, 3>& p) {
+    json a = json::array();
+    for (int r = 0; r < 4; ++r) a.push_back(json::array({p(r, 0), p(r, 1), p(r, 2)}));
+    return a;
+  };
+  json boxes = json::array();
+  for (const LocalBox& b : l.boxes) {
+    json e = {{"lower", vec(b.lower)},
+              {"upper", vec(b.upper)},
+              {"nodes", b.nodes},
+              {"coefficients", vecList(b.coefficients)},
+              {"polynomial_coefficients", rows(b.polyCoefficients)},
+              {"node_values", vecList(b.nodeValues)}};
+    if (m.orientation) {
+      e["orientation_coefficients"] = vecList(b.rotationCoefficients);
+      e["orientation_polynomial_coefficients"] = rows(b.rotationPolyCoefficients);
+      e["orientation_node_values"] = vecList(b.rotationNodeValues);
+    }
+    boxes.push_back(std::move(e));
+  }
+  return {{"method", "partition-of-unity"},
+          {"weight", "shepard-normalised product of (1 - s^2)^3 per axis"},
+          {"origin", vec(l.origin)},
+          {"cell", vec(l.cell)},
+          {"dims", json::array({l.dims[0], l.dims[1], l.dims[2]})},
+          {"overlap", l.overlap},
+          {"box_count", l.boxes.size()},
+          {"boxes", std::move(boxes)}};
+}
+
+}  // namespace detail
+
 double nodeVerificationTolerance(const Calibration& c) {
+  const Model& m = c.model;
+  if (m.local) {
+    // Each node value is a blend (weights summing to 1) of its boxes' values: the worst
+    // box's tolerance covers it.
+    const double extent = detail::centresExtent(m);
+    double tol = 1e-9 * extent;
+    for (std::size_t b = 0; b < m.local->boxes.size(); ++b)
+      tol = std::max(tol, detail::localBoxTolerance(m, b, extent));
+    return tol;
+  }
   // Evaluation order differs between instruction sets (the corrector is multi-versioned),
   // so allow rounding of the direct sum: relative 1e-11 of the largest term magnitude
   // sum, plus 1e-9 of the snapshot's extent.
-  const Model& m = c.model;
   double extent = std::max(1.0, (c.boundsMax - c.boundsMin).norm());
   double termSum = 0;
   for (std::size_t k = 0; k < m.centers.size(); ++k) {

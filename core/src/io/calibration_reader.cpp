@@ -12,6 +12,8 @@
 #include "fieldcal/base/io_util.h"
 #include "fieldcal/base/rotation.h"
 #include "fieldcal/runtime/corrector.h"
+#include "fieldcal/model/local_fit.h"
+#include "io/local_calibration.h"
 #include "model/model_spec_json.h"
 
 namespace fieldcal {
@@ -68,7 +70,12 @@ JsonShape jsonShape(std::string_view text) {
 // A calibration holds up to five lists of node_count small arrays (centres, coefficients,
 // node values, and with orientation its coefficients and node quaternions: 21 values a
 // node) plus a few dozen scalars; this bound leaves room and keeps the parsed tree small.
-constexpr std::size_t kMaxJsonValues = 32 * kMaxCalibrationNodes + 65536;
+// A local model adds, per box membership of a node, an index and up to four triples (17
+// values); memberships are bounded by kMaxLocalMemberships (local_fit.h: the fit refuses
+// a layout with more).
+constexpr std::size_t kMaxLocalMemberships = kMaxLocalMembershipsPerNode * kMaxCalibrationNodes;
+constexpr std::size_t kMaxLocalBoxes = 100000;
+constexpr std::size_t kMaxJsonValues = 32 * kMaxCalibrationNodes + 18 * kMaxLocalMemberships + 65536;
 constexpr std::size_t kMaxJsonToken = 64 * 1024;
 
 class Reader {
@@ -161,16 +168,18 @@ json parseDocument(std::string_view text, const std::string& source) {
   }
 }
 
-void readFormat(const Reader& rd, const json& j) {
+int readFormat(const Reader& rd, const json& j) {
   if (!j.is_object()) rd.fail("not a fieldcal calibration (expected a JSON object)");
   auto fmt = j.find("format");
   if (fmt == j.end() || !fmt->is_string() || fmt->get<std::string>() != kCalibrationFormat)
     rd.fail(std::string("not a fieldcal calibration (\"format\" must be \"") + kCalibrationFormat + "\")");
   const json& ver = rd.member(j, "version");
   if (!ver.is_number_integer()) rd.fail("'version' must be an integer");
-  if (ver.get<long long>() != kCalibrationVersion)
-    rd.fail("unsupported calibration version " + ver.dump() + " (this build reads version " +
-            std::to_string(kCalibrationVersion) + "; upgrade fieldcal)");
+  if (ver.get<long long>() != kCalibrationVersion && ver.get<long long>() != kLocalCalibrationVersion)
+    rd.fail("unsupported calibration version " + ver.dump() + " (this build reads versions " +
+            std::to_string(kCalibrationVersion) + " and " + std::to_string(kLocalCalibrationVersion) +
+            "; upgrade fieldcal)");
+  return int(ver.get<long long>());
 }
 
 // Units, kernel, R^2, target, tail and smoothing.
@@ -388,6 +397,153 @@ void verifyNodeValues(const Reader& rd, const Calibration& c, std::size_t n) {
   }
 }
 
+Eigen::Matrix<double, 4, 3> readTail(const Reader& rd, const json& v, const std::string& what) {
+  if (!v.is_array() || v.size() != 4) rd.fail("'" + what + "' must be 4 arrays of 3 numbers");
+  Eigen::Matrix<double, 4, 3> out;
+  for (size_t r = 0; r < 4; ++r) out.row(long(r)) = rd.vector3(v[r], what).transpose();
+  return out;
+}
+
+// The "local" section (a partition-of-unity model, version 2 files): the grid, and each
+// box's bounds, nodes, coefficients, tails and node values. Checks the layout the
+// evaluation relies on: the boxes are the grid's cells widened by the overlap, and every
+// node inside a box's support is one of its centres (so the blend interpolates).
+void readLocal(const Reader& rd, const json& j, int version, std::size_t n, Calibration& c) {
+  Model& m = c.model;
+  auto it = j.find("local");
+  const bool present = it != j.end() && !it->is_null();
+  if (version == kCalibrationVersion) {
+    if (present) rd.fail("a 'local' section needs calibration version " + std::to_string(kLocalCalibrationVersion));
+    return;
+  }
+  if (!present)
+    rd.fail("unsupported calibration version " + std::to_string(kLocalCalibrationVersion) +
+            " without a 'local' section (version " + std::to_string(kLocalCalibrationVersion) +
+            " holds a local model)");
+  const json& o = *it;
+  if (!o.is_object()) rd.fail("'local' must be an object");
+  if (rd.string(rd.member(o, "method", "local."), "local.method") != "partition-of-unity")
+    rd.fail("'local.method' must be \"partition-of-unity\"");
+  LocalModel l;
+  l.origin = rd.vector3(rd.member(o, "origin", "local."), "local.origin");
+  l.cell = rd.vector3(rd.member(o, "cell", "local."), "local.cell");
+  if (!(l.cell.minCoeff() > 0)) rd.fail("'local.cell' must be positive");
+  l.overlap = rd.number(rd.member(o, "overlap", "local."), "local.overlap");
+  if (!(l.overlap > 0 && l.overlap < 0.5)) rd.fail("'local.overlap' must be between 0 and 0.5");
+  const json& dims = rd.member(o, "dims", "local.");
+  if (!dims.is_array() || dims.size() != 3) rd.fail("'local.dims' must be 3 integers");
+  std::size_t boxCount = 1;
+  for (size_t a = 0; a < 3; ++a) {
+    if (!dims[a].is_number_integer() || dims[a].get<long long>() < 1 || dims[a].get<long long>() > 1000)
+      rd.fail("'local.dims' must be integers from 1 to 1000");
+    l.dims[a] = int(dims[a].get<long long>());
+    boxCount *= std::size_t(l.dims[a]);
+  }
+  if (boxCount > kMaxLocalBoxes) rd.fail("'local.dims' give more than " + std::to_string(kMaxLocalBoxes) + " boxes");
+  const json& boxes = rd.member(o, "boxes", "local.");
+  if (!boxes.is_array() || boxes.size() != boxCount)
+    rd.fail("'local.boxes' must have dims[0] * dims[1] * dims[2] entries");
+  std::size_t memberships = 0;
+  l.boxes.resize(boxCount);
+  for (int k = 0; k < l.dims[2]; ++k)
+    for (int jj = 0; jj < l.dims[1]; ++jj)
+      for (int i = 0; i < l.dims[0]; ++i) {
+        const std::size_t b = localBoxIndex(l, i, jj, k);
+        const std::string where = "local.boxes[" + std::to_string(b) + "]";
+        const json& e = boxes[b];
+        if (!e.is_object()) rd.fail("'" + where + "' must be an object");
+        LocalBox& box = l.boxes[b];
+        box.lower = rd.vector3(rd.member(e, "lower", where + "."), where + ".lower");
+        box.upper = rd.vector3(rd.member(e, "upper", where + "."), where + ".upper");
+        const Eigen::Vector3d ijk(i, jj, k);
+        const Eigen::Vector3d lower = l.origin + ((ijk.array() - l.overlap) * l.cell.array()).matrix();
+        const Eigen::Vector3d upper = l.origin + ((ijk.array() + 1.0 + l.overlap) * l.cell.array()).matrix();
+        const double slack = 1e-9 * l.cell.maxCoeff();
+        if (!((box.lower - lower).cwiseAbs().maxCoeff() <= slack) || !((box.upper - upper).cwiseAbs().maxCoeff() <= slack))
+          rd.fail("'" + where + "' bounds are not its grid cell widened by the overlap");
+        const json& nodes = rd.member(e, "nodes", where + ".");
+        if (!nodes.is_array() || nodes.size() < 2 || nodes.size() > n)
+          rd.fail("'" + where + ".nodes' must list 2 to node_count node indices");
+        memberships += nodes.size();
+        if (memberships > kMaxLocalMembershipsPerNode * n) rd.fail("'local.boxes' list too many nodes in all");
+        for (const auto& v : nodes) {
+          if (!v.is_number_unsigned() || v.get<std::uint64_t>() >= n)
+            rd.fail("'" + where + ".nodes' has an entry that is not a node index");
+          const auto idx = std::uint32_t(v.get<std::uint64_t>());
+          if (!box.nodes.empty() && idx <= box.nodes.back()) rd.fail("'" + where + ".nodes' must be ascending");
+          box.nodes.push_back(idx);
+        }
+        const std::size_t nb = box.nodes.size();
+        box.coefficients = rd.vectorList(rd.member(e, "coefficients", where + "."), where + ".coefficients", nb);
+        box.polyCoefficients = readTail(rd, rd.member(e, "polynomial_coefficients", where + "."), where + ".polynomial_coefficients");
+        box.nodeValues = rd.vectorList(rd.member(e, "node_values", where + "."), where + ".node_values", nb);
+        for (long r = polyTermCount(m.poly); r < 4; ++r)
+          if (!box.polyCoefficients.row(r).isZero(0))
+            rd.fail("'" + where + ".polynomial_coefficients' has non-zero terms beyond the declared degree");
+        if (m.orientation) {
+          box.rotationCoefficients = rd.vectorList(rd.member(e, "orientation_coefficients", where + "."),
+                                                   where + ".orientation_coefficients", nb);
+          box.rotationPolyCoefficients = readTail(rd, rd.member(e, "orientation_polynomial_coefficients", where + "."),
+                                                  where + ".orientation_polynomial_coefficients");
+          box.rotationNodeValues = rd.vectorList(rd.member(e, "orientation_node_values", where + "."),
+                                                 where + ".orientation_node_values", nb);
+        }
+      }
+  // The global parts of a local model hold nothing: the boxes do.
+  if (m.form != ModelForm::Interpolant) rd.fail("a local model must have model_form interpolant");
+  for (const auto& a : m.coefficients)
+    if (!a.isZero(0)) rd.fail("a local model must have zero global kernel coefficients");
+  if (!m.polyCoefficients.isZero(0)) rd.fail("a local model must have a zero global polynomial");
+  if (m.orientation) {
+    for (const auto& a : m.orientation->coefficients)
+      if (!a.isZero(0)) rd.fail("a local model must have zero global orientation coefficients");
+    if (!m.orientation->polyCoefficients.isZero(0)) rd.fail("a local model must have a zero global orientation polynomial");
+  }
+  // Every node inside a box's support must be one of its centres.
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d& p = m.centers[i];
+    int cellOf[3];
+    for (int a = 0; a < 3; ++a) cellOf[a] = int(std::floor((p[a] - l.origin[a]) / l.cell[a]));
+    for (int dk = -1; dk <= 1; ++dk)
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          const int ci = cellOf[0] + di, cj = cellOf[1] + dj, ck = cellOf[2] + dk;
+          if (ci < 0 || cj < 0 || ck < 0 || ci >= l.dims[0] || cj >= l.dims[1] || ck >= l.dims[2]) continue;
+          const std::size_t b = localBoxIndex(l, ci, cj, ck);
+          const LocalBox& box = l.boxes[b];
+          if (!((p.array() >= box.lower.array()).all() && (p.array() <= box.upper.array()).all())) continue;
+          if (!std::binary_search(box.nodes.begin(), box.nodes.end(), std::uint32_t(i)))
+            rd.fail("node " + std::to_string(i + 1) + " lies in box " + std::to_string(b) +
+                    " but is not one of its centres: the blend would not reproduce it");
+        }
+  }
+  m.local = std::move(l);
+}
+
+// Each box's interpolant must reproduce its node values, as a global model's must.
+void verifyLocalBoxes(const Reader& rd, const Calibration& c) {
+  const Model& m = c.model;
+  const double extent = detail::centresExtent(m);
+  for (std::size_t b = 0; b < m.local->boxes.size(); ++b) {
+    const LocalBox& box = m.local->boxes[b];
+    const double tol = detail::localBoxTolerance(m, b, extent);
+    for (std::size_t k = 0; k < box.nodes.size(); ++k) {
+      const Eigen::Vector3d& p = m.centers[box.nodes[k]];
+      const double err = (evaluateLocalBox(m, b, p) - box.nodeValues[k]).norm();
+      if (!(err <= tol))
+        rd.fail("box " + std::to_string(b) + " of the local model does not reproduce its node values (node " +
+                std::to_string(box.nodes[k] + 1) + " is off by " + formatDouble(err) + " " + unitName(c.unit) +
+                "): the file was altered or is corrupt");
+      if (m.orientation) {
+        const double e = (evaluateLocalBoxRotation(m, b, p) - box.rotationNodeValues[k]).norm();
+        if (!(e <= 1e-8))
+          rd.fail("box " + std::to_string(b) + " of the local model does not reproduce its orientation node values (node " +
+                  std::to_string(box.nodes[k] + 1) + " is off by " + formatDouble(e) + " rad): the file was altered or is corrupt");
+      }
+    }
+  }
+}
+
 void readSpec(const Reader& rd, const json& j, const std::string& source, Calibration& c) {
   const Model& m = c.model;
   // The specification, checked after the mapping so that an altered model is reported as
@@ -412,7 +568,7 @@ void readSpec(const Reader& rd, const json& j, const std::string& source, Calibr
 Calibration parseCalibration(std::string_view text, const std::string& source) {
   Reader rd(source);
   const json j = parseDocument(text, source);
-  readFormat(rd, j);
+  const int version = readFormat(rd, j);
   Calibration c;
   readModelParts(rd, j, c);
   const std::size_t n = readNodes(rd, j, c);
@@ -420,6 +576,8 @@ Calibration parseCalibration(std::string_view text, const std::string& source) {
   readDiagnosticsAndProvenance(rd, j, c);
   readOrientation(rd, j, n, c);
   readModelForm(rd, j, c.model);
+  readLocal(rd, j, version, n, c);
+  if (c.model.local) verifyLocalBoxes(rd, c);
   verifyNodeValues(rd, c, n);
   readSpec(rd, j, source, c);
   return c;

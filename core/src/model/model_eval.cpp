@@ -3,10 +3,20 @@
 #include "fieldcal/model/model.h"
 
 #include "fieldcal/base/rotation.h"
+#include "fieldcal/model/local_fit.h"
 
 namespace fieldcal {
 
 Eigen::Vector3d Model::evaluate(const Eigen::Vector3d& p) const {
+  if (local) {
+    // Partition of unity: the boxes' interpolants blended by their weights (local_fit.h).
+    std::size_t boxes[8];
+    double weights[8];
+    const int k = localWeights(*local, p, boxes, weights);
+    Eigen::Vector3d blended = Eigen::Vector3d::Zero();
+    for (int i = 0; i < k; ++i) blended += weights[i] * evaluateLocalBox(*this, boxes[i], p);
+    return blended;
+  }
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < centers.size(); ++i)
     sum += coefficients[i] * kernel((p - centers[i]).squaredNorm(), r2);
@@ -18,6 +28,15 @@ Eigen::Vector3d Model::evaluate(const Eigen::Vector3d& p) const {
 
 Eigen::Quaterniond Model::evaluateRotation(const Eigen::Vector3d& p) const {
   if (!orientation) return Eigen::Quaterniond::Identity();
+  if (local) {
+    // The boxes' rotation vectors are in one chart (about orientation->reference): blend them there.
+    std::size_t boxes[8];
+    double weights[8];
+    const int k = localWeights(*local, p, boxes, weights);
+    Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    for (int i = 0; i < k; ++i) g += weights[i] * evaluateLocalBoxRotation(*this, boxes[i], p);
+    return orientation->reference * rotationExp(g);
+  }
   Eigen::Vector3d g = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < centers.size(); ++i)
     g += orientation->coefficients[i] * kernel((p - centers[i]).squaredNorm(), r2);

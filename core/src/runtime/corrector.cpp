@@ -3,8 +3,10 @@
 #include <Eigen/Geometry>
 
 #include "fieldcal/base/rotation.h"
+#include "fieldcal/model/local_fit.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <new>
@@ -160,6 +162,57 @@ SumFn pickSum(const Kernel& k, SimdLevel level) {
 
 }  // namespace
 
+// A partition-of-unity model (local_fit.h): each box's centres and coefficients as one
+// padded, aligned run of the shared arrays, so a reading sums only the (at most 8) boxes
+// whose weight is not zero there: O(nodes near the reading).
+struct LocalRuns {
+  std::vector<std::size_t> offset, padded;  // per box, into the arrays below
+  std::vector<std::array<double, 12>> poly, gpoly;  // per box, row-major 4 x 3
+  AlignedArray cx, cy, cz, ax, ay, az, gx, gy, gz;
+  explicit LocalRuns(const Model& m)
+      : LocalRuns(m, totalPadded(*m.local), m.orientation.has_value()) {}
+
+ private:
+  static std::size_t totalPadded(const LocalModel& l) {
+    std::size_t t = 0;
+    for (const auto& b : l.boxes) t += (b.nodes.size() + kPad - 1) / kPad * kPad;
+    return t;
+  }
+  LocalRuns(const Model& m, std::size_t total, bool rot)
+      : cx(total), cy(total), cz(total), ax(total), ay(total), az(total),
+        gx(rot ? total : 0), gy(rot ? total : 0), gz(rot ? total : 0) {
+    const LocalModel& l = *m.local;
+    std::size_t at = 0;
+    for (const auto& b : l.boxes) {
+      offset.push_back(at);
+      padded.push_back((b.nodes.size() + kPad - 1) / kPad * kPad);
+      std::array<double, 12> p{}, q{};
+      for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 3; ++c) {
+          p[size_t(3 * r + c)] = b.polyCoefficients(r, c);
+          q[size_t(3 * r + c)] = b.rotationPolyCoefficients(r, c);
+        }
+      poly.push_back(p);
+      gpoly.push_back(q);
+      for (std::size_t i = 0; i < b.nodes.size(); ++i) {
+        const Eigen::Vector3d& c = m.centers[b.nodes[i]];
+        cx.data[at + i] = c.x();
+        cy.data[at + i] = c.y();
+        cz.data[at + i] = c.z();
+        ax.data[at + i] = b.coefficients[i].x();
+        ay.data[at + i] = b.coefficients[i].y();
+        az.data[at + i] = b.coefficients[i].z();
+        if (rot && !b.rotationCoefficients.empty()) {
+          gx.data[at + i] = b.rotationCoefficients[i].x();
+          gy.data[at + i] = b.rotationCoefficients[i].y();
+          gz.data[at + i] = b.rotationCoefficients[i].z();
+        }
+      }
+      at += padded.back();
+    }
+  }
+};
+
 struct Corrector::Impl {
   Model model;
   std::size_t n = 0, padded = 0;
@@ -173,6 +226,7 @@ struct Corrector::Impl {
   bool addInput = false;
   SumFn sum = nullptr;
   SimdLevel level = SimdLevel::Baseline;
+  std::unique_ptr<LocalRuns> runs;  // a partition-of-unity model
 
   Impl(const Model& m, SimdLevel requested)
       : model(m),
@@ -206,9 +260,43 @@ struct Corrector::Impl {
     addInput = m.target == Target::Displacement;
     level = resolve(requested);
     sum = pickSum(m.kernel, level);
+    if (m.local) runs = std::make_unique<LocalRuns>(m);
+  }
+
+  // A local model: the weighted sum of the boxes' interpolants (weights sum to 1).
+  void correctLocal(const double* in, double* out, bool rotationField, double* g) const noexcept {
+    const double x = in[0], y = in[1], z = in[2];
+    std::size_t boxes[8];
+    double weights[8];
+    const int k = localWeights(*model.local, Eigen::Vector3d(x, y, z), boxes, weights);
+    double o[3] = {0, 0, 0};
+    for (int i = 0; i < k; ++i) {
+      const std::size_t b = boxes[i];
+      const std::size_t at = runs->offset[b];
+      const double w = weights[i];
+      const bool rot = rotationField;
+      const double* ex = rot ? runs->gx.data + at : runs->ax.data + at;
+      const double* ey = rot ? runs->gy.data + at : runs->ay.data + at;
+      const double* ez = rot ? runs->gz.data + at : runs->az.data + at;
+      Sums s = sum(runs->cx.data + at, runs->cy.data + at, runs->cz.data + at, ex, ey, ez, runs->padded[b], x, y,
+                   z, r2, mu);
+      const std::array<double, 12>& p = rot ? runs->gpoly[b] : runs->poly[b];
+      const double v[3] = {s.x, s.y, s.z};
+      for (int c = 0; c < 3; ++c)
+        o[c] += w * (v[c] + p[size_t(c)] + p[size_t(3 + c)] * x + p[size_t(6 + c)] * y + p[size_t(9 + c)] * z);
+    }
+    if (rotationField) {
+      g[0] = o[0], g[1] = o[1], g[2] = o[2];
+      return;
+    }
+    for (int c = 0; c < 3; ++c) out[c] = o[c] + (addInput ? in[c] : 0.0);
   }
 
   void correct(const double* in, double* out) const noexcept {
+    if (runs) {
+      correctLocal(in, out, false, nullptr);
+      return;
+    }
     const double x = in[0], y = in[1], z = in[2];
     Sums s = sum(cx.data, cy.data, cz.data, ax.data, ay.data, az.data, padded, x, y, z, r2, mu);
     double o[3] = {s.x, s.y, s.z};
@@ -223,6 +311,11 @@ struct Corrector::Impl {
 
   // G(p) as a quaternion: reference * exp(sum_i g_i phi_i + tail).
   Eigen::Quaterniond rotation(const double* in) const noexcept {
+    if (runs) {
+      double g[3];
+      correctLocal(in, nullptr, true, g);
+      return reference * rotationExp(Eigen::Vector3d(g[0], g[1], g[2]));
+    }
     const double x = in[0], y = in[1], z = in[2];
     Sums s = sum(cx.data, cy.data, cz.data, gx.data, gy.data, gz.data, padded, x, y, z, r2, mu);
     Eigen::Vector3d g(s.x, s.y, s.z);

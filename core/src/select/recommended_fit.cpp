@@ -11,6 +11,7 @@
 #include "fieldcal/base/io_util.h"
 #include "fieldcal/io/calibration.h"
 #include "fieldcal/select/r2_select.h"
+#include "fieldcal/select/local_recommended.h"
 #include "fieldcal/model/simple_models.h"
 
 namespace fieldcal {
@@ -264,6 +265,8 @@ void resolvePlane(const FitProblem& problem, ModelSpec& s, RecommendedFit& out) 
 }  // namespace
 
 RecommendedFit recommendFit(const FitProblem& problem, const ModelSpec& request, const RecommendOptions& opts) {
+  // Past the dense limit: the local fit, its parts chosen on a subset (local_recommended.h).
+  if (fitsLocally(problem.size())) return recommendLocalFit(problem, request, opts);
   RecommendedFit out;
   ModelSpec s = validatedRequest(request);
   const TrackSet* tracks = opts.tracks && !opts.tracks->tracks.empty() ? opts.tracks : nullptr;

@@ -21,8 +21,11 @@ namespace fieldcal {
 
 /// The "format" string every calibration file starts with.
 inline constexpr const char* kCalibrationFormat = "fieldcal-calibration";
-/// The file format version this build writes and reads.
+/// The file format version this build writes and reads for a global model.
 inline constexpr int kCalibrationVersion = 1;
+/// The version of a file whose model is local (a partition of unity over boxes, its
+/// "local" section: docs/FORMATS.md); this build reads both.
+inline constexpr int kLocalCalibrationVersion = 2;
 /// Limits enforced before anything is allocated from a file's claims.
 inline constexpr std::size_t kMaxCalibrationBytes = std::size_t(256) << 20;
 /// Loading verifies every node against every centre (O(N^2)): 20 000 nodes take about a

@@ -7,6 +7,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -69,6 +71,39 @@ struct OrientationModel {
   Eigen::Matrix<double, 4, 3> polyCoefficients = Eigen::Matrix<double, 4, 3>::Zero();
 };
 
+/// One box of a local model (LocalModel): a small interpolant over the nodes near the box,
+/// with the model's kernel, R^2, target, tail and smoothing.
+struct LocalBox {
+  Eigen::Vector3d lower = Eigen::Vector3d::Zero();  ///< support's lower corner (weight 0 outside)
+  Eigen::Vector3d upper = Eigen::Vector3d::Zero();  ///< support's upper corner
+  std::vector<std::uint32_t> nodes;  ///< its centres: indices into Model::centers, ascending
+  std::vector<Eigen::Vector3d> coefficients;  ///< per centre, as Model::coefficients
+  /// Tail, laid out as Model::polyCoefficients.
+  Eigen::Matrix<double, 4, 3> polyCoefficients = Eigen::Matrix<double, 4, 3>::Zero();
+  /// Orientation field in the chart of Model::orientation (empty without one).
+  std::vector<Eigen::Vector3d> rotationCoefficients;
+  /// Tail of the orientation field (zero without one).
+  Eigen::Matrix<double, 4, 3> rotationPolyCoefficients = Eigen::Matrix<double, 4, 3>::Zero();
+  /// The values of this box's interpolant at its centres at fit time (verified on load).
+  std::vector<Eigen::Vector3d> nodeValues;
+  /// The values of its orientation field (rotation vectors) at its centres at fit time.
+  std::vector<Eigen::Vector3d> rotationNodeValues;
+};
+
+/// A partition-of-unity model (docs/METHOD.md "Past the dense limit"): overlapping boxes
+/// on a uniform grid of cells, each with its own small interpolant, blended by
+/// Shepard-normalised products of a C^2 bump (1 - s^2)^3 per axis. Box (i, j, k) covers
+/// cell (i, j, k) widened by `overlap` cells on each side; a reading outside the grid is
+/// weighted as the nearest point of the grid (the boundary boxes extrapolate).
+struct LocalModel {
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();  ///< lower corner of the grid
+  Eigen::Vector3d cell = Eigen::Vector3d::Ones();    ///< cell size per axis (> 0)
+  std::array<int, 3> dims = {1, 1, 1};               ///< cells per axis
+  double overlap = 0.25;  ///< widening of each box beyond its cell, in cells (0 < overlap < 0.5)
+  /// dims[0] * dims[1] * dims[2] boxes, box (i, j, k) at i + dims[0] * (j + dims[1] * k).
+  std::vector<LocalBox> boxes;
+};
+
 /// Everything needed to evaluate the fitted mapping.
 struct FIELDCAL_EXPORT Model {
   ModelForm form = ModelForm::Interpolant;  ///< the interpolant, or a simpler model
@@ -84,6 +119,10 @@ struct FIELDCAL_EXPORT Model {
 
   /// Present when the snapshot had measured and true orientations.
   std::optional<OrientationModel> orientation;
+  /// Present for a partition-of-unity model: then `coefficients` are zero and the boxes
+  /// hold the kernel sums and tails (the model's own `polyCoefficients` are zero too, and
+  /// with orientations its `orientation` gives only the chart's reference).
+  std::optional<LocalModel> local;
 
   /// Straightforward scalar evaluation: the reference the fast Corrector is tested against.
   Eigen::Vector3d evaluate(const Eigen::Vector3d& p) const;

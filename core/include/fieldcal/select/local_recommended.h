@@ -1,0 +1,37 @@
+// The recommended fit past the dense limit (docs/METHOD.md "Past the dense limit"): the
+// model's parts are chosen by recommendFit on a representative subset (the nodes of the
+// central box), then every box of a partition-of-unity fit (model/local_fit.h) uses them.
+#pragma once
+
+#include "fieldcal/io/snapshot.h"
+#include "fieldcal/model/fit.h"
+#include "fieldcal/model/local_fit.h"
+#include "fieldcal/select/recommended_fit.h"
+
+namespace fieldcal {
+
+// The nodes of a snapshot, with its orientations (when every node has both) and lattice
+// indices (when every node has them).
+LocalNodes localNodesOf(const Snapshot& snapshot);
+// The nodes of a fit problem: its points only (a FitProblem does not expose its
+// orientations, so a local fit from it passes orientations through, and says so).
+LocalNodes localNodesOf(const FitProblem& problem);
+
+// Whether a snapshot of `nodes` nodes is fitted locally when nothing forces a method.
+inline bool fitsLocally(std::size_t nodes) { return nodes > kDenseFitLimit; }
+
+// The local fit of `nodes` as `request` asks, the parts resolved as recommendFit resolves
+// them on the representative subset (method auto: chosen there by K-fold cross-validation;
+// a fixed R^2: as given). A simple form (none, rigid, affine) chosen or asked for is fitted
+// to all nodes as it is. R^2 by tracks is refused (the tracks cross the whole site, the
+// subset does not). The notes and the selection record say what was done.
+RecommendedFit recommendLocalFit(const LocalNodes& nodes, const ModelSpec& request,
+                                 const RecommendOptions& options = {}, const LocalFitOptions& local = {});
+
+// The same from a fit problem (recommendFit past the dense limit: the desktop app's path).
+// Its orientations cannot be carried (see localNodesOf): they pass through, and a note
+// says so.
+RecommendedFit recommendLocalFit(const FitProblem& problem, const ModelSpec& request,
+                                 const RecommendOptions& options = {});
+
+}  // namespace fieldcal
