@@ -13,10 +13,12 @@
 #include "fieldcal/base/rotation.h"
 #include "fieldcal/fieldcal.h"
 #include "fieldcal/io/calibration.h"
+#include "fieldcal/io/snapshot_problem.h"
 #include "fieldcal/model/fit.h"
 #include "fieldcal/model/local_fit.h"
 #include "fieldcal/runtime/corrector.h"
 #include "fieldcal/select/local_recommended.h"
+#include "fieldcal/select/recommended_fit.h"
 #include "synthetic.h"
 
 using namespace fieldcal;
@@ -263,4 +265,47 @@ TEST(LocalFit, RecommendedFitChoosesOnTheCentralBox) {
   EXPECT_GT(kDenseFitLimit, 4096u);
   EXPECT_TRUE(fitsLocally(kDenseFitLimit + 1));
   EXPECT_FALSE(fitsLocally(kDenseFitLimit));
+}
+
+// The measured snapshots (resources/samples/measured), 10-fold held out: the local fit with
+// the recommended model's parts, on boxes made far smaller than the design's 400 nodes so
+// that these small sites have several, predicts the held-out nodes within 2 % of the
+// global fit with the same parts (docs/METHOD.md "Past the dense limit").
+TEST(LocalFit, MeasuredSetsHeldOutAsTheGlobalFit) {
+  struct Case {
+    const char* folder;
+    std::size_t boxNodes;
+  };
+  for (const Case& c : {Case{"anser-duplo-standard", 16}, Case{"fob-desk-left", 20}}) {
+    const Snapshot s = readSnapshotFile(std::string(FIELDCAL_SAMPLES_DIR) + "/measured/" + c.folder + "/snapshot.csv");
+    const FitOptions o = recommendFit(makeFitProblem(s), recommendedSpec()).spec.fitOptions();
+    const int K = 10;
+    double sg = 0, sl = 0;
+    std::size_t boxes = 0;
+    for (int f = 0; f < K; ++f) {
+      LocalNodes train;
+      std::vector<std::size_t> test;
+      for (std::size_t i = 0; i < s.nodes.size(); ++i) {
+        if (int(i % K) == f) {
+          test.push_back(i);
+        } else {
+          train.measured.push_back(s.nodes[i].measPos);
+          train.truth.push_back(s.nodes[i].truePos);
+        }
+      }
+      LocalFitOptions lo;
+      lo.targetBoxNodes = c.boxNodes;
+      lo.minBoxNodes = c.boxNodes;
+      const LocalFitResult local = fitLocal(train, o, lo);
+      boxes = local.boxCount;
+      Corrector cg(FitProblem(train.measured, train.truth).fit(o).model), cl(local.fit.model);
+      for (std::size_t i : test) {
+        sg += (cg.correct(s.nodes[i].measPos) - s.nodes[i].truePos).squaredNorm();
+        sl += (cl.correct(s.nodes[i].measPos) - s.nodes[i].truePos).squaredNorm();
+      }
+    }
+    EXPECT_GE(boxes, 2u) << c.folder;
+    EXPECT_LE(std::sqrt(sl), 1.02 * std::sqrt(sg)) << c.folder << ": local " << std::sqrt(sl / double(s.nodes.size()))
+                                                   << " global " << std::sqrt(sg / double(s.nodes.size()));
+  }
 }
