@@ -5,8 +5,10 @@
 // (-DFIELDCAL_USE_LAPACK=OFF) solves with Eigen alone.
 #pragma once
 
-#if FIELDCAL_HAVE_LAPACK
 #include <cstddef>
+
+#if FIELDCAL_HAVE_LAPACK
+inline constexpr bool kBuiltWithLapack = true;
 
 extern "C" {
 // BLAS: C = alpha A B + beta C with A symmetric (lower), and the symmetric rank-2k update
@@ -34,4 +36,22 @@ void dsyevd_(const char* jobz, const char* uplo, const int* n, double* a, const 
              double* w, double* work, const int* lwork, int* iwork, const int* liwork, int* info,
              std::size_t, std::size_t);
 }
+#else
+// Without LAPACK the same names exist, so the solver compiles one code path; they are
+// never called (lapackAvailable() is false) and abort if they were.
+#include <cstdlib>
+inline constexpr bool kBuiltWithLapack = false;
+#define FIELDCAL_NO_LAPACK_STUB(name) \
+  template <class... Args>            \
+  [[noreturn]] inline void name(Args...) { std::abort(); }
+FIELDCAL_NO_LAPACK_STUB(dsymm_)
+FIELDCAL_NO_LAPACK_STUB(dsyr2k_)
+FIELDCAL_NO_LAPACK_STUB(dpotrf_)
+FIELDCAL_NO_LAPACK_STUB(dpotrs_)
+FIELDCAL_NO_LAPACK_STUB(dpotri_)
+FIELDCAL_NO_LAPACK_STUB(dsytrf_)
+FIELDCAL_NO_LAPACK_STUB(dsytrs_)
+FIELDCAL_NO_LAPACK_STUB(dsytri_)
+FIELDCAL_NO_LAPACK_STUB(dsyevd_)
+#undef FIELDCAL_NO_LAPACK_STUB
 #endif

@@ -31,23 +31,16 @@ void congruence(Eigen::Ref<Eigen::MatrixXd> S, const Eigen::MatrixXd& V, const E
   const Eigen::Index n = S.rows(), m = V.cols();
   if (m == 0) return;
   Eigen::MatrixXd Y(n, m);
-#if FIELDCAL_HAVE_LAPACK
   const int nn = int(n), mm = int(m), lds = int(S.outerStride());
   const double one = 1.0, zero = 0.0, minusOne = -1.0;
   if (lapack) dsymm_("L", "L", &nn, &mm, &one, S.data(), &lds, V.data(), &nn, &zero, Y.data(), &nn, 1, 1);
   else Y.noalias() = S.selfadjointView<Eigen::Lower>() * V;
-#else
-  (void)lapack;
-  Y.noalias() = S.selfadjointView<Eigen::Lower>() * V;
-#endif
   const Eigen::MatrixXd VtY = V.transpose() * Y;
   const Eigen::MatrixXd K = Y * T - 0.5 * V * (T.transpose() * VtY * T);
-#if FIELDCAL_HAVE_LAPACK
   if (lapack) {
     dsyr2k_("L", "N", &nn, &mm, &minusOne, K.data(), &nn, V.data(), &nn, &one, S.data(), &lds, 1, 1);
     return;
   }
-#endif
   Eigen::MatrixXd U(n, 2 * m), W(n, 2 * m);
   U << V, K;
   W << K, V;
@@ -116,12 +109,8 @@ double inverseNorm1Estimate(Eigen::Index n, const std::function<Eigen::VectorXd(
 }  // namespace
 
 bool lapackAvailable() {
-#if FIELDCAL_HAVE_LAPACK
   static const bool off = std::getenv("FIELDCAL_NO_LAPACK") != nullptr;
-  return !off;
-#else
-  return false;
-#endif
+  return kBuiltWithLapack && !off;
 }
 
 SaddleSolver::SaddleSolver(Eigen::MatrixXd matrix, Eigen::Index n, int sign, bool projectable,
@@ -181,9 +170,7 @@ bool SaddleSolver::factorProjected() {
   if (lapack_) {
     const int kk = lapackInt(k), lda = lapackInt(size());
     int info = 0;
-#if FIELDCAL_HAVE_LAPACK
     dpotrf_("L", &kk, G.data(), &lda, &info, 1);
-#endif
     if (info != 0) return false;
   } else {
     llt_.emplace(G);  // in place
@@ -203,7 +190,6 @@ void SaddleSolver::factorIndefinite(const std::function<void(Eigen::MatrixXd&)>&
   if (touched_ && refill) refill(storage_);
   const int N = lapackInt(size());
   if (lapack_) {
-#if FIELDCAL_HAVE_LAPACK
     pivots_.resize(std::size_t(N));
     int info = 0, lwork = -1;
     double query = 0;
@@ -213,7 +199,6 @@ void SaddleSolver::factorIndefinite(const std::function<void(Eigen::MatrixXd&)>&
     dsytrf_("L", &N, storage_.data(), &N, pivots_.data(), work.data(), &lwork, &info, 1);
     if (info < 0) throw FitError("LAPACK dsytrf rejected its arguments");
     singular_ = info > 0;
-#endif
     return;
   }
   symmetrizeFromLower(storage_);  // LU reads both triangles
@@ -240,12 +225,10 @@ Eigen::MatrixXd SaddleSolver::solveProjected(const Eigen::MatrixXd& rhs) const {
   const auto W21 = storage_.block(m, 0, k, m);  // W12 = W21^T: only the lower triangle is kept
   if (m > 0) u.noalias() -= W21 * a;
   if (lapack_) {
-#if FIELDCAL_HAVE_LAPACK
     const int kk = int(k), nrhs = int(cols), lda = int(size()), ldb = int(k);
     int info = 0;
     dpotrs_("L", &kk, &nrhs, storage_.data() + m * size() + m, &lda, u.data(), &ldb, &info, 1);
     if (info != 0) return Eigen::MatrixXd::Constant(size(), cols, kNaN);
-#endif
   } else {
     u = llt_->solve(u);
   }
@@ -267,12 +250,10 @@ Eigen::MatrixXd SaddleSolver::solveProjected(const Eigen::MatrixXd& rhs) const {
 Eigen::MatrixXd SaddleSolver::solveIndefinite(const Eigen::MatrixXd& rhs) const {
   if (!lapack_) return lu_->solve(rhs);
   Eigen::MatrixXd x = rhs;
-#if FIELDCAL_HAVE_LAPACK
   const int N = int(size()), nrhs = lapackInt(rhs.cols());
   int info = 0;
   dsytrs_("L", &N, &nrhs, storage_.data(), &N, pivots_.data(), x.data(), &N, &info, 1);
   if (info != 0) x.setConstant(kNaN);
-#endif
   return x;
 }
 
@@ -286,12 +267,10 @@ Eigen::MatrixXd SaddleSolver::takeKernelInverse() {
     const Eigen::Index k = n - m;
     auto G = storage_.block(m, m, k, k);
     if (lapack_) {
-#if FIELDCAL_HAVE_LAPACK
       const int kk = int(k), lda = int(N);
       int info = 0;
       dpotri_("L", &kk, G.data(), &lda, &info, 1);
       if (info != 0) G.setConstant(kNaN);
-#endif
     } else {
       Eigen::MatrixXd inv = llt_->solve(Eigen::MatrixXd::Identity(k, k));
       llt_.reset();
@@ -304,14 +283,12 @@ Eigen::MatrixXd SaddleSolver::takeKernelInverse() {
     congruence(storage_.topLeftCorner(n, n), V_, T_.transpose(), lapack_);
     symmetrizeFromLower(storage_.topLeftCorner(n, n));
   } else if (lapack_) {
-#if FIELDCAL_HAVE_LAPACK
     const int NN = int(N);
     int info = 0;
     std::vector<double> work(static_cast<std::size_t>(N));
     dsytri_("L", &NN, storage_.data(), &NN, pivots_.data(), work.data(), &info, 1);
     if (info != 0) storage_.setConstant(kNaN);
     symmetrizeFromLower(storage_);
-#endif
   } else {
     Eigen::MatrixXd inv = lu_->inverse();
     lu_.reset();
