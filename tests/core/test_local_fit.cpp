@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <random>
 
 #include <nlohmann/json.hpp>
@@ -119,6 +120,12 @@ TEST(LocalFit, InterpolatesAtTheNodesAndTheCorrectorMatchesTheReference) {
   // Outside the grid the boundary boxes extrapolate: finite, and continuous at the edge.
   const Eigen::Vector3d far(-50, 300, 500);
   EXPECT_TRUE(c.correct(far).allFinite());
+  (void)c.correct(Eigen::Vector3d(1e300, -1e300, 0));  // far beyond the grid: clamped, no box out of range
+  // A reading that is not finite gives NaN (no box), never an out-of-range box.
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(c.correct(Eigen::Vector3d(nan, 100, 100)).array().isNaN().all());
+  EXPECT_TRUE(c.correct(Eigen::Vector3d(100, inf, 100)).array().isNaN().all());
+  EXPECT_TRUE(m.evaluate(Eigen::Vector3d(100, 100, nan)).array().isNaN().all());
   for (SimdLevel level : {SimdLevel::Baseline, SimdLevel::Avx2, SimdLevel::Avx512}) {
     if (!Corrector::supports(level)) continue;
     Corrector forced(m, level);

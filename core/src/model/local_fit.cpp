@@ -145,6 +145,7 @@ double meanNearestNeighbourDistance(const std::vector<Eigen::Vector3d>& pts) {
 int localWeights(const LocalModel& m, const Eigen::Vector3d& p, std::size_t boxes[8], double weights[8]) {
   // The reading as its nearest point of the grid; per axis its cell and the neighbour on
   // the side of the cell it lies in (with overlap < 0.5 no other box reaches it).
+  if (!p.allFinite()) return 0;  // no box: the callers answer NaN
   Eigen::Vector3d x;
   int first[3], count[3];
   for (int a = 0; a < 3; ++a) {

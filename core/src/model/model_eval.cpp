@@ -5,6 +5,8 @@
 #include "fieldcal/base/rotation.h"
 #include "fieldcal/model/local_fit.h"
 
+#include <limits>
+
 namespace fieldcal {
 
 Eigen::Vector3d Model::evaluate(const Eigen::Vector3d& p) const {
@@ -13,6 +15,7 @@ Eigen::Vector3d Model::evaluate(const Eigen::Vector3d& p) const {
     std::size_t boxes[8];
     double weights[8];
     const int k = localWeights(*local, p, boxes, weights);
+    if (k == 0) return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
     Eigen::Vector3d blended = Eigen::Vector3d::Zero();
     for (int i = 0; i < k; ++i) blended += weights[i] * evaluateLocalBox(*this, boxes[i], p);
     return blended;
@@ -33,6 +36,7 @@ Eigen::Quaterniond Model::evaluateRotation(const Eigen::Vector3d& p) const {
     std::size_t boxes[8];
     double weights[8];
     const int k = localWeights(*local, p, boxes, weights);
+    if (k == 0) return Eigen::Quaterniond(Eigen::Vector4d::Constant(std::numeric_limits<double>::quiet_NaN()));
     Eigen::Vector3d g = Eigen::Vector3d::Zero();
     for (int i = 0; i < k; ++i) g += weights[i] * evaluateLocalBoxRotation(*this, boxes[i], p);
     return orientation->reference * rotationExp(g);

@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <new>
 #include <stdexcept>
 #include <string>
@@ -269,7 +270,9 @@ struct Corrector::Impl {
     std::size_t boxes[8];
     double weights[8];
     const int k = localWeights(*model.local, Eigen::Vector3d(x, y, z), boxes, weights);
-    double o[3] = {0, 0, 0};
+    // A reading that is not finite has no box: NaN out, as the global sum gives.
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    double o[3] = {k ? 0.0 : nan, k ? 0.0 : nan, k ? 0.0 : nan};
     for (int i = 0; i < k; ++i) {
       const std::size_t b = boxes[i];
       const std::size_t at = runs->offset[b];

@@ -76,7 +76,8 @@ LocalFitResult fitLocal(const LocalNodes& nodes, const FitOptions& options,
 // The blending weights of `local` at `p`: the boxes with a non-zero weight (at most 8
 // when overlap < 0.5) and their Shepard-normalised weights, which sum to 1. Returns the
 // count. The reading is weighted as its nearest point in the grid, so the weights never
-// all vanish and a reading outside is corrected by the boundary boxes.
+// all vanish and a reading outside is corrected by the boundary boxes; 0 only for a
+// reading that is not finite.
 int localWeights(const LocalModel& local, const Eigen::Vector3d& p, std::size_t boxes[8], double weights[8]);
 
 // The index of box (i, j, k).
