@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -503,7 +504,8 @@ void readLocal(const Reader& rd, const json& j, int version, std::size_t n, Cali
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Vector3d& p = m.centers[i];
     int cellOf[3];
-    for (int a = 0; a < 3; ++a) cellOf[a] = int(std::floor((p[a] - l.origin[a]) / l.cell[a]));
+    for (int a = 0; a < 3; ++a)  // clamped before the cast: a centre far off the grid is no UB
+      cellOf[a] = int(std::clamp(std::floor((p[a] - l.origin[a]) / l.cell[a]), -2.0, double(l.dims[size_t(a)]) + 1));
     for (int dk = -1; dk <= 1; ++dk)
       for (int dj = -1; dj <= 1; ++dj)
         for (int di = -1; di <= 1; ++di) {

@@ -64,7 +64,7 @@ void forBoxesContaining(const LocalModel& m, const Eigen::Vector3d& p, F&& f) {
   int range[3][2];
   for (int a = 0; a < 3; ++a) {
     const double u = (p[a] - m.origin[a]) / m.cell[a];
-    const int i = int(std::floor(u));
+    const int i = int(std::clamp(std::floor(u), -2.0, double(m.dims[size_t(a)]) + 1));
     range[a][0] = std::max(0, i - 1);
     range[a][1] = std::min(m.dims[size_t(a)] - 1, i + 1);
   }
