@@ -1,5 +1,7 @@
 #include "busy_indicator.h"
 
+#include <algorithm>
+
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QProgressBar>
@@ -14,14 +16,14 @@ BusyIndicator::BusyIndicator(Document* document, QWidget* parent) : QWidget(pare
   layout->setContentsMargins(0, 0, 0, 0);
   label_ = new QLabel(this);
   bar_ = new QProgressBar(this);
-  bar_->setRange(0, 0);  // no fraction to show: core's fit reports no progress
+  bar_->setRange(0, 0);  // busy until core reports how much work there is
   bar_->setMaximumWidth(120);
   bar_->setMaximumHeight(14);
   bar_->setTextVisible(false);
   cancel_ = new QToolButton(this);
   cancel_->setObjectName(QStringLiteral("cancelLongJob"));
   cancel_->setText(tr("Cancel"));
-  cancel_->setToolTip(tr("Stop waiting: an export writes nothing, a model choice goes back to the shown model"));
+  cancel_->setToolTip(tr("Stop: an export writes nothing, a model choice goes back to the shown model"));
   layout->addWidget(label_);
   layout->addWidget(bar_);
   layout->addWidget(cancel_);
@@ -30,6 +32,8 @@ BusyIndicator::BusyIndicator(Document* document, QWidget* parent) : QWidget(pare
   delay_.setInterval(kShowDelayMs);
   connect(&delay_, &QTimer::timeout, this, [this] { setVisible(!activity().isEmpty()); });
   connect(cancel_, &QToolButton::clicked, this, &BusyIndicator::cancel);
+  poll_.setInterval(kPollMs);
+  connect(&poll_, &QTimer::timeout, this, &BusyIndicator::showProgress);
   connect(doc_, &Document::busyChanged, this, &BusyIndicator::update);
   connect(doc_, &Document::exportStarted, this, &BusyIndicator::update);
   connect(doc_, &Document::exportFinished, this, &BusyIndicator::update);
@@ -48,10 +52,31 @@ void BusyIndicator::update() {
   label_->setText(what);
   if (what.isEmpty()) {
     delay_.stop();
+    poll_.stop();
     setVisible(false);
-  } else if (!isVisible() && !delay_.isActive()) {
-    delay_.start();
+  } else {
+    if (!isVisible() && !delay_.isActive()) delay_.start();
+    if (!poll_.isActive()) poll_.start();
   }
+  showProgress();
+}
+
+void BusyIndicator::showProgress() {
+  const bool exporting = doc_->exportRunning();
+  if (!exporting && !doc_->choosing()) {
+    bar_->setRange(0, 0);
+    bar_->setToolTip(QString());
+    return;
+  }
+  const JobProgress::State p = exporting ? doc_->exportProgress() : doc_->fitProgress();
+  if (p.total == 0) {
+    bar_->setRange(0, 0);
+    bar_->setToolTip(QString());
+    return;
+  }
+  bar_->setRange(0, int(p.total));
+  bar_->setValue(int(std::min(p.done, p.total)));
+  bar_->setToolTip(tr("%1 of %2: %3").arg(p.done).arg(p.total).arg(p.what));
 }
 
 void BusyIndicator::cancel() {

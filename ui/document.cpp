@@ -130,6 +130,8 @@ std::shared_ptr<const FitState> runFit(const FitJob& job) {
     state->recommended = std::move(rec);
     state->fit = std::move(fit);
     state->corrector = std::move(corrector);
+  } catch (const FitCancelled&) {
+    state->error = Document::tr("The fit was cancelled.");  // superseded: never shown
   } catch (const std::exception& e) {
     state->error = inGuiWords(e);
   }
@@ -200,7 +202,10 @@ Document::Document(QObject* parent) : QObject(parent) {
 }
 
 Document::~Document() {
-  // The tasks hold their inputs by shared_ptr, but their watchers must not outlive us.
+  // The tasks hold their inputs by shared_ptr, but their watchers must not outlive us: a
+  // choice still running stops at its next unit of work rather than run to its end.
+  if (fitProgress_) fitProgress_->cancel = true;
+  if (exportProgress_) exportProgress_->cancel = true;
   fitWatcher_.waitForFinished();
   curvesWatcher_.waitForFinished();
   trustWatcher_.waitForFinished();
@@ -382,6 +387,12 @@ std::shared_ptr<const FitState> Document::reusable(const std::shared_ptr<const F
 void Document::requestFit() {
   if (!problem_) return;
   ++generation_;
+  // A running fit of another request or snapshot would only be dropped when it ends:
+  // stop it now (core stops at its next unit of work). One of the same request (only the
+  // tracks changed) runs on, its fit is reused.
+  if (fitRunning_ && fitProgress_ &&
+      (runningRequest_ != spec_ || runningSnapshotRevision_ != snapshotRevision_))
+    fitProgress_->cancel = true;
   if (!fitRunning_) startFit();
   updateBusy();
 }
@@ -400,6 +411,10 @@ void Document::startFit() {
   job.options = recommendOptions(spec_.method != R2Method::Fixed);
   job.reuse = carryOver_ ? carryOver_ : reusable(fitState_);
   carryOver_.reset();
+  fitProgress_ = std::make_shared<JobProgress>();
+  JobProgress::attach(fitProgress_, job.options);
+  runningRequest_ = spec_;
+  runningSnapshotRevision_ = snapshotRevision_;
   emit fitStarted(generation_);
   fitWatcher_.setFuture(QtConcurrent::run([job]() { return runFit(job); }));
 }

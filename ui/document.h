@@ -11,8 +11,10 @@
 #include <QObject>
 #include <QString>
 
+#include <atomic>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <optional>
 
 #include "fieldcal/io/calibration.h"
@@ -77,6 +79,41 @@ struct ExportRequest {
 struct ExportOutcome {
   std::optional<Calibration> calibration;
   QString error;
+};
+
+// The progress of one background job that chooses (a fit or an export), as core's
+// recommendFit reports it (select/progress.h), and its cancel flag. The pool thread
+// writes it (report() holds a lock only to copy a few numbers and a short text, so it
+// never waits on the GUI); the GUI thread reads it (the status bar's timer, the tests).
+class JobProgress {
+ public:
+  struct State {
+    std::size_t done = 0, total = 0;  // units of work; total 0 until core reports one
+    std::size_t reports = 0;          // how many times core reported
+    QString what;                     // the step just done
+  };
+  void report(const Progress& p) {
+    const QString what = QString::fromStdString(p.what);
+    std::lock_guard<std::mutex> lock(mutex_);
+    state_.done = p.done;
+    state_.total = p.total;
+    ++state_.reports;
+    state_.what = what;
+  }
+  State state() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return state_;
+  }
+  // The options' progress callback and cancel flag, both into this (kept alive by them).
+  static void attach(const std::shared_ptr<JobProgress>& job, RecommendOptions& options) {
+    options.progress = [job](const Progress& p) { job->report(p); };
+    options.cancel = &job->cancel;
+  }
+  std::atomic<bool> cancel{false};
+
+ private:
+  mutable std::mutex mutex_;
+  State state_;
 };
 
 class Document : public QObject {
@@ -205,15 +242,25 @@ class Document : public QObject {
   bool exportCalibration(const QString& path, QString* error);
   // The same in the background (File > Export Calibration, the close's Save): returns at
   // once (false when an export is already running) and emits exportStarted, then
-  // exportFinished. cancelExport() makes it write nothing; the computation itself runs to
-  // its end on the pool (core's fit cannot be interrupted), its result dropped.
+  // exportFinished. cancelExport() makes it write nothing and stops its computation at
+  // core's next unit of work.
   bool startExport(const QString& path);
   void cancelExport();
   bool exportRunning() const { return exportRunning_; }
   bool lastExportCancelled() const { return exportCancelled_; }
   // Cancels the running fit of a choice (e.g. Best model): the specification goes back to
-  // the one the shown fit answers, with its modified state; false when there is none.
+  // the one the shown fit answers, with its modified state, and the choice stops at core's
+  // next unit of work; false when there is none. (Any running fit that a newer request
+  // makes useless is stopped so too.)
   bool cancelFit();
+  // The progress of the latest fit and export started (state() all zero before the first;
+  // a fit that chooses nothing reports none).
+  JobProgress::State fitProgress() const { return fitProgress_ ? fitProgress_->state() : JobProgress::State{}; }
+  JobProgress::State exportProgress() const {
+    return exportProgress_ ? exportProgress_->state() : JobProgress::State{};
+  }
+  // The latest fit's own record, which stays that job's after another starts (tests).
+  std::shared_ptr<const JobProgress> fitJob() const { return fitProgress_; }
   // Whether the running fit chooses something (method not fixed): the long ones.
   bool choosing() const { return fitRunning_ && spec_.method != R2Method::Fixed; }
   bool exportCorrectedTracks(const QString& path, QString* error) const;
@@ -285,6 +332,10 @@ class Document : public QObject {
   std::shared_ptr<const FitState> carryOver_;
 
   QFutureWatcher<std::shared_ptr<const FitState>> fitWatcher_;
+  // The running (or last) fit's progress and cancel flag, and what it was started for.
+  std::shared_ptr<JobProgress> fitProgress_;
+  ModelSpec runningRequest_;
+  quint64 runningSnapshotRevision_ = 0;
   QFutureWatcher<CurvesOutcome> curvesWatcher_;
   bool curvesRunning_ = false;
 
@@ -303,6 +354,7 @@ class Document : public QObject {
   QString exportPath_;
   ModelSpec exportSpec_;
   QFutureWatcher<ExportOutcome> exportWatcher_;
+  std::shared_ptr<JobProgress> exportProgress_;
 
   // What an edit replaced while the shown fit answered it (cancelFit restores it).
   struct BeforeEdit {

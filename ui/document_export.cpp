@@ -102,6 +102,8 @@ bool Document::startExport(const QString& path) {
   exportPath_ = path;
   exportSpec_ = r.spec;
   emit exportStarted(path);
+  exportProgress_ = std::make_shared<JobProgress>();
+  JobProgress::attach(exportProgress_, r.options);
   const ExportJob job{r.problem, r.reuse, r.spec, r.options, r.tracks, r.unit, r.sourcePath, r.sourceSha};
   exportWatcher_.setFuture(QtConcurrent::run([job]() {
     ExportOutcome out;
@@ -113,7 +115,9 @@ bool Document::startExport(const QString& path) {
 }
 
 void Document::cancelExport() {
-  if (exportRunning_) exportCancelled_ = true;
+  if (!exportRunning_) return;
+  exportCancelled_ = true;
+  if (exportProgress_) exportProgress_->cancel = true;  // the refit stops early too
 }
 
 void Document::onExportDone() {

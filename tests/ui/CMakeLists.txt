@@ -64,6 +64,7 @@ fieldcal_ui_test(test_session_truth DISPLAY)
 fieldcal_ui_test(test_gui_export DISPLAY)
 fieldcal_ui_test(test_parameter_slider DISPLAY)
 fieldcal_ui_test(test_background_jobs DISPLAY)
+fieldcal_ui_test(test_fit_progress)
 
 # Smoke test of the real executable on the bundled sample site (the README's main job
 # without a display): opens the sample, renders the whole window, writes the PNG, exits 0.
