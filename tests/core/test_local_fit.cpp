@@ -17,6 +17,7 @@
 #include "fieldcal/io/snapshot_problem.h"
 #include "fieldcal/model/fit.h"
 #include "fieldcal/model/local_fit.h"
+#include "fieldcal/model/model_options.h"
 #include "fieldcal/runtime/corrector.h"
 #include "fieldcal/select/local_recommended.h"
 #include "fieldcal/select/recommended_fit.h"
@@ -315,4 +316,31 @@ TEST(LocalFit, MeasuredSetsHeldOutAsTheGlobalFit) {
     EXPECT_LE(std::sqrt(sl), 1.02 * std::sqrt(sg)) << c.folder << ": local " << std::sqrt(sl / double(s.nodes.size()))
                                                    << " global " << std::sqrt(sg / double(s.nodes.size()));
   }
+}
+
+// recommendFit itself (the desktop app's entry point) routes a problem past the dense limit
+// to the local fit; orientations it cannot carry from a FitProblem are said to pass through.
+TEST(LocalFit, RecommendFitRoutesPastTheDenseLimit) {
+  const Snapshot s = withOrientations(latticeSnapshot(18, 17, 17, 0.1, 9));
+  ASSERT_GT(s.nodes.size(), kDenseFitLimit);
+  ModelSpec spec = recommendedSpec();
+  ModelOptions mo;
+  mo.r2 = "600";
+  ASSERT_EQ(applyModelOptions(mo, spec), "");
+  const RecommendedFit r = recommendFit(makeFitProblem(s), spec);
+  ASSERT_TRUE(r.fit.model.local.has_value());
+  EXPECT_FALSE(r.fit.model.orientation.has_value());
+  bool said = false;
+  for (const auto& n : r.notes) said |= n.find("orientations pass through") != std::string::npos;
+  EXPECT_TRUE(said);
+  Corrector c(r.fit.model);
+  double worst = 0;
+  for (const auto& n : s.nodes) worst = std::max(worst, (c.correct(n.measPos) - n.truePos).norm());
+  EXPECT_LT(worst, 1e-6);
+  // From the snapshot (the command line's path) the orientations are fitted too.
+  const RecommendedFit full = recommendLocalFit(localNodesOf(s), spec);
+  ASSERT_TRUE(full.fit.model.orientation.has_value());
+  EXPECT_LT(angleBetween(full.fit.model.evaluateRotation(s.nodes[100].measPos),
+                         (*s.nodes[100].trueQuat * s.nodes[100].measQuat->conjugate()).normalized()),
+            1e-8);
 }
