@@ -2,8 +2,8 @@
 // nodes (8 x 8 x 7), so every path of the dense solver that serves real snapshots is
 // checked against the long-double full-pivoting reference (dense_reference.h) and Rippa's
 // closed forms against brute-force refits. ctest runs these tests twice: with LAPACK
-// (projected Cholesky, or LDL^T for the indefinite multiquadric without a tail) and with
-// FIELDCAL_NO_LAPACK=1 (Eigen's LLT and LU), and CI once more in a build without LAPACK.
+// (dpotrf) and with FIELDCAL_NO_LAPACK=1 (Eigen's LLT), and CI once more in a build
+// without LAPACK.
 #include <gtest/gtest.h>
 
 #include "brute_force.h"
@@ -25,12 +25,13 @@ struct LargeCase {
   double smoothing;  // lambda, in units of |phi(h)|
 };
 
-// One case per solver path: projected Cholesky with a linear tail (HMQ, r, r^3 with
-// smoothing), with no tail at all (RMQ is positive definite), and the symmetric
-// indefinite factorisation (HMQ without a tail).
+// One case per solver path that a fit takes: projected Cholesky with a tail (HMQ, r, r^3
+// with smoothing) and with no tail at all (RMQ is positive definite), and the bordered
+// Cholesky of an order-1 kernel without a tail (HMQ). The symmetric indefinite fallback
+// is checked directly in test_saddle_solver.cpp.
 const LargeCase kCases[] = {
     {"hmq displacement linear", Kernel::hmq(), Target::Displacement, PolyTail::Linear, 1.0, 0.0},
-    {"hmq position none (indefinite)", Kernel::hmq(), Target::Position, PolyTail::None, 1.0, 0.0},
+    {"hmq position none (bordered)", Kernel::hmq(), Target::Position, PolyTail::None, 1.0, 0.0},
     {"rmq displacement none", Kernel::rmq(), Target::Displacement, PolyTail::None, 1.0, 0.0},
     {"r3 displacement linear smoothed", Kernel::polyharmonic(3), Target::Displacement, PolyTail::Linear, 0.0, 0.3},
     {"r displacement constant", Kernel::polyharmonic(1), Target::Displacement, PolyTail::Constant, 0.0, 0.0},

@@ -196,14 +196,11 @@ void refillSystem(const std::vector<Eigen::Vector3d>& measured, const FitOptions
   matrix = std::move(sys.matrix);
 }
 
-bool tailCoversKernelOrder(const Kernel& k, PolyTail tail) {
-  // The order of conditional positive definiteness: ceil(mu) for the multiquadric with
-  // mu > 0, 0 (positive definite) for mu < 0, (k + 1) / 2 for r^k; a tail of degree d
-  // covers order d + 1.
-  int order = 0;
-  if (k.family == KernelFamily::Polyharmonic) order = (int(k.exponent) + 1) / 2;
-  else if (k.exponent > 0) order = int(std::ceil(k.exponent));
-  return int(tail) + 1 >= order;
+int conditionalOrder(const Kernel& k) {
+  // ceil(mu) for the multiquadric with mu > 0, 0 (positive definite) for mu < 0,
+  // (k + 1) / 2 for r^k (Micchelli 1986).
+  if (k.family == KernelFamily::Polyharmonic) return (int(k.exponent) + 1) / 2;
+  return k.exponent > 0 ? int(std::ceil(k.exponent)) : 0;
 }
 
 Eigen::MatrixXd assembleTargets(const std::vector<Eigen::Vector3d>& measured,
@@ -375,7 +372,7 @@ FitResult FitProblem::fit(const FitOptions& o) const {
   }
   // In place: one N x N matrix besides dist2.
   detail::SaddleSolver solver(std::move(sys.matrix), n, o.kernel.definitenessSign(),
-                              detail::tailCoversKernelOrder(o.kernel, o.poly), refill);
+                              detail::conditionalOrder(o.kernel), refill);
   Eigen::MatrixXd Z = solver.solve(Y);  // one factorisation, all right-hand sides
   Eigen::MatrixXd X = sys.scale.asDiagonal() * Z;
   const double rcond = solver.rcond();
@@ -524,7 +521,7 @@ SystemInverse FitProblem::invert(const FitOptions& o) const {
   Eigen::MatrixXd Y = detail::assembleTargets(measured_, truth_, o.target, m);
   // In place: no second N x N matrix.
   detail::SaddleSolver solver(std::move(sys.matrix), long(size()), o.kernel.definitenessSign(),
-                              detail::tailCoversKernelOrder(o.kernel, o.poly), refill);
+                              detail::conditionalOrder(o.kernel), refill);
   if (!(solver.rcond() >= detail::kMinRcond))
     throw FitError("the interpolation system is singular or too ill-conditioned");
   SystemInverse inv;

@@ -39,10 +39,10 @@ void assembleSystem(const std::vector<Eigen::Vector3d>& measured, const FitOptio
 void refillSystem(const std::vector<Eigen::Vector3d>& measured, const FitOptions& options,
                   const Eigen::Matrix3Xd& tailAxes, Eigen::MatrixXd& matrix);
 
-// Whether the tail's degree covers the kernel's order of conditional positive
-// definiteness, so that s * A is positive definite on the null space of P^T and the
-// projected system can be factorised by Cholesky (saddle_solver.h).
-bool tailCoversKernelOrder(const Kernel& kernel, PolyTail tail);
+// The kernel's order of conditional positive definiteness: s * A is positive definite on
+// the vectors orthogonal to the polynomials of degree < order (0: positive definite). It
+// picks the solver's path (saddle_solver.h).
+int conditionalOrder(const Kernel& kernel);
 
 // Right-hand sides (N + m) x 3: the targets, then zeros for the side conditions.
 Eigen::MatrixXd assembleTargets(const std::vector<Eigen::Vector3d>& measured,

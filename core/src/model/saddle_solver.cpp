@@ -113,7 +113,7 @@ bool lapackAvailable() {
   return kBuiltWithLapack && !off;
 }
 
-SaddleSolver::SaddleSolver(Eigen::MatrixXd matrix, Eigen::Index n, int sign, bool projectable,
+SaddleSolver::SaddleSolver(Eigen::MatrixXd matrix, Eigen::Index n, int sign, int kernelOrder,
                            const std::function<void(Eigen::MatrixXd&)>& refill)
     : storage_(std::move(matrix)), n_(n), m_(storage_.rows() - n), sign_(sign < 0 ? -1 : 1) {
   if (storage_.rows() != storage_.cols() || n_ < 0 || m_ < 0)
@@ -125,7 +125,16 @@ SaddleSolver::SaddleSolver(Eigen::MatrixXd matrix, Eigen::Index n, int sign, boo
     singular_ = true;
     return;
   }
-  if (!(projectable && factorProjected())) factorIndefinite(refill);
+  const int tailDegree = m_ == 0 ? -1 : m_ == 1 ? 0 : 1;
+  bool factored = false;
+  if (kernelOrder <= tailDegree + 1) {
+    path_ = SolverPath::ProjectedCholesky;
+    factored = factorProjected(storage_.bottomLeftCorner(m_, n_).transpose());
+  } else if (kernelOrder == 1 && m_ == 0) {
+    path_ = SolverPath::BorderedCholesky;
+    factored = factorProjected(Eigen::MatrixXd::Ones(n_, 1)) && finishBordered();
+  }
+  if (!factored) factorIndefinite(refill);
   if (singular_) return;
   const double inverseNorm =
       inverseNorm1Estimate(N, [this](const Eigen::VectorXd& b) -> Eigen::VectorXd { return solve(b); });
@@ -133,39 +142,45 @@ SaddleSolver::SaddleSolver(Eigen::MatrixXd matrix, Eigen::Index n, int sign, boo
   if (!std::isfinite(rcond_)) rcond_ = 0.0;
 }
 
-bool SaddleSolver::factorProjected() {
-  path_ = SolverPath::ProjectedCholesky;
-  const Eigen::Index n = n_, m = m_, k = n - m;
+bool SaddleSolver::householder(const Eigen::MatrixXd& P) {
+  const Eigen::Index n = P.rows(), p = P.cols();
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr(P);
+  const Eigen::MatrixXd& F = qr.matrixQR();
+  R_ = F.topRows(p).triangularView<Eigen::Upper>();
+  const double rmax = R_.diagonal().cwiseAbs().maxCoeff();
+  if (!(R_.diagonal().cwiseAbs().minCoeff() > 1e-13 * rmax)) return false;
+  // V: unit lower trapezoidal; T: the upper triangular factor with Q = I - V T V^T
+  // (LAPACK's dlarft, forward and columnwise).
+  V_ = Eigen::MatrixXd::Zero(n, p);
+  T_ = Eigen::MatrixXd::Zero(p, p);
+  for (Eigen::Index j = 0; j < p; ++j) {
+    V_(j, j) = 1.0;
+    V_.col(j).tail(n - j - 1) = F.col(j).tail(n - j - 1);
+    const double tau = qr.hCoeffs()(j);
+    T_(j, j) = tau;
+    if (j > 0) {
+      const Eigen::VectorXd w = V_.leftCols(j).transpose() * V_.col(j);
+      const Eigen::VectorXd tw = T_.topLeftCorner(j, j).triangularView<Eigen::Upper>() * w;
+      T_.col(j).head(j) = -tau * tw;
+    }
+  }
+  return true;
+}
+
+bool SaddleSolver::factorProjected(const Eigen::MatrixXd& P) {
+  const Eigen::Index n = n_, p = P.cols(), k = n - p;
+  p_ = p;
   if (k <= 0) return false;
-  if (m > 0) {
-    Eigen::HouseholderQR<Eigen::MatrixXd> qr(storage_.bottomLeftCorner(m, n).transpose());
-    const Eigen::MatrixXd& F = qr.matrixQR();
-    R_ = F.topRows(m).triangularView<Eigen::Upper>();
-    const double rmax = R_.diagonal().cwiseAbs().maxCoeff();
-    if (!(R_.diagonal().cwiseAbs().minCoeff() > 1e-13 * rmax)) {  // P^T c = 0 is degenerate
+  if (p > 0) {
+    if (!householder(P)) {  // P^T c = 0 is degenerate: so is M
       singular_ = true;
       return true;
-    }
-    // V: unit lower trapezoidal; T: the upper triangular factor with Q = I - V T V^T
-    // (LAPACK's dlarft, forward and columnwise).
-    V_ = Eigen::MatrixXd::Zero(n, m);
-    T_ = Eigen::MatrixXd::Zero(m, m);
-    for (Eigen::Index j = 0; j < m; ++j) {
-      V_(j, j) = 1.0;
-      V_.col(j).tail(n - j - 1) = F.col(j).tail(n - j - 1);
-      const double tau = qr.hCoeffs()(j);
-      T_(j, j) = tau;
-      if (j > 0) {
-        const Eigen::VectorXd w = V_.leftCols(j).transpose() * V_.col(j);
-        const Eigen::VectorXd tw = T_.topLeftCorner(j, j).triangularView<Eigen::Upper>() * w;
-        T_.col(j).head(j) = -tau * tw;
-      }
     }
     touched_ = true;
     congruence(storage_.topLeftCorner(n, n), V_, T_, lapack_);  // W = Q^T A Q
   }
   touched_ = true;
-  auto G = storage_.block(m, m, k, k);
+  auto G = storage_.block(p, p, k, k);
   if (sign_ < 0) G.triangularView<Eigen::Lower>() = -G;
   if (lapack_) {
     const int kk = lapackInt(k), lda = lapackInt(size());
@@ -182,8 +197,34 @@ bool SaddleSolver::factorProjected() {
   return true;
 }
 
+// A x = b with W = Q^T A Q = [w11 w21^T; w21 W22] (Q: the reflector of the constants)
+// by the Schur complement of W22: z = W22^-1 w21, schur = w11 - w21^T z.
+bool SaddleSolver::finishBordered() {
+  const Eigen::Index k = n_ - 1;
+  const Eigen::MatrixXd w21 = storage_.block(1, 0, k, 1);
+  z_ = applyProjectedInverse(w21).col(0);
+  schur_ = storage_(0, 0) - w21.col(0).dot(z_);
+  if (!std::isfinite(schur_) || !z_.allFinite() || schur_ == 0.0) singular_ = true;
+  return true;
+}
+
+Eigen::MatrixXd SaddleSolver::applyProjectedInverse(Eigen::MatrixXd x) const {
+  const Eigen::Index k = n_ - p_;
+  if (lapack_) {
+    const int kk = int(k), nrhs = lapackInt(x.cols()), lda = int(size()), ldb = int(k);
+    int info = 0;
+    dpotrs_("L", &kk, &nrhs, storage_.data() + p_ * size() + p_, &lda, x.data(), &ldb, &info, 1);
+    if (info != 0) x.setConstant(kNaN);
+  } else {
+    x = llt_->solve(x);
+  }
+  if (sign_ < 0) x = -x;
+  return x;
+}
+
 void SaddleSolver::factorIndefinite(const std::function<void(Eigen::MatrixXd&)>& refill) {
   path_ = SolverPath::SymmetricIndefinite;
+  llt_.reset();
   V_.resize(0, 0);
   T_.resize(0, 0);
   R_.resize(0, 0);
@@ -210,7 +251,12 @@ void SaddleSolver::factorIndefinite(const std::function<void(Eigen::MatrixXd&)>&
 
 Eigen::MatrixXd SaddleSolver::solve(const Eigen::MatrixXd& rhs) const {
   if (singular_ || rhs.rows() != size()) return Eigen::MatrixXd::Constant(size(), rhs.cols(), kNaN);
-  return path_ == SolverPath::ProjectedCholesky ? solveProjected(rhs) : solveIndefinite(rhs);
+  switch (path_) {
+    case SolverPath::ProjectedCholesky: return solveProjected(rhs);
+    case SolverPath::BorderedCholesky: return solveBordered(rhs);
+    case SolverPath::SymmetricIndefinite: break;
+  }
+  return solveIndefinite(rhs);
 }
 
 // With Q^T b1 = [beta1; beta2] and c = Q [a; u]: the side conditions give R^T a = b2,
@@ -224,15 +270,7 @@ Eigen::MatrixXd SaddleSolver::solveProjected(const Eigen::MatrixXd& rhs) const {
   Eigen::MatrixXd u = beta.bottomRows(k);
   const auto W21 = storage_.block(m, 0, k, m);  // W12 = W21^T: only the lower triangle is kept
   if (m > 0) u.noalias() -= W21 * a;
-  if (lapack_) {
-    const int kk = int(k), nrhs = int(cols), lda = int(size()), ldb = int(k);
-    int info = 0;
-    dpotrs_("L", &kk, &nrhs, storage_.data() + m * size() + m, &lda, u.data(), &ldb, &info, 1);
-    if (info != 0) return Eigen::MatrixXd::Constant(size(), cols, kNaN);
-  } else {
-    u = llt_->solve(u);
-  }
-  if (sign_ < 0) u = -u;
+  u = applyProjectedInverse(std::move(u));
   Eigen::MatrixXd out(size(), cols);
   if (m > 0) {
     Eigen::MatrixXd t = beta.topRows(m);
@@ -244,6 +282,20 @@ Eigen::MatrixXd SaddleSolver::solveProjected(const Eigen::MatrixXd& rhs) const {
   out.middleRows(m, k) = u;
   auto c = out.topRows(n);
   if (m > 0) c.noalias() -= V_ * (T_ * (V_.transpose() * c));
+  return out;
+}
+
+Eigen::MatrixXd SaddleSolver::solveBordered(const Eigen::MatrixXd& rhs) const {
+  const Eigen::Index n = n_, k = n - 1;
+  Eigen::MatrixXd beta = rhs;
+  beta.noalias() -= V_ * (T_.transpose() * (V_.transpose() * beta));  // Q^T b
+  const Eigen::RowVectorXd alpha = (beta.row(0) - z_.transpose() * beta.bottomRows(k)) / schur_;
+  Eigen::MatrixXd r = beta.bottomRows(k);
+  r.noalias() -= storage_.block(1, 0, k, 1) * alpha;
+  Eigen::MatrixXd out(n, rhs.cols());
+  out.row(0) = alpha;
+  out.bottomRows(k) = applyProjectedInverse(std::move(r));
+  out.noalias() -= V_ * (T_ * (V_.transpose() * out));  // c = Q [alpha; u]
   return out;
 }
 
@@ -263,9 +315,9 @@ Eigen::MatrixXd SaddleSolver::takeKernelInverse() {
     storage_.setConstant(kNaN);
     return release();
   }
-  if (path_ == SolverPath::ProjectedCholesky) {
-    const Eigen::Index k = n - m;
-    auto G = storage_.block(m, m, k, k);
+  if (path_ != SolverPath::SymmetricIndefinite) {
+    const Eigen::Index p = p_, k = n - p;
+    auto G = storage_.block(p, p, k, k);
     if (lapack_) {
       const int kk = int(k), lda = int(N);
       int info = 0;
@@ -277,9 +329,15 @@ Eigen::MatrixXd SaddleSolver::takeKernelInverse() {
       G = inv;
     }
     if (sign_ < 0) G.triangularView<Eigen::Lower>() = -G;
-    storage_.topRows(m).setZero();
-    storage_.leftCols(m).setZero();
-    // Q [0 0; 0 G^-1] Q^T, then both triangles for the callers' arbitrary blocks.
+    storage_.topRows(p).setZero();
+    storage_.leftCols(p).setZero();
+    if (path_ == SolverPath::BorderedCholesky) {  // W^-1 by blocks, from the Schur complement
+      G.selfadjointView<Eigen::Lower>().rankUpdate(z_, 1.0 / schur_);
+      storage_(0, 0) = 1.0 / schur_;
+      storage_.block(1, 0, k, 1) = -z_ / schur_;
+    }
+    // Q W^-1 Q^T (the projected path: W^-1 restricted to c is [0 0; 0 G^-1]), then both
+    // triangles for the callers' arbitrary blocks.
     congruence(storage_.topLeftCorner(n, n), V_, T_.transpose(), lapack_);
     symmetrizeFromLower(storage_.topLeftCorner(n, n));
   } else if (lapack_) {

@@ -11,10 +11,14 @@
 // needs the kernel block of M^-1, which is Z G^-1 Z^T = Q [0 0; 0 G^-1] Q^T: a Cholesky
 // inverse (dpotri) and one congruence, n^3 flops in all where LU and its inverse took 2 n^3.
 //
-// Other systems (the multiquadric without a tail, whose matrix is indefinite, or a
-// projected block that is not numerically positive definite) are factorised as symmetric
-// indefinite, LDL^T with Bunch-Kaufman pivoting (dsytrf), or Eigen's partial-pivoting LU
-// without LAPACK.
+// A kernel of order 1 without a tail (Hardy's multiquadric as the paper fits it, r) has an
+// indefinite A with one positive eigenvalue; with Q the reflector of the constants, s A
+// is positive definite on the other n - 1 directions: Cholesky there and a scalar Schur
+// complement ("bordered").
+//
+// Other systems (a higher order than the tail covers, or a projected block that is not
+// numerically positive definite) are factorised as symmetric indefinite, LDL^T with
+// Bunch-Kaufman pivoting (dsytrf), or Eigen's partial-pivoting LU without LAPACK.
 //
 // The condition number reported is that of M itself (1-norm, Hager-Higham estimate, the
 // algorithm of LAPACK's dgecon/dsycon): the same quantity for every path, so thresholds
@@ -43,6 +47,7 @@ bool lapackAvailable();
 
 enum class SolverPath {
   ProjectedCholesky,   // Cholesky of Z^T (s A) Z
+  BorderedCholesky,    // order 1, no tail: Cholesky off the constants, a scalar Schur complement
   SymmetricIndefinite  // LDL^T (LAPACK) or partial-pivoting LU (Eigen)
 };
 
@@ -53,7 +58,7 @@ class SaddleSolver {
   // the tail covers the kernel's order, so Cholesky of the projected block is tried.
   // `refill` assembles the system again into its argument: the projection overwrites the
   // kernel block, so the indefinite fallback needs it afresh.
-  SaddleSolver(Eigen::MatrixXd matrix, Eigen::Index n, int sign, bool projectable,
+  SaddleSolver(Eigen::MatrixXd matrix, Eigen::Index n, int sign, int kernelOrder,
                const std::function<void(Eigen::MatrixXd&)>& refill);
   SaddleSolver(const SaddleSolver&) = delete;  // the Eigen factorisations refer into storage_
   SaddleSolver& operator=(const SaddleSolver&) = delete;
@@ -70,14 +75,19 @@ class SaddleSolver {
   Eigen::MatrixXd release();
 
  private:
-  bool factorProjected();
+  bool householder(const Eigen::MatrixXd& P);        // V_, T_, R_ of P = Q [R; 0]
+  bool factorProjected(const Eigen::MatrixXd& P);    // Cholesky of s W[p:, p:], p = P.cols()
+  bool finishBordered();
   void factorIndefinite(const std::function<void(Eigen::MatrixXd&)>& refill);
+  Eigen::MatrixXd applyProjectedInverse(Eigen::MatrixXd x) const;  // W[p:, p:]^-1 x
   Eigen::MatrixXd solveProjected(const Eigen::MatrixXd& rhs) const;
+  Eigen::MatrixXd solveBordered(const Eigen::MatrixXd& rhs) const;
   Eigen::MatrixXd solveIndefinite(const Eigen::MatrixXd& rhs) const;
   Eigen::Index size() const { return n_ + m_; }
 
   Eigen::MatrixXd storage_;
   Eigen::Index n_ = 0, m_ = 0;
+  Eigen::Index p_ = 0;  // directions taken off by Householder reflectors (m_, or 1 bordered)
   int sign_ = 1;
   bool lapack_ = false;
   bool singular_ = false;
@@ -87,6 +97,8 @@ class SaddleSolver {
   // Projected path: Q = I - V T V^T (compact WY form of the tail's QR), R, and G's factor
   // (in storage_, LAPACK; or Eigen's in-place LLT).
   Eigen::MatrixXd V_, T_, R_;
+  Eigen::VectorXd z_;   // bordered: W22^-1 w21
+  double schur_ = 0.0;  // bordered: w11 - w21^T z
   std::optional<Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower>> llt_;
   // Indefinite path: LAPACK's pivots, or Eigen's in-place LU.
   std::vector<int> pivots_;
