@@ -344,3 +344,20 @@ TEST(LocalFit, RecommendFitRoutesPastTheDenseLimit) {
                          (*s.nodes[100].trueQuat * s.nodes[100].measQuat->conjugate()).normalized()),
             1e-8);
 }
+
+// Nodes in far-apart clusters: the uniform grid would be mostly empty boxes. The layout
+// never exceeds the box limit, and a layout that lists nodes too often is refused with a
+// clear error instead of a file the loader would refuse.
+TEST(LocalFit, ClusteredNodesAreLaidOutWithinTheLimitsOrRefused) {
+  std::vector<Eigen::Vector3d> pts;
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int i = 0; i < 3000; ++i) pts.emplace_back(u(rng), u(rng), u(rng));  // a dense 1 cm cluster
+  for (int i = 0; i < 10; ++i) pts.emplace_back(1000 + i, 1000, 1000);     // far away
+  try {
+    const LocalModel plan = planLocalBoxes(pts, LocalFitOptions{});
+    EXPECT_LE(plan.boxes.size(), kMaxLocalBoxes);
+  } catch (const FitError& e) {
+    EXPECT_NE(std::string(e.what()).find("too unevenly"), std::string::npos) << e.what();
+  }
+}

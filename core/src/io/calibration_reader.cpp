@@ -75,7 +75,6 @@ JsonShape jsonShape(std::string_view text) {
 // values); memberships are bounded by kMaxLocalMemberships (local_fit.h: the fit refuses
 // a layout with more).
 constexpr std::size_t kMaxLocalMemberships = kMaxLocalMembershipsPerNode * kMaxCalibrationNodes;
-constexpr std::size_t kMaxLocalBoxes = 100000;
 constexpr std::size_t kMaxJsonValues = 32 * kMaxCalibrationNodes + 18 * kMaxLocalMemberships + 65536;
 constexpr std::size_t kMaxJsonToken = 64 * 1024;
 

@@ -29,6 +29,16 @@ inline double bump(double x, double lo, double hi) {
   return t > 0 ? t * t * t : 0.0;
 }
 
+// The number of cells of the grid for a cubic cell size `c` (as layoutGrid counts them).
+double cellCount(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double c) {
+  const Eigen::Vector3d ext = hi - lo;
+  const double maxE = ext.maxCoeff();
+  double cells = 1;
+  for (int a = 0; a < 3; ++a)
+    if (ext[a] > 1e-6 * maxE) cells *= std::clamp(std::ceil(ext[a] / c - 1e-9), 1.0, 1000.0);
+  return cells;
+}
+
 // The grid's lower corner, cell sizes and cell counts for a cubic cell size `c` over the
 // bounds [lo, hi]. An axis thinner than a millionth of the largest extent (a planar
 // snapshot) gets one cell of size c centred on it.
@@ -219,6 +229,10 @@ LocalModel planLocalBoxes(const std::vector<Eigen::Vector3d>& pts, const LocalFi
   if (meanMembers(m) > target) {
     for (int it = 0; it < 30; ++it) {
       const double c = std::sqrt(cLo * cHi);
+      if (cellCount(lo, hi, c) > double(kMaxLocalBoxes)) {  // never lay out more boxes than a file may hold
+        cLo = c;
+        continue;
+      }
       layoutGrid(lo, hi, c, m);
       assignMembers(pts, m);
       (meanMembers(m) > target ? cHi : cLo) = c;
@@ -226,8 +240,15 @@ LocalModel planLocalBoxes(const std::vector<Eigen::Vector3d>& pts, const LocalFi
     layoutGrid(lo, hi, cHi, m);
     assignMembers(pts, m);
   }
-  // Boxes with too few nodes take the nearest ones to their centre.
+  // Boxes with too few nodes take the nearest ones to their centre; a layout that would
+  // then list the nodes too often is refused before that work.
   const std::size_t minNodes = std::min(o.minBoxNodes, pts.size());
+  std::size_t planned = 0;
+  for (const auto& b : m.boxes) planned += std::max(b.nodes.size(), minNodes);
+  if (planned > kMaxLocalMembershipsPerNode * pts.size())
+    throw FitError("the nodes are spread too unevenly for the local fit's uniform grid of boxes (" +
+                   std::to_string(m.boxes.size()) + " boxes would list " + std::to_string(planned) +
+                   " memberships for " + std::to_string(pts.size()) + " nodes)");
   std::vector<std::uint32_t> order(pts.size());
   for (auto& b : m.boxes) {
     if (b.nodes.size() >= minNodes) continue;

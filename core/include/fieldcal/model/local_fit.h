@@ -29,6 +29,8 @@ inline constexpr std::size_t kDenseFitLimit = 5000;
 // in far-apart clusters, whose uniform grid is mostly empty boxes) is refused by the fit,
 // and a file with more by the loader, which bounds a file's size by it.
 inline constexpr std::size_t kMaxLocalMembershipsPerNode = 6;
+// The most boxes a local model has (the fit never lays out more; the loader refuses more).
+inline constexpr std::size_t kMaxLocalBoxes = 100000;
 
 // The nodes a local fit interpolates: what a FitProblem holds, for any size.
 struct LocalNodes {
