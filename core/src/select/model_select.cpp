@@ -236,14 +236,16 @@ std::vector<CandidateFamily> candidateFamilies(const FitProblem& problem, const 
 // Threads for the candidates: one per core below the size where the dense solver leaves
 // Eigen (single-threaded) for LAPACK, one above it. There the factorisation already runs
 // on every core (OpenBLAS's threads), and two of them at once oversubscribe the cores and
-// are slower than one after the other. Measured with `fieldcal-cli fit` of `simulate
-// --profile ac --seed 1 --lattice L` (FIELDCAL_THREADS=1 or 2, the fastest of 5 runs,
-// 2-core machine shared with other builds):
-//   N = 144 (6x6x4)      1 thread 0.13 s, 2 threads 0.11 s  (the CLI's whole run)
-//   N = 512 (8x8x8)      1 thread 0.60 s, 2 threads 0.76 s
-//   N = 1000 (10x10x10)  1 thread 4.58 s, 2 threads 5.34 s
-// (2 threads with OPENBLAS_NUM_THREADS=1 came out fastest at N = 1000, 1.60 s once, but
-// the selection does not own the BLAS's thread count.)
+// were slower than one after the other. Measured on this 2-core machine while other
+// builds loaded it (load average 5 to 8), so the fastest of several interleaved runs:
+// the choice's own time (`fieldcal-cli fit --json` "seconds") of `simulate --profile ac
+// --seed 1 --lattice L`, FIELDCAL_THREADS=1 against 2, in two rounds of 5 and 7 runs:
+//   N = 144 (6x6x4)      1 thread 0.32 / 0.22 s, 2 threads 0.24 / 0.20 s
+//   N = 512 (8x8x8)      1 thread 1.61 / 1.09 s, 2 threads 1.74 / 1.14 s
+//   N = 1000 (10x10x10)  1 thread 3.65 / 5.20 s, 2 threads 3.87 / 5.93 s
+// (2 threads with OPENBLAS_NUM_THREADS=1 were 0.24 / 0.16, 1.43 / 0.96 and 3.98 / 3.53 s:
+// single-threaded BLAS per candidate may be the better split above the threshold, but the
+// selection does not own the BLAS's thread count.)
 constexpr std::size_t kParallelBelowUnknowns = 400;  // the solver's LAPACK threshold
 
 int selectionThreads(std::size_t unknowns, int requested) {
