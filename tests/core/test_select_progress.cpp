@@ -166,6 +166,27 @@ TEST(SelectProgress, TheR2MethodsReportTooAndAFixedFitDoesNot) {
   EXPECT_TRUE(fixed.calls.empty());
 }
 
+TEST(SelectProgress, TheChoiceByTracksCountsItsTrackEvaluations) {
+  const FitProblem problem = latticeProblem(5, 5, 4);
+  const TrackSet tracks = fieldcal::testing::straightTracks();
+  const ModelSpec spec = recommendedSpec();
+  const auto families = candidateFamilies(problem, spec);
+  RecommendOptions serial, parallel;
+  serial.threads = 1;
+  parallel.threads = 3;
+  serial.tracks = parallel.tracks = &tracks;
+  Recorder rec;
+  parallel.progress = rec.callback();
+  const RecommendedFit a = recommendFit(problem, spec, serial), b = recommendFit(problem, spec, parallel);
+  expectSameFit(a, b);
+  for (std::size_t i = 0; i < a.selection->candidates.size(); ++i)
+    EXPECT_TRUE(sameBits(a.selection->candidates[i].trackDeviation, b.selection->candidates[i].trackDeviation));
+  ASSERT_FALSE(rec.calls.empty());
+  EXPECT_EQ(rec.calls.back().total, selectionUnits(families) + families.size() + 1);
+  EXPECT_EQ(rec.calls.back().done, rec.calls.back().total);
+  EXPECT_EQ(rec.calls.size(), rec.calls.back().total);
+}
+
 TEST(SelectCancel, StopsEarlyWithFitCancelledAndNoResult) {
   const FitProblem problem = latticeProblem(5, 5, 4);
   const ModelSpec spec = recommendedSpec();
