@@ -136,16 +136,29 @@ TunedKFold tunedKFold(const FitProblem& problem, const std::vector<FitOptions>& 
         if (!inFold[i]) Tidx.push_back(long(i));
       const Eigen::MatrixXd B = Minv(Sidx, Sidx);
       const Eigen::MatrixXd CS = C(Sidx, Eigen::all);
-      Eigen::FullPivLU<Eigen::MatrixXd> lu(B);
-      if (!lu.isInvertible() || !(lu.rcond() >= kSelectionMinRcond)) continue;
-      const Eigen::MatrixXd eS = -lu.solve(CS);  // the training fit's errors at S
-      if (!eS.allFinite()) continue;
-      // The training fit's own leave-one-out, to choose the grid value without S.
       const Eigen::MatrixXd QST = Minv(Sidx, Tidx);
-      const Eigen::MatrixXd Z = lu.solve(QST);                           // R^-1 Q^T
-      const Eigen::MatrixXd cT = C(Tidx, Eigen::all) - Z.transpose() * CS;  // c'
-      const Eigen::VectorXd diagT =
-          Minv.diagonal()(Tidx) - (QST.cwiseProduct(Z)).colwise().sum().transpose();
+      // The training fit's errors at S, e_S = -B^-1 c_S; its coefficients at T,
+      // c' = c_T + Q_ST^T e_S; and the diagonal of its inverse at T (for its own
+      // leave-one-out, to choose the grid value without S), diag(M^-1)_T -
+      // diag(Q_ST^T B^-1 Q_ST). When the kernel block of s M^-1 is semidefinite (a tail
+      // that covers the kernel's order), s B is positive definite: Cholesky, and the
+      // diagonal as column norms of L^-1 Q_ST, a third of the LU solve's work.
+      Eigen::MatrixXd eS;
+      Eigen::VectorXd quad;  // diag(Q_ST^T B^-1 Q_ST)
+      const double sign = grid[g].kernel.definitenessSign();
+      const Eigen::LLT<Eigen::MatrixXd> llt(sign * B);
+      if (llt.info() == Eigen::Success && llt.rcond() >= kSelectionMinRcond) {
+        eS = -sign * llt.solve(CS);
+        quad = sign * llt.matrixL().solve(QST).colwise().squaredNorm().transpose();
+      } else {
+        Eigen::FullPivLU<Eigen::MatrixXd> lu(B);
+        if (!lu.isInvertible() || !(lu.rcond() >= kSelectionMinRcond)) continue;
+        eS = -lu.solve(CS);
+        quad = QST.cwiseProduct(lu.solve(QST)).colwise().sum().transpose();
+      }
+      if (!eS.allFinite()) continue;
+      const Eigen::MatrixXd cT = C(Tidx, Eigen::all) + QST.transpose() * eS;
+      const Eigen::VectorXd diagT = Minv.diagonal()(Tidx) - quad;
       Eigen::MatrixXd eT(cT.rows(), 3);
       for (long r = 0; r < cT.rows(); ++r) eT.row(r) = cT.row(r) / diagT(r);
       const double score = meanLength(eT);
