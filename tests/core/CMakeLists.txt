@@ -9,6 +9,7 @@ add_executable(fieldcal_core_tests
   test_r2_select.cpp
   test_free_parameter.cpp
   test_model_select.cpp
+  test_select_progress.cpp
   test_recommended_fit.cpp
   test_model_options.cpp
   test_measured_sets.cpp

@@ -109,3 +109,36 @@ TEST(FitLarge, ClosedFormLeaveOneOutAndPlaneOutMatchBruteForceAt448Nodes) {
       EXPECT_LT((cv.groups.errors[a] - brute[a]).norm(), 1e-9 + 1e-9 * brute[a].norm()) << "member " << a;
   }
 }
+
+TEST(FitLarge, SmoothingLadderGivesEachLambdasLeaveOneOut) {
+  // One eigendecomposition for every lambda (SmoothingLadder) against one factorisation
+  // per lambda, at 144 nodes (Eigen) and 448 (LAPACK's dsyevd where available).
+  for (int nz : {4, 7}) {
+    Snapshot s = nz == 4 ? latticeSnapshot(6, 6, 4, 0.05) : latticeSnapshot(8, 8, 7, 0.05);
+    FitProblem problem(s.measuredPoints(), s.truePoints());
+    const double h = problem.meanNearestNeighbour();
+    for (Kernel k : {Kernel::polyharmonic(1), Kernel::polyharmonic(3)}) {
+      SCOPED_TRACE(k.name() + " at " + std::to_string(s.nodes.size()) + " nodes");
+      FitOptions o;
+      o.kernel = k;
+      o.target = Target::Displacement;
+      o.poly = PolyTail::Linear;
+      const double phiH = std::abs(k(h * h, 0.0));
+      const std::vector<double> lambdas = {0.0, 1e-3 * phiH, 0.1 * phiH, 3 * phiH, 100 * phiH};
+      const auto ladder = problem.leaveOneOutOverSmoothing(o, lambdas);
+      ASSERT_EQ(ladder.size(), lambdas.size());
+      for (std::size_t i = 0; i < lambdas.size(); ++i) {
+        FitOptions oi = o;
+        oi.smoothing = lambdas[i];
+        const LeaveOneOut direct = problem.leaveOneOut(oi);
+        ASSERT_TRUE(ladder[i].has_value()) << "lambda " << lambdas[i];
+        // Two algorithms on systems with rcond ~1e-7: 1e-8 relative on the figures,
+        // 1e-7 cm on each node's error (errors of 0.01-1 cm).
+        EXPECT_NEAR(ladder[i]->rms, direct.rms, 1e-8 * direct.rms) << "lambda " << lambdas[i];
+        EXPECT_NEAR(ladder[i]->effectiveDof, direct.effectiveDof, 1e-6 * direct.effectiveDof);
+        for (std::size_t n = 0; n < direct.errors.size(); n += 11)
+          EXPECT_LT((ladder[i]->errors[n] - direct.errors[n]).norm(), 1e-7) << "node " << n;
+      }
+    }
+  }
+}

@@ -1,5 +1,6 @@
 #include "model/saddle_solver.h"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 
 #include <algorithm>
@@ -362,6 +363,71 @@ Eigen::MatrixXd SaddleSolver::release() {
   lu_.reset();
   singular_ = true;  // the factors are gone
   return std::move(storage_);
+}
+
+SmoothingLadder::SmoothingLadder(Eigen::MatrixXd matrix, Eigen::Index n, int sign,
+                                 const Eigen::MatrixXd& targets)
+    : sign_(sign < 0 ? -1 : 1) {
+  const Eigen::Index m = matrix.rows() - n, k = n - m;
+  if (k <= 0) throw FitError("too few nodes for the smoothing ladder");
+  Eigen::MatrixXd V, T;
+  if (m > 0) {
+    // The same compact WY form as SaddleSolver::householder.
+    Eigen::HouseholderQR<Eigen::MatrixXd> qr(matrix.bottomLeftCorner(m, n).transpose());
+    const Eigen::MatrixXd& F = qr.matrixQR();
+    V = Eigen::MatrixXd::Zero(n, m);
+    T = Eigen::MatrixXd::Zero(m, m);
+    for (Eigen::Index j = 0; j < m; ++j) {
+      V(j, j) = 1.0;
+      V.col(j).tail(n - j - 1) = F.col(j).tail(n - j - 1);
+      T(j, j) = qr.hCoeffs()(j);
+      if (j > 0) {
+        const Eigen::VectorXd w = V.leftCols(j).transpose() * V.col(j);
+        const Eigen::VectorXd tw = T.topLeftCorner(j, j).triangularView<Eigen::Upper>() * w;
+        T.col(j).head(j) = -T(j, j) * tw;
+      }
+    }
+  }
+  const bool lapack = lapackAvailable() && matrix.rows() >= kLapackMinSize;
+  if (m > 0) congruence(matrix.topLeftCorner(n, n), V, T, lapack);
+  auto G = matrix.block(m, m, k, k);
+  if (sign_ < 0) G.triangularView<Eigen::Lower>() = -G;
+  Eigen::MatrixXd U;
+  if (lapack) {
+    const int kk = lapackInt(k), lda = lapackInt(matrix.rows());
+    mu_.resize(k);
+    int info = 0, lwork = -1, liwork = -1, iquery = 0;
+    double query = 0;
+    dsyevd_("V", "L", &kk, G.data(), &lda, mu_.data(), &query, &lwork, &iquery, &liwork, &info, 1, 1);
+    lwork = std::max(1, int(query));
+    liwork = std::max(1, iquery);
+    std::vector<double> work(static_cast<std::size_t>(lwork));
+    std::vector<int> iwork(static_cast<std::size_t>(liwork));
+    dsyevd_("V", "L", &kk, G.data(), &lda, mu_.data(), work.data(), &lwork, iwork.data(), &liwork, &info, 1, 1);
+    if (info != 0) throw FitError("the eigendecomposition of the projected system failed");
+    U = G;
+  } else {
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Eigen::MatrixXd(G.selfadjointView<Eigen::Lower>()));
+    if (eig.info() != Eigen::Success) throw FitError("the eigendecomposition of the projected system failed");
+    mu_ = eig.eigenvalues();
+    U = eig.eigenvectors();
+  }
+  // s W[m:, m:] is positive definite for a projectable kernel; rounding may leave the
+  // smallest eigenvalues slightly negative, which a small lambda would divide by.
+  if (!(mu_.minCoeff() > -1e-12 * std::abs(mu_.maxCoeff()))) throw FitError("the projected system is not positive semidefinite");
+  Eigen::MatrixXd beta = targets.topRows(n);
+  if (m > 0) beta.noalias() -= V * (T.transpose() * (V.transpose() * beta));
+  gamma_ = U.transpose() * beta.bottomRows(k);
+  zu_ = Eigen::MatrixXd::Zero(n, k);
+  zu_.bottomRows(k) = U;
+  if (m > 0) zu_.noalias() -= V * (T * (V.transpose() * zu_));
+  zu2_ = zu_.cwiseAbs2();
+}
+
+void SmoothingLadder::at(double lambda, Eigen::MatrixXd& coefficients, Eigen::VectorXd& inverseDiagonal) const {
+  const Eigen::VectorXd w = (mu_.array() + lambda).inverse().matrix();
+  coefficients.noalias() = double(sign_) * (zu_ * (w.asDiagonal() * gamma_));
+  inverseDiagonal.noalias() = double(sign_) * (zu2_ * w);
 }
 
 }  // namespace fieldcal::detail

@@ -105,4 +105,27 @@ class SaddleSolver {
   std::optional<Eigen::PartialPivLU<Eigen::Ref<Eigen::MatrixXd>>> lu_;
 };
 
+// The smoothing ladder of one kernel (a projectable system, tail covering its order): one
+// eigendecomposition of the projected block, s W[m:, m:] = U diag(mu) U^T, serves every
+// lambda, since smoothing adds s lambda to A's diagonal and so lambda to every mu. For
+// targets y (tail rows zero) the coefficients are c(lambda) = s (Q[0; U]) diag(1 /
+// (mu + lambda)) gamma, gamma = U^T (Q^T y)[m:], and the diagonal of M^-1's kernel block
+// is s sum_k (Q[0; U])_ik^2 / (mu_k + lambda): O(N^2) per lambda after the O(N^3) start.
+class SmoothingLadder {
+ public:
+  // `matrix`: the assembled system without smoothing (lower triangle read, taken over);
+  // `targets`: (n + m) x r. Throws FitError when the projected block is not positive
+  // semidefinite enough to be decomposed (then solve each lambda on its own).
+  SmoothingLadder(Eigen::MatrixXd matrix, Eigen::Index n, int sign, const Eigen::MatrixXd& targets);
+  // Coefficients c (n x r) and the kernel block's diagonal of M(lambda)^-1 (n).
+  void at(double lambda, Eigen::MatrixXd& coefficients, Eigen::VectorXd& inverseDiagonal) const;
+
+ private:
+  Eigen::MatrixXd zu_;     // Q [0; U], n x k
+  Eigen::VectorXd mu_;     // eigenvalues of s W[m:, m:]
+  Eigen::MatrixXd gamma_;  // U^T (Q^T y)[m:], k x r
+  Eigen::MatrixXd zu2_;    // zu_ squared elementwise
+  int sign_ = 1;
+};
+
 }  // namespace fieldcal::detail

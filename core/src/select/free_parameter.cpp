@@ -78,8 +78,19 @@ void markFailingEnds(const FitProblem& problem, const FitOptions& base, FreePara
 }  // namespace
 
 R2Curve scanLoocv(const FitProblem& problem, const FitOptions& base, FreeParameter p, int n) {
-  R2Curve c = scanRange(parameterRange(problem, base.kernel, p), n,
-                        [&](double v) { return loocvObjective(problem, withParameter(base, p, v)); });
+  R2Curve c;
+  if (p == FreeParameter::Smoothing) {
+    // Every lambda from one eigendecomposition (FitProblem::leaveOneOutOverSmoothing):
+    // O(N^2) per value instead of a factorisation and an inverse each.
+    c = scanRange(parameterRange(problem, base.kernel, p), n, [](double) { return 0.0; });
+    const auto loo = problem.leaveOneOutOverSmoothing(base, c.r2);
+    for (std::size_t k = 0; k < loo.size(); ++k)
+      c.objective[k] = loo[k] && loo[k]->rcond >= kSelectionMinRcond ? loo[k]->rms
+                                                                     : std::numeric_limits<double>::infinity();
+  } else {
+    c = scanRange(parameterRange(problem, base.kernel, p), n,
+                  [&](double v) { return loocvObjective(problem, withParameter(base, p, v)); });
+  }
   markFailingEnds(problem, base, p, c);
   return c;
 }

@@ -110,6 +110,12 @@ class FitProblem {
   // Throws FitError when the options are invalid or the system is singular.
   FitResult fit(const FitOptions& options) const;
   LeaveOneOut leaveOneOut(const FitOptions& options) const;
+  // leaveOneOut at each smoothing lambda of `base` (its other parts kept), empty where it
+  // fails. For a kernel whose order the tail covers (r, r^3 with the linear tail), one
+  // eigendecomposition serves every lambda in O(N^2) each (saddle_solver.h,
+  // SmoothingLadder); otherwise one factorisation per lambda.
+  std::vector<std::optional<LeaveOneOut>> leaveOneOutOverSmoothing(const FitOptions& base,
+                                                                   const std::vector<double>& lambdas) const;
   // Leave-a-group-out errors for each group of node indices (each group non-empty, fewer
   // than all nodes). Throws FitError when a reduced system is singular.
   GroupsOut leaveGroupsOut(const FitOptions& options,
