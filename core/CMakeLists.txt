@@ -13,6 +13,7 @@ add_library(fieldcal_objects OBJECT
   src/base/units.cpp
   src/base/rotation.cpp
   src/base/io_util.cpp
+  src/base/memory_policy.cpp
   src/base/sha256.cpp
   src/base/convex_hull.cpp
   # model/: kernels, the model and its specification, the fit and its solver

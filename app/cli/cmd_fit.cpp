@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "blas_threads.h"
 #include "cli_common.h"
 #include "commands.h"
 #include "fieldcal/io/calibration.h"
@@ -275,10 +276,18 @@ FitRun chooseFit(const FitRequest& req, ProgressLine& progress) {
   options.cancel = &gCancel;
   if (progress.on()) options.progress = [&progress](const Progress& p) { progress.show(p); };
   // FIELDCAL_THREADS=N sets the threads of the choice (1: serial), for measurements.
-  if (const char* t = std::getenv("FIELDCAL_THREADS")) options.threads = std::max(0, std::atoi(t));
+  const bool local = req.local || fitsLocally(snap.nodes.size());
+  std::optional<ScopedSingleThreadedBlas> singleBlas;
+  if (const char* t = std::getenv("FIELDCAL_THREADS")) {
+    options.threads = std::max(0, std::atoi(t));
+  } else if (!local && req.spec.method != R2Method::Fixed && snap.nodes.size() + 4 >= 400 &&
+             ScopedSingleThreadedBlas::available()) {
+    singleBlas.emplace();  // candidates on every core, BLAS on one each (blas_threads.h)
+    options.threads = ScopedSingleThreadedBlas::candidateThreads();
+  }
   // Past the dense limit (or on --local) the local fit, from the snapshot's nodes with
   // their orientations (local_recommended.h).
-  RecommendedFit result = req.local || fitsLocally(snap.nodes.size())
+  RecommendedFit result = local
                               ? recommendLocalFit(localNodesOf(snap), req.spec, options)
                               : recommendFit(problem, req.spec, options);
   progress.clear();

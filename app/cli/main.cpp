@@ -5,6 +5,7 @@
 #include <string>
 
 #include "commands.h"
+#include "fieldcal/base/memory_policy.h"
 #include "fieldcal/io/calibration.h"
 
 namespace {
@@ -33,6 +34,7 @@ void usage(FILE* out) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  fieldcal::keepFreedMemoryForReuse();  // fits reuse their big matrices (memory_policy.h)
   if (argc < 2) {
     usage(stderr);
     return 2;

@@ -20,6 +20,7 @@
 #include <optional>
 
 #include "document.h"
+#include "fieldcal/base/memory_policy.h"
 #include "fieldcal/version.h"
 #include "headless.h"
 #include "main_window.h"
@@ -178,6 +179,7 @@ std::optional<Mode> modeOf(const QCommandLineParser& parser, const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  fieldcal::keepFreedMemoryForReuse();  // fits reuse their big matrices (memory_policy.h)
   const Options opt;
   if (wantsHelpOrVersion(argc, argv)) return printHelpOrVersion(argc, argv, opt);
   if (!haveDisplay()) {

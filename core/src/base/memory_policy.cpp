@@ -1,0 +1,18 @@
+#include "fieldcal/base/memory_policy.h"
+
+#include <cstddef>  // defines __GLIBC__ on glibc
+
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
+namespace fieldcal {
+
+void keepFreedMemoryForReuse() {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_MAX, 0);                // no mmap'd blocks: all from the heap
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);    // keep up to 1 GiB of freed heap top
+#endif
+}
+
+}  // namespace fieldcal
