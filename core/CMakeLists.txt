@@ -92,7 +92,7 @@ add_library(fieldcal::core ALIAS fieldcal_core)
 # libfieldcal.so.<ABI>, and the ABI number is raised (with the version node in
 # libfieldcal.map) whenever an exported symbol is removed or changes meaning, or a type in
 # an installed header changes layout. Additions only raise the release version.
-set(FIELDCAL_ABI_VERSION 0)
+set(FIELDCAL_ABI_VERSION 1)
 set_target_properties(fieldcal_core PROPERTIES
   OUTPUT_NAME fieldcal
   VERSION ${PROJECT_VERSION}

@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # libfieldcal.so exports the supported API and nothing else: the C functions, the C++
 # classes and functions of the installed headers (with their typeinfo and vtables), all
-# under the version node FIELDCAL_0; no simulator, selection or standard-library symbol.
+# under the version node FIELDCAL_1; no simulator, selection or standard-library symbol.
 set -eu
 LIB=$1
 symbols=$(nm -D --defined-only "$LIB" | c++filt | awk '{ $1 = ""; $2 = ""; sub(/^  /, ""); print }')
-bad=$(printf '%s\n' "$symbols" | grep -v -E '^(FIELDCAL_0$|fieldcal_[a-z_]+@@FIELDCAL_0$|(typeinfo for |typeinfo name for |vtable for )?fieldcal::)' || true)
+bad=$(printf '%s\n' "$symbols" | grep -v -E '^(FIELDCAL_1$|fieldcal_[a-z_]+@@FIELDCAL_1$|(typeinfo for |typeinfo name for |vtable for )?fieldcal::)' || true)
 if [ -n "$bad" ]; then
   echo "libfieldcal.so exports symbols outside the supported API:"
   printf '%s\n' "$bad"
