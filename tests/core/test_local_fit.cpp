@@ -319,7 +319,7 @@ TEST(LocalFit, MeasuredSetsHeldOutAsTheGlobalFit) {
 }
 
 // recommendFit itself (the desktop app's entry point) routes a problem past the dense limit
-// to the local fit; orientations it cannot carry from a FitProblem are said to pass through.
+// to the local fit, with the problem's orientations, as the command line's path does.
 TEST(LocalFit, RecommendFitRoutesPastTheDenseLimit) {
   const Snapshot s = withOrientations(latticeSnapshot(18, 17, 17, 0.1, 9));
   ASSERT_GT(s.nodes.size(), kDenseFitLimit);
@@ -329,10 +329,10 @@ TEST(LocalFit, RecommendFitRoutesPastTheDenseLimit) {
   ASSERT_EQ(applyModelOptions(mo, spec), "");
   const RecommendedFit r = recommendFit(makeFitProblem(s), spec);
   ASSERT_TRUE(r.fit.model.local.has_value());
-  EXPECT_FALSE(r.fit.model.orientation.has_value());
-  bool said = false;
-  for (const auto& n : r.notes) said |= n.find("orientations pass through") != std::string::npos;
-  EXPECT_TRUE(said);
+  ASSERT_TRUE(r.fit.model.orientation.has_value());
+  EXPECT_LT(angleBetween(r.fit.model.evaluateRotation(s.nodes[100].measPos),
+                         (*s.nodes[100].trueQuat * s.nodes[100].measQuat->conjugate()).normalized()),
+            1e-8);
   Corrector c(r.fit.model);
   double worst = 0;
   for (const auto& n : s.nodes) worst = std::max(worst, (c.correct(n.measPos) - n.truePos).norm());

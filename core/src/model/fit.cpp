@@ -329,6 +329,8 @@ void FitProblem::setOrientations(const std::vector<Eigen::Quaterniond>& measured
     errors.push_back(truth[i].normalized() * measured[i].normalized().conjugate());  // G_i
   }
   rotationReference_ = meanRotation(errors);
+  measuredOrientations_ = measured;
+  trueOrientations_ = truth;
   rotationTargets_.clear();
   for (const auto& g : errors) rotationTargets_.push_back(rotationLog(rotationReference_.conjugate() * g));
 }

@@ -68,6 +68,8 @@ LocalNodes localNodesOf(const FitProblem& problem) {
   LocalNodes n;
   n.measured = problem.measured();
   n.truth = problem.truth();
+  n.measuredOrientations = problem.measuredOrientations();
+  n.trueOrientations = problem.trueOrientations();
   return n;
 }
 
@@ -125,10 +127,7 @@ RecommendedFit recommendLocalFit(const LocalNodes& nodes, const ModelSpec& reque
 }
 
 RecommendedFit recommendLocalFit(const FitProblem& problem, const ModelSpec& request, const RecommendOptions& opts) {
-  RecommendedFit out = recommendLocalFit(localNodesOf(problem), request, opts);
-  if (problem.hasOrientations())
-    out.notes.push_back("orientations pass through uncorrected: this local fit was given the nodes' positions only");
-  return out;
+  return recommendLocalFit(localNodesOf(problem), request, opts);
 }
 
 }  // namespace fieldcal

@@ -79,6 +79,9 @@ class FitProblem {
   void setOrientations(const std::vector<Eigen::Quaterniond>& measured,
                        const std::vector<Eigen::Quaterniond>& truth);
   bool hasOrientations() const { return !rotationTargets_.empty(); }
+  // The orientations given to setOrientations (empty without), e.g. for the local fit.
+  const std::vector<Eigen::Quaterniond>& measuredOrientations() const { return measuredOrientations_; }
+  const std::vector<Eigen::Quaterniond>& trueOrientations() const { return trueOrientations_; }
   double boundingDiameter() const { return diameter_; }   // D of the bounding sphere
   // Whether each node's true position lies inside the convex hull of all true positions
   // by at least a quarter of their spacing (false on the hull's faces, edges, corners).
@@ -130,6 +133,7 @@ class FitProblem {
   std::vector<Eigen::Vector3d> measured_, truth_;
   Eigen::Quaterniond rotationReference_ = Eigen::Quaterniond::Identity();
   std::vector<Eigen::Vector3d> rotationTargets_;  // log(reference^-1 G_i)
+  std::vector<Eigen::Quaterniond> measuredOrientations_, trueOrientations_;
   double meanNN_ = 0.0;
   double diameter_ = 0.0;
   std::vector<bool> interior_;

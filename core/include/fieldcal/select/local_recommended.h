@@ -13,8 +13,7 @@ namespace fieldcal {
 // The nodes of a snapshot, with its orientations (when every node has both) and lattice
 // indices (when every node has them).
 LocalNodes localNodesOf(const Snapshot& snapshot);
-// The nodes of a fit problem: its points only (a FitProblem does not expose its
-// orientations, so a local fit from it passes orientations through, and says so).
+// The nodes of a fit problem: its points and, when it has them, its orientations.
 LocalNodes localNodesOf(const FitProblem& problem);
 
 // Whether a snapshot of `nodes` nodes is fitted locally when nothing forces a method.
@@ -28,9 +27,8 @@ inline bool fitsLocally(std::size_t nodes) { return nodes > kDenseFitLimit; }
 RecommendedFit recommendLocalFit(const LocalNodes& nodes, const ModelSpec& request,
                                  const RecommendOptions& options = {}, const LocalFitOptions& local = {});
 
-// The same from a fit problem (recommendFit past the dense limit: the desktop app's path).
-// Its orientations cannot be carried (see localNodesOf): they pass through, and a note
-// says so.
+// The same from a fit problem (recommendFit past the dense limit: the desktop app's path),
+// with its orientations when it has them.
 RecommendedFit recommendLocalFit(const FitProblem& problem, const ModelSpec& request,
                                  const RecommendOptions& options = {});
 
