@@ -107,6 +107,32 @@ double inverseNorm1Estimate(Eigen::Index n, const std::function<Eigen::VectorXd(
   return std::max(est, 2.0 * y.lpNorm<1>() / (3.0 * double(n)));
 }
 
+// Householder QR of the n x p matrix P in compact WY form, Q = I - V T V^T (V unit lower
+// trapezoidal, T upper triangular: LAPACK's dlarft, forward and columnwise), and R.
+// False when P's columns are numerically dependent.
+bool compactWY(const Eigen::MatrixXd& P, Eigen::MatrixXd& V, Eigen::MatrixXd& T, Eigen::MatrixXd& R) {
+  const Eigen::Index n = P.rows(), p = P.cols();
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr(P);
+  const Eigen::MatrixXd& F = qr.matrixQR();
+  R = F.topRows(p).triangularView<Eigen::Upper>();
+  const double rmax = R.diagonal().cwiseAbs().maxCoeff();
+  if (!(R.diagonal().cwiseAbs().minCoeff() > 1e-13 * rmax)) return false;
+  V = Eigen::MatrixXd::Zero(n, p);
+  T = Eigen::MatrixXd::Zero(p, p);
+  for (Eigen::Index j = 0; j < p; ++j) {
+    V(j, j) = 1.0;
+    V.col(j).tail(n - j - 1) = F.col(j).tail(n - j - 1);
+    const double tau = qr.hCoeffs()(j);
+    T(j, j) = tau;
+    if (j > 0) {
+      const Eigen::VectorXd w = V.leftCols(j).transpose() * V.col(j);
+      const Eigen::VectorXd tw = T.topLeftCorner(j, j).triangularView<Eigen::Upper>() * w;
+      T.col(j).head(j) = -tau * tw;
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 bool lapackAvailable() {
@@ -143,37 +169,12 @@ SaddleSolver::SaddleSolver(Eigen::MatrixXd matrix, Eigen::Index n, int sign, int
   if (!std::isfinite(rcond_)) rcond_ = 0.0;
 }
 
-bool SaddleSolver::householder(const Eigen::MatrixXd& P) {
-  const Eigen::Index n = P.rows(), p = P.cols();
-  Eigen::HouseholderQR<Eigen::MatrixXd> qr(P);
-  const Eigen::MatrixXd& F = qr.matrixQR();
-  R_ = F.topRows(p).triangularView<Eigen::Upper>();
-  const double rmax = R_.diagonal().cwiseAbs().maxCoeff();
-  if (!(R_.diagonal().cwiseAbs().minCoeff() > 1e-13 * rmax)) return false;
-  // V: unit lower trapezoidal; T: the upper triangular factor with Q = I - V T V^T
-  // (LAPACK's dlarft, forward and columnwise).
-  V_ = Eigen::MatrixXd::Zero(n, p);
-  T_ = Eigen::MatrixXd::Zero(p, p);
-  for (Eigen::Index j = 0; j < p; ++j) {
-    V_(j, j) = 1.0;
-    V_.col(j).tail(n - j - 1) = F.col(j).tail(n - j - 1);
-    const double tau = qr.hCoeffs()(j);
-    T_(j, j) = tau;
-    if (j > 0) {
-      const Eigen::VectorXd w = V_.leftCols(j).transpose() * V_.col(j);
-      const Eigen::VectorXd tw = T_.topLeftCorner(j, j).triangularView<Eigen::Upper>() * w;
-      T_.col(j).head(j) = -tau * tw;
-    }
-  }
-  return true;
-}
-
 bool SaddleSolver::factorProjected(const Eigen::MatrixXd& P) {
   const Eigen::Index n = n_, p = P.cols(), k = n - p;
   p_ = p;
   if (k <= 0) return false;
   if (p > 0) {
-    if (!householder(P)) {  // P^T c = 0 is degenerate: so is M
+    if (!compactWY(P, V_, T_, R_)) {  // P^T c = 0 is degenerate: so is M
       singular_ = true;
       return true;
     }
@@ -370,24 +371,9 @@ SmoothingLadder::SmoothingLadder(Eigen::MatrixXd matrix, Eigen::Index n, int sig
     : sign_(sign < 0 ? -1 : 1) {
   const Eigen::Index m = matrix.rows() - n, k = n - m;
   if (k <= 0) throw FitError("too few nodes for the smoothing ladder");
-  Eigen::MatrixXd V, T;
-  if (m > 0) {
-    // The same compact WY form as SaddleSolver::householder.
-    Eigen::HouseholderQR<Eigen::MatrixXd> qr(matrix.bottomLeftCorner(m, n).transpose());
-    const Eigen::MatrixXd& F = qr.matrixQR();
-    V = Eigen::MatrixXd::Zero(n, m);
-    T = Eigen::MatrixXd::Zero(m, m);
-    for (Eigen::Index j = 0; j < m; ++j) {
-      V(j, j) = 1.0;
-      V.col(j).tail(n - j - 1) = F.col(j).tail(n - j - 1);
-      T(j, j) = qr.hCoeffs()(j);
-      if (j > 0) {
-        const Eigen::VectorXd w = V.leftCols(j).transpose() * V.col(j);
-        const Eigen::VectorXd tw = T.topLeftCorner(j, j).triangularView<Eigen::Upper>() * w;
-        T.col(j).head(j) = -T(j, j) * tw;
-      }
-    }
-  }
+  Eigen::MatrixXd V, T, R;
+  if (m > 0 && !compactWY(matrix.bottomLeftCorner(m, n).transpose(), V, T, R))
+    throw FitError("the tail's columns are dependent");
   const bool lapack = lapackAvailable() && matrix.rows() >= kLapackMinSize;
   if (m > 0) congruence(matrix.topLeftCorner(n, n), V, T, lapack);
   auto G = matrix.block(m, m, k, k);

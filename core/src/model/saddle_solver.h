@@ -75,7 +75,6 @@ class SaddleSolver {
   Eigen::MatrixXd release();
 
  private:
-  bool householder(const Eigen::MatrixXd& P);        // V_, T_, R_ of P = Q [R; 0]
   bool factorProjected(const Eigen::MatrixXd& P);    // Cholesky of s W[p:, p:], p = P.cols()
   bool finishBordered();
   void factorIndefinite(const std::function<void(Eigen::MatrixXd&)>& refill);
