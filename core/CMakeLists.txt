@@ -113,6 +113,11 @@ target_include_directories(fieldcal_internal PUBLIC ${FIELDCAL_CORE_INCLUDES})
 target_link_libraries(fieldcal_internal PUBLIC Eigen3::Eigen Threads::Threads
   $<$<BOOL:${FIELDCAL_USE_LAPACK}>:LAPACK::LAPACK>)
 
+# Peers' tables in (import/) and out (bake/): static libraries for the tools only, not part
+# of libfieldcal.so and not installed.
+add_subdirectory(src/import)
+add_subdirectory(src/bake)
+
 # ---- install: headers, library, CMake package, pkg-config ----
 include(CMakePackageConfigHelpers)
 install(TARGETS fieldcal_core EXPORT fieldcalTargets

@@ -4,7 +4,7 @@ include(GoogleTest)
 add_subdirectory(core)
 add_subdirectory(cli)
 # Per-feature test folders, each owning its CMakeLists.txt.
-set(test_dirs sim bench fuzz sanitize load layering api)
+set(test_dirs sim bench fuzz sanitize load layering api import bake serve package)
 if(FIELDCAL_BUILD_GUI)
   list(APPEND test_dirs ui)
 endif()

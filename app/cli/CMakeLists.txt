@@ -11,14 +11,19 @@ add_library(fieldcal_cli_lib STATIC
   cmd_compare.cpp
   cmd_trustmap.cpp
   cmd_simulate.cpp
+  cmd_import.cpp
+  cmd_bake.cpp
 )
 target_include_directories(fieldcal_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fieldcal_cli_lib PUBLIC fieldcal::internal fieldcal::sim CLI11::CLI11
+target_link_libraries(fieldcal_cli_lib PUBLIC fieldcal::internal fieldcal::sim fieldcal::import fieldcal::bake CLI11::CLI11
   PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 fieldcal_warnings(fieldcal_cli_lib)
 
+# serve/: the OpenIGTLink proxy, the only part that links OpenIGTLink (the core stays free of it).
+add_subdirectory(serve)
+
 add_executable(fieldcal-cli main.cpp)
-target_link_libraries(fieldcal-cli PRIVATE fieldcal_cli_lib)
+target_link_libraries(fieldcal-cli PRIVATE fieldcal_cli_lib fieldcal_serve)
 set_target_properties(fieldcal-cli PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 fieldcal_warnings(fieldcal-cli)
 install(TARGETS fieldcal-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

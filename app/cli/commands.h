@@ -10,6 +10,9 @@ int cmdEvaluate(int argc, char** argv);
 int cmdCompare(int argc, char** argv);
 int cmdSimulate(int argc, char** argv);
 int cmdTrustmap(int argc, char** argv);
+int cmdImport(int argc, char** argv);  // cmd_import.cpp
+int cmdBake(int argc, char** argv);    // cmd_bake.cpp
+int cmdServe(int argc, char** argv);   // serve/cmd_serve.cpp (links OpenIGTLink)
 
 // argv[0] is the program, argv[1] the subcommand; options start at argv[2].
 constexpr int kFirstOption = 2;

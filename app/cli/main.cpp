@@ -22,6 +22,9 @@ const Command kCommands[] = {
     {"compare", fieldcal::cli::cmdCompare, "repeatability statistics of two snapshots"},
     {"trustmap", fieldcal::cli::cmdTrustmap, "estimated error, hull and folds on a slice: where to trust it"},
     {"simulate", fieldcal::cli::cmdSimulate, "write a physically simulated site (snapshot + tracks)"},
+    {"import", fieldcal::cli::cmdImport, "convert a peer's measured table (VR Juggler, COVISE, Slicer) to a snapshot"},
+    {"bake", fieldcal::cli::cmdBake, "write the correction as a table for a runtime (COVISE, VR Juggler, .mha)"},
+    {"serve", fieldcal::cli::cmdServe, "live correction proxy over OpenIGTLink (tracker server -> viewers)"},
 };
 
 void usage(FILE* out) {

@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 """Checks the include rules of docs/ARCHITECTURE.md on the source tree:
 
-- the core's rooms form a stack, base < model < runtime < io < quality < select < capi:
+- the core's rooms form a stack,
+  base < model < runtime < io < import < quality < bake < select < capi:
   a file may include headers of its own room and of the rooms below it, never above;
-- core/ includes neither Qt nor VTK, and nothing of sim/, ui/ or app/;
+- core/ includes neither Qt, VTK nor OpenIGTLink, and nothing of sim/, ui/ or app/;
 - sim/ includes the core and itself only; ui/ never includes app/;
 - the installed headers (FIELDCAL_PUBLIC_HEADERS in core/CMakeLists.txt) include only
   each other and the generated fieldcal_export.h / version.h, so an installed tree is
@@ -13,7 +14,7 @@ import re
 import sys
 from pathlib import Path
 
-ROOMS = ["base", "model", "runtime", "io", "quality", "select", "capi"]
+ROOMS = ["base", "model", "runtime", "io", "import", "quality", "bake", "select", "capi"]
 GENERATED = {"fieldcal_export.h", "version.h"}
 INCLUDE = re.compile(r'^\s*#\s*include\s*[<"]([^>"]+)[>"]')
 
@@ -62,6 +63,8 @@ def main(root):
             where = f"{path.relative_to(root)}:{n}"
             if re.match(r"(Q[A-Za-z]|vtk|qt)", inc):
                 errors.append(f"{where}: core includes Qt/VTK ({inc})")
+            if re.match(r"(igtl|openigtlink)", inc):
+                errors.append(f"{where}: core includes OpenIGTLink ({inc}); only app/cli/serve may")
             if inc.startswith("fieldcal/sim/") or inc.split("/")[0] in ("ui", "app"):
                 errors.append(f"{where}: core includes a tool ({inc})")
                 continue

@@ -1,0 +1,4 @@
+// placeholder (being written)
+#include "commands.h"
+#include <cstdio>
+namespace fieldcal::cli { int cmdBake(int, char**) { std::fprintf(stderr, "not built yet\n"); return 1; } }
