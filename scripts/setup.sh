@@ -13,7 +13,7 @@ PACKAGES=(
   libeigen3-dev nlohmann-json3-dev libopenblas-dev
   qtbase5-dev libvtk9-qt-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev doxygen
-  libopenigtlink-dev
+  libopenigtlink-dev libexpat1-dev
   xvfb xauth
   clang libclang-rt-14-dev
 )
