@@ -15,7 +15,6 @@ if(VTK_FOUND)
 endif()
 
 find_program(BASH bash REQUIRED)
-find_package(Python3 COMPONENTS Interpreter REQUIRED)
 foreach(script cli bad_inputs)
   add_test(NAME bake.${script}
     COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/${script}.sh $<TARGET_FILE:fieldcal-cli>

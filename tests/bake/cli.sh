@@ -118,6 +118,21 @@ for l in lines[3:]:
     baked[(round(float(v[3]), 6), round(float(v[4]), 6), round(float(v[5]), 6))] = True
 hits = sum(1 for r in rows if (round(float(r["meas_x"]), 6), round(float(r["meas_y"]), 6), round(float(r["meas_z"]), 6)) in baked)
 assert hits == len(rows), (hits, len(rows))
+# The row's 3x3 is G row-major; import reads its triples as the columns of the measured
+# orientation of a sensor whose true orientation is the identity, i.e. G^T = G^-1.
+rot = {}
+for l in lines[3:]:
+    v = l.split()
+    rot[(round(float(v[3]), 6), round(float(v[4]), 6), round(float(v[5]), 6))] = [float(x) for x in v[6:15]]
+worst = 0
+for r in rows:
+    w, x, y, z = (float(r[c]) for c in ("meas_qw", "meas_qx", "meas_qy", "meas_qz"))
+    m = [[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+         [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+         [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]]
+    o = rot[(round(float(r["meas_x"]), 6), round(float(r["meas_y"]), 6), round(float(r["meas_z"]), 6))]
+    worst = max(worst, max(abs(m[a][b] - o[3 * b + a]) for a in range(3) for b in range(3)))
+assert worst < 1e-6, worst
 assert abs(min(float(r["true_x"]) for r in rows) - mn[0]) < 1e-6
 print("import: %d nodes, readings as baked" % len(rows))
 PY
