@@ -11,9 +11,10 @@
 
 namespace fieldcal::bake {
 
-/// The most points a baked table may have: 1 000 000 (100^3). The baker holds about
-/// 150 bytes per point (positions, values, rotations), so 150 MB at the cap; the files are
-/// 24 MB (.mha, doubles) and about 250 MB (calib.asc, 15 numbers a row) there.
+/// The most points a baked table may have: 1 000 000 (100^3). The files are 24 MB (.mha,
+/// doubles) and about 250 MB (calib.asc, 15 numbers a row) there; the baker holds about
+/// 150 bytes per point (positions, values, rotations) and the file's bytes (measured:
+/// 220 MB peak for a 593 000-point calib.asc).
 inline constexpr std::size_t kMaxBakePoints = 1000000;
 
 /// An axis-aligned box.
