@@ -40,6 +40,8 @@ if(FIELDCAL_BUILD_GUI)
   add_subdirectory(app/gui)
 endif()
 
+include(cmake/Packaging.cmake)
+
 if(FIELDCAL_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -87,7 +87,11 @@ endif()
 fieldcal_warnings(fieldcal_objects)
 
 add_library(fieldcal_core SHARED $<TARGET_OBJECTS:fieldcal_objects>)
+# In the tree both names mean the library with the C++ API (Eigen). Installed, the
+# exported target is fieldcal::c (the C API: no Eigen needed), and fieldcal::core is
+# fieldcal::c plus Eigen, made by fieldcalConfig.cmake when Eigen is there.
 add_library(fieldcal::core ALIAS fieldcal_core)
+add_library(fieldcal::c ALIAS fieldcal_core)
 # SONAME policy (docs/ARCHITECTURE.md "Versions and the SONAME"): the SONAME is
 # libfieldcal.so.<ABI>, and the ABI number is raised (with the version node in
 # libfieldcal.map) whenever an exported symbol is removed or changes meaning, or a type in
@@ -97,10 +101,10 @@ set_target_properties(fieldcal_core PROPERTIES
   OUTPUT_NAME fieldcal
   VERSION ${PROJECT_VERSION}
   SOVERSION ${FIELDCAL_ABI_VERSION}
-  EXPORT_NAME core)
+  EXPORT_NAME c)
 target_include_directories(fieldcal_core PUBLIC ${FIELDCAL_CORE_INCLUDES}
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(fieldcal_core PUBLIC Eigen3::Eigen PRIVATE Threads::Threads
+target_link_libraries(fieldcal_core PUBLIC $<BUILD_INTERFACE:Eigen3::Eigen> PRIVATE Threads::Threads
   $<$<BOOL:${FIELDCAL_USE_LAPACK}>:LAPACK::LAPACK>)
 target_link_options(fieldcal_core PRIVATE
   -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/libfieldcal.map)
@@ -120,10 +124,13 @@ add_subdirectory(src/bake)
 
 # ---- install: headers, library, CMake package, pkg-config ----
 include(CMakePackageConfigHelpers)
+# Install components = the Debian packages of cmake/Packaging.cmake: runtime (the shared
+# library: libfieldcal), dev (headers, the .so link, CMake package, pkg-config:
+# libfieldcal-dev).
 install(TARGETS fieldcal_core EXPORT fieldcalTargets
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT runtime NAMELINK_COMPONENT dev
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 # Only the supported headers: the C API, and the C++ types a host program needs to load a
 # calibration and correct readings with it. The rest of include/ is for the tools.
@@ -140,14 +147,15 @@ set(FIELDCAL_PUBLIC_HEADERS
   quality/reading_quality.h)
 foreach(h ${FIELDCAL_PUBLIC_HEADERS})
   get_filename_component(dir ${h} DIRECTORY)
-  install(FILES include/fieldcal/${h} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/fieldcal/${dir})
+  install(FILES include/fieldcal/${h} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/fieldcal/${dir}
+    COMPONENT dev)
 endforeach()
 set(FIELDCAL_PUBLIC_HEADERS ${FIELDCAL_PUBLIC_HEADERS} PARENT_SCOPE)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/fieldcal/version.h
   ${CMAKE_CURRENT_BINARY_DIR}/include/fieldcal/fieldcal_export.h
-  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/fieldcal)
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/fieldcal COMPONENT dev)
 install(EXPORT fieldcalTargets NAMESPACE fieldcal:: FILE fieldcalTargets.cmake
-  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fieldcal)
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fieldcal COMPONENT dev)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/fieldcalConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/fieldcalConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fieldcal)
@@ -155,6 +163,22 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/fieldcalConfigVersi
   COMPATIBILITY SameMajorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fieldcalConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/fieldcalConfigVersion.cmake
-  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fieldcal)
-configure_file(${PROJECT_SOURCE_DIR}/cmake/fieldcal.pc.in ${CMAKE_CURRENT_BINARY_DIR}/fieldcal.pc @ONLY)
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fieldcal.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fieldcal COMPONENT dev)
+# pkg-config: fieldcal.pc is the C API (Cflags: the include directory only, as the C header
+# needs nothing else); fieldcal-cxx.pc adds Eigen for the C++ headers. Both are relocatable:
+# the prefix is found from the .pc file's own place (${pcfiledir}), so an install with
+# `cmake --install build --prefix DIR`, or a package unpacked anywhere, is found as it lies.
+if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}")
+  # An absolute libdir cannot be related to a prefix chosen at install time.
+  set(FIELDCAL_PC_PREFIX "${CMAKE_INSTALL_PREFIX}")
+  set(FIELDCAL_PC_LIBDIR "${CMAKE_INSTALL_LIBDIR}")
+else()
+  string(REGEX REPLACE "[^/]+" ".." up "${CMAKE_INSTALL_LIBDIR}/pkgconfig")
+  set(FIELDCAL_PC_PREFIX "\${pcfiledir}/${up}")
+  set(FIELDCAL_PC_LIBDIR "\${prefix}/${CMAKE_INSTALL_LIBDIR}")
+endif()
+foreach(pc fieldcal fieldcal-cxx)
+  configure_file(${PROJECT_SOURCE_DIR}/cmake/${pc}.pc.in ${CMAKE_CURRENT_BINARY_DIR}/${pc}.pc @ONLY)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/${pc}.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig
+    COMPONENT dev)
+endforeach()

@@ -7,14 +7,14 @@ target_link_libraries(fieldcal PRIVATE fieldcal_ui)
 fieldcal_warnings(fieldcal)
 vtk_module_autoinit(TARGETS fieldcal MODULES ${VTK_LIBRARIES})
 set_target_properties(fieldcal PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
-install(TARGETS fieldcal RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS fieldcal RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT gui)
 # Help > User Guide opens the installed guide (with its screenshots).
-install(FILES ${PROJECT_SOURCE_DIR}/docs/USER_GUIDE.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/images DESTINATION ${CMAKE_INSTALL_DOCDIR})
-install(FILES ${PROJECT_SOURCE_DIR}/resources/fieldcal.desktop DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)
+install(FILES ${PROJECT_SOURCE_DIR}/docs/USER_GUIDE.md DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT gui)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/images DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT gui)
+install(FILES ${PROJECT_SOURCE_DIR}/resources/fieldcal.desktop DESTINATION ${CMAKE_INSTALL_DATADIR}/applications COMPONENT gui)
 install(FILES ${PROJECT_SOURCE_DIR}/resources/icons/fieldcal.svg
-  DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps COMPONENT gui)
 if(EXISTS ${PROJECT_SOURCE_DIR}/resources/samples)
-  install(DIRECTORY ${PROJECT_SOURCE_DIR}/resources/samples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/fieldcal/samples
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/resources/samples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/fieldcal/samples COMPONENT gui
     FILES_MATCHING PATTERN "*.csv" PATTERN "*.md" PATTERN "License.txt")  # the measured sets' licences
 endif()

@@ -1,0 +1,130 @@
+#!/usr/bin/env bash
+# Builds the Debian packages with cpack, checks their names, contents and dependencies,
+# unpacks them into a scratch root (dpkg-deb -x: no root rights, no dpkg database), and
+# builds a C host (pkg-config fieldcal, and find_package -> fieldcal::c) and a C++ host
+# (pkg-config fieldcal-cxx, and fieldcal::core) against that root as a user would. Every
+# host must correct bit for bit as the packaged fieldcal-cli does.
+#   deb_install.sh BUILD_DIR CONSUMER_SOURCES WORK_DIR
+set -euo pipefail
+BUILD=$1
+SRC=$2
+WORK=$3
+rm -rf "$WORK"
+mkdir -p "$WORK/debs" "$WORK/root"
+cd "$WORK"
+
+echo "== cpack -G DEB"
+(cd "$BUILD" && cpack -G DEB -B "$WORK/debs" > "$WORK/cpack.log" 2>&1) || { cat cpack.log; exit 1; }
+version=$(grep -m1 '^CMAKE_PROJECT_VERSION:' "$BUILD/CMakeCache.txt" | cut -d= -f2)
+ls debs/*.deb
+for pkg in libfieldcal libfieldcal-dev fieldcal-cli fieldcal; do
+  f=$(ls debs/${pkg}_"$version"_*.deb 2>/dev/null | head -1)
+  [ -n "$f" ] || { echo "no package $pkg ($version) among: $(ls debs)"; exit 1; }
+  echo "-- $pkg: $(dpkg-deb -f "$f" Depends)"
+  # Every file under /usr, nothing from the build tree.
+  if dpkg-deb -c "$f" | awk '{print $6}' | grep -v '^\./usr/' | grep -v '^\./$'; then
+    echo "$pkg installs outside /usr"; exit 1
+  fi
+  dpkg-deb -x "$f" root
+done
+deb() { ls debs/${1}_"$version"_*.deb; }
+
+echo "== contents"
+dpkg-deb -c "$(deb libfieldcal)" | grep -q 'libfieldcal\.so\.1'
+! dpkg-deb -c "$(deb libfieldcal)" | grep -E 'include/|\.pc$|libfieldcal\.so$'
+dpkg-deb -c "$(deb libfieldcal-dev)" | grep -q 'include/fieldcal/fieldcal.h'
+dpkg-deb -c "$(deb libfieldcal-dev)" | grep -q 'pkgconfig/fieldcal.pc'
+dpkg-deb -c "$(deb libfieldcal-dev)" | grep -q 'cmake/fieldcal/fieldcalConfig.cmake'
+dpkg-deb -c "$(deb fieldcal-cli)" | grep -q 'bin/fieldcal-cli$'
+dpkg-deb -c "$(deb fieldcal)" | grep -q 'bin/fieldcal$'
+dpkg-deb -c "$(deb fieldcal)" | grep -q 'share/applications/fieldcal.desktop'
+dpkg-deb -c "$(deb fieldcal)" | grep -q 'share/fieldcal/samples/'
+
+echo "== dependencies"
+# The dev package needs the same version of the library; the tools need what they link
+# (OpenIGTLink for serve, Qt and VTK for the app, a LAPACK for the library's fits).
+dpkg-deb -f "$(deb libfieldcal-dev)" Depends | grep -q "libfieldcal (= $version)"
+dpkg-deb -f "$(deb libfieldcal)" Depends | grep -Eq 'lib(openblas|lapack|blas)'
+dpkg-deb -f "$(deb fieldcal-cli)" Depends | grep -q 'libopenigtlink'
+dpkg-deb -f "$(deb fieldcal)" Depends | grep -q 'libqt5widgets5'
+dpkg-deb -f "$(deb fieldcal)" Depends | grep -q 'libvtk9'
+# Each dependency clause is satisfied on this machine (installed, version ok) or by one
+# of the four packages: so `apt install ./*.deb` has nothing it cannot resolve.
+for f in debs/*.deb; do dpkg-deb -f "$f" Depends; done | tr ',' '\n' | sed 's/^ *//' | sort -u \
+  > clauses.txt
+while read -r clause; do
+  [ -n "$clause" ] || continue
+  ok=0
+  IFS='|' read -ra alts <<< "$clause"
+  for alt in "${alts[@]}"; do
+    alt=$(echo "$alt" | sed 's/^ *//; s/ *$//')
+    name=${alt%% *}
+    name=${name%%:*}
+    rel=""; ver=""
+    if [[ "$alt" =~ \((\<\<|\<=|=|\>=|\>\>)\ *([^\)]*)\) ]]; then rel=${BASH_REMATCH[1]}; ver=${BASH_REMATCH[2]}; fi
+    case "$name" in libfieldcal|libfieldcal-dev|fieldcal-cli|fieldcal)
+      have=$version ;;
+    *)
+      have=$(dpkg-query -W -f='${Version}' "$name" 2>/dev/null || true)
+      if [ -z "$have" ]; then  # a virtual package provided by an installed one
+        dpkg-query -W -f='${Provides}\n' 2>/dev/null | tr ',' '\n' | sed 's/ (.*//; s/^ *//' \
+          | grep -qx "$name" && have=provided
+      fi ;;
+    esac
+    [ -n "$have" ] || continue
+    if [ -n "$rel" ] && [ "$have" != provided ]; then
+      case "$rel" in '<<') op=lt ;; '<=') op=le ;; '=') op=eq ;; '>=') op=ge ;; '>>') op=gt ;; esac
+      dpkg --compare-versions "$have" "$op" "$ver" || continue
+    fi
+    ok=1; break
+  done
+  [ $ok = 1 ] || { echo "unsatisfied dependency: $clause"; exit 1; }
+done < clauses.txt
+echo "$(wc -l < clauses.txt) dependency clauses, all satisfied"
+
+echo "== the unpacked tools run"
+ROOT=$WORK/root
+if ldd "$ROOT/usr/bin/fieldcal-cli" "$ROOT/usr/bin/fieldcal" | grep 'not found'; then exit 1; fi
+CLI=$ROOT/usr/bin/fieldcal-cli
+"$CLI" --version
+QT_QPA_PLATFORM=offscreen "$ROOT/usr/bin/fieldcal" --help > /dev/null
+
+echo "== hosts built against the unpacked root"
+{
+  echo "true_x,true_y,true_z,meas_x,meas_y,meas_z"
+  for i in 0 1 2 3; do for j in 0 1 2; do for k in 0 1 2; do
+    echo "$((i*40)),$((j*40)),$((k*40)),$((i*40+j)),$((j*41-k)),$((k*40+i*2))"
+  done; done; done
+} > snap.csv
+"$CLI" fit snap.csv -o cal.json > /dev/null
+{ echo "x,y,z"; for s in 1 2 3 4 5 6 7 8 9; do echo "$((s*13)).25,$((s*7)).5,$((s*11)).125"; done; } > in.csv
+"$CLI" correct cal.json in.csv | tail -n +2 > cli.out
+"$CLI" correct cal.json in.csv --quality | tail -n +2 > cli_quality.out
+tail -n +2 in.csv > points.txt
+LIBDIR=$(dirname "$(find "$ROOT" -name 'libfieldcal.so' | head -1)")
+export LD_LIBRARY_PATH=$LIBDIR
+# pkg-config, with nothing rewritten: the .pc files find their prefix from where they lie.
+export PKG_CONFIG_PATH=$LIBDIR/pkgconfig
+cflags=$(pkg-config --cflags fieldcal)
+echo "pkg-config --cflags fieldcal: $cflags"
+case "$cflags" in *eigen*) echo "the C API's Cflags carry Eigen"; exit 1 ;; esac
+cc -std=c99 -Wall -Werror -o c_host "$SRC/correct_points.c" $(pkg-config --cflags --libs fieldcal)
+./c_host cal.json < points.txt > pc_c.out
+c++ -std=c++17 -o cxx_host "$SRC/correct_points_cpp.cpp" $(pkg-config --cflags --libs fieldcal-cxx)
+./cxx_host cal.json < points.txt > pc_cxx.out
+# find_package(fieldcal) from the unpacked root.
+cmake -S "$SRC" -B cmake-build -DCMAKE_PREFIX_PATH="$ROOT/usr" > cmake.log
+cmake --build cmake-build > build.log
+./cmake-build/correct_points cal.json < points.txt > cmake_c.out
+./cmake-build/correct_points_cpp cal.json < points.txt > cmake_cxx.out
+python3 - <<'PY'
+def load(name):
+    return [[float(v) for v in line.split(",")] for line in open(name) if line.strip()]
+cli = load("cli.out")
+assert len(cli) == 9 and cli == load("pc_c.out") == load("cmake_c.out"), "C hosts differ"
+q = load("cli_quality.out")
+assert q == load("pc_cxx.out") == load("cmake_cxx.out"), "C++ hosts differ"
+print("packages: C host (pkg-config, find_package) and C++ host (pkg-config fieldcal-cxx, "
+      "fieldcal::core) built against the unpacked root correct %d readings bit for bit as "
+      "the packaged fieldcal-cli" % len(cli))
+PY
