@@ -1,0 +1,184 @@
+#include "message_correction.h"
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+#include <Eigen/Geometry>
+
+#include "fieldcal/runtime/reading_checks.h"
+#include "wire.h"
+
+namespace fieldcal::serve {
+
+namespace {
+constexpr std::size_t kTransformSize = 48;  // 12 float32: R column-major, then t
+constexpr std::size_t kElementSize = 70;    // TDATA: name 20, type 1, reserved 1, 48
+}  // namespace
+
+ActiveCalibration::ActiveCalibration(const Calibration& cal, std::string path)
+    : unit(cal.unit), corrector(cal.model), trust(corrector), file(std::move(path)) {}
+
+bool isPoseType(const std::string& type) { return type == "TRANSFORM" || type == "POSITION" || type == "TDATA"; }
+
+MessageCorrector::MessageCorrector(Unit wireUnit, std::string flagSuffix)
+    : wireUnit_(wireUnit), suffix_(std::move(flagSuffix)) {}
+
+std::string MessageCorrector::flaggedName(const std::string& name) const {
+  const std::size_t keep = suffix_.size() >= kDeviceNameSize ? 0 : kDeviceNameSize - suffix_.size();
+  return name.substr(0, keep) + suffix_;
+}
+
+// TRANSFORM matrix (also a TDATA element's): the position as Corrector::correctPose, the
+// 3x3 as R' = G(p) R with G(p) the field's rotation at p (correctPose of the identity), so
+// a matrix that is not exactly orthonormal is not re-orthonormalised.
+bool MessageCorrector::correctMatrix(unsigned char* m, const ActiveCalibration& cal, ReadingFlag& flag) const {
+  const double toCal = unitFactor(wireUnit_, cal.unit);
+  float f[12];
+  for (int i = 0; i < 12; ++i) {
+    f[i] = getFloat(m + 4 * i);
+    if (!std::isfinite(f[i])) return false;
+  }
+  const double p[3] = {double(f[9]) * toCal, double(f[10]) * toCal, double(f[11]) * toCal};
+  const double identity[4] = {1, 0, 0, 0};
+  double out[3], g[4];
+  cal.corrector.correctPose(p, identity, out, g);
+  const Eigen::Matrix3d G = Eigen::Quaterniond(g[0], g[1], g[2], g[3]).normalized().toRotationMatrix();
+  Eigen::Matrix3d R;
+  for (int c = 0; c < 3; ++c)
+    for (int r = 0; r < 3; ++r) R(r, c) = f[3 * c + r];
+  const Eigen::Matrix3d Rc = G * R;
+  for (int c = 0; c < 3; ++c)
+    for (int r = 0; r < 3; ++r) putFloat(m + 4 * (3 * c + r), float(Rc(r, c)));
+  for (int k = 0; k < 3; ++k) putFloat(m + 4 * (9 + k), float(out[k] / toCal));
+  const ReadingQuality q = cal.trust.assess(p);
+  flag.untrusted = q.outsideDistance > 0 || q.fold;
+  flag.outside = q.outsideDistance / toCal;
+  flag.fold = q.fold;
+  return true;
+}
+
+// POSITION: x,y,z then the quaternion as ox,oy,oz,w (OpenIGTLink's order; 3 components
+// mean w = sqrt(1 - |v|^2) >= 0). The orientation is corrected as `correct` does: G(p) q.
+bool MessageCorrector::correctPosition(unsigned char* body, std::size_t size, const ActiveCalibration& cal,
+                                       ReadingFlag& flag) const {
+  const double toCal = unitFactor(wireUnit_, cal.unit);
+  const std::size_t n = size / 4;
+  float f[7];
+  for (std::size_t i = 0; i < n; ++i) f[i] = getFloat(body + 4 * i);
+  const double p[3] = {double(f[0]) * toCal, double(f[1]) * toCal, double(f[2]) * toCal};
+  double out[3], q[4] = {1, 0, 0, 0}, qo[4];
+  if (n >= 6) {
+    q[1] = f[3];
+    q[2] = f[4];
+    q[3] = f[5];
+    q[0] = n == 7 ? double(f[6]) : std::sqrt(std::max(0.0, 1.0 - q[1] * q[1] - q[2] * q[2] - q[3] * q[3]));
+    if (!checkPose(p, q)) return false;
+    cal.corrector.correctPose(p, q, out, qo);
+    if (n == 6 && qo[0] < 0)  // w is implied non-negative: send the same rotation as -q
+      for (double& c : qo) c = -c;
+    putFloat(body + 12, float(qo[1]));
+    putFloat(body + 16, float(qo[2]));
+    putFloat(body + 20, float(qo[3]));
+    if (n == 7) putFloat(body + 24, float(qo[0]));
+  } else {
+    if (!checkPosition(p)) return false;
+    cal.corrector.correct(p, out);
+  }
+  for (int k = 0; k < 3; ++k) putFloat(body + 4 * k, float(out[k] / toCal));
+  const ReadingQuality rq = cal.trust.assess(p);
+  flag.untrusted = rq.outsideDistance > 0 || rq.fold;
+  flag.outside = rq.outsideDistance / toCal;
+  flag.fold = rq.fold;
+  return true;
+}
+
+CorrectionResult MessageCorrector::correct(std::string& message, const ActiveCalibration& cal) const {
+  CorrectionResult res;
+  auto* raw = reinterpret_cast<unsigned char*>(message.data());
+  const Header h = parseHeader(raw);
+  if (h.version != 1 && h.version != 2) {
+    res.reason = "header version " + std::to_string(h.version) + " (versions 1 and 2 are corrected)";
+    return res;
+  }
+  unsigned char* whole = raw + kHeaderSize;
+  const std::size_t wholeSize = message.size() - kHeaderSize;
+  if (bodyCrc(whole, wholeSize) != h.crc) {
+    res.reason = "bad CRC";
+    return res;
+  }
+  // Version 2 (OpenIGTLink 3): extended header (its size first, then the metadata
+  // header's size and the metadata's size), content, metadata header, metadata.
+  unsigned char* body = whole;
+  std::size_t size = wholeSize;
+  if (h.version == 2) {
+    auto be = [&](std::size_t at, int bytes) {
+      std::uint64_t v = 0;
+      for (int i = 0; i < bytes; ++i) v = (v << 8) | whole[at + std::size_t(i)];
+      return v;
+    };
+    if (wholeSize < 12) {
+      res.reason = "version 2 body shorter than its extended header";
+      return res;
+    }
+    const std::uint64_t ext = be(0, 2), metaHeader = be(2, 2), meta = be(4, 4);
+    if (ext < 12 || ext + metaHeader + meta > wholeSize) {
+      res.reason = "version 2 extended header does not fit the body";
+      return res;
+    }
+    body = whole + ext;
+    size = wholeSize - std::size_t(ext + metaHeader + meta);
+  }
+  if (h.type == "TRANSFORM") {
+    if (size != kTransformSize) {
+      res.reason = "TRANSFORM body of " + std::to_string(size) + " bytes (expected 48)";
+      return res;
+    }
+    ReadingFlag flag;
+    flag.device = h.device;
+    if (!correctMatrix(body, cal, flag)) {
+      res.reason = "non-finite value";
+      return res;
+    }
+    if (flag.untrusted && !suffix_.empty()) putName(raw + 14, kDeviceNameSize, flaggedName(h.device));
+    res.flags.push_back(flag);
+  } else if (h.type == "POSITION") {
+    if (size != 12 && size != 24 && size != 28) {
+      res.reason = "POSITION body of " + std::to_string(size) + " bytes (expected 12, 24 or 28)";
+      return res;
+    }
+    ReadingFlag flag;
+    flag.device = h.device;
+    if (!correctPosition(body, size, cal, flag)) {
+      res.reason = "non-finite or zero value";
+      return res;
+    }
+    if (flag.untrusted && !suffix_.empty()) putName(raw + 14, kDeviceNameSize, flaggedName(h.device));
+    res.flags.push_back(flag);
+  } else if (h.type == "TDATA") {
+    if (size % kElementSize != 0) {
+      res.reason = "TDATA body of " + std::to_string(size) + " bytes (not a multiple of 70)";
+      return res;
+    }
+    for (std::size_t e = 0; e < size / kElementSize; ++e) {
+      unsigned char* el = body + e * kElementSize;
+      ReadingFlag flag;
+      flag.device = getName(el, kDeviceNameSize);
+      if (!correctMatrix(el + 22, cal, flag)) {
+        res.reason = "non-finite value in element '" + flag.device + "'";
+        res.flags.clear();
+        return res;  // the message is refused whole (the caller drops it)
+      }
+      if (flag.untrusted && !suffix_.empty()) putName(el, kDeviceNameSize, flaggedName(flag.device));
+      res.flags.push_back(flag);
+    }
+  } else {
+    res.reason = "not a pose type";
+    return res;
+  }
+  refreshCrc(message);
+  res.ok = true;
+  return res;
+}
+
+}  // namespace fieldcal::serve
