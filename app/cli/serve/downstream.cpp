@@ -7,6 +7,8 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <cerrno>
+
 namespace fieldcal::serve {
 
 struct ClientSet::Client {
@@ -14,8 +16,11 @@ struct ClientSet::Client {
   std::string name;
   std::mutex mutex;  // guards queue, queuedBytes, dead
   std::condition_variable ready;
+  // Messages waiting, the first possibly partly written already (`sentOfFirst` bytes).
   std::deque<std::shared_ptr<const Message>> queue;
+  std::size_t sentOfFirst = 0;
   std::size_t queuedBytes = 0;
+  bool writing = false;  // the writer thread is in send() with the queue's first message
   bool dead = false;
   std::atomic<int> running{2};  // writer + reader
   std::thread writer, reader;
@@ -54,19 +59,29 @@ void ClientSet::kill(Client& c, const char* why) {
 void ClientSet::writerLoop(Client& c) {
   for (;;) {
     std::shared_ptr<const Message> m;
+    std::size_t offset = 0;
     {
       std::unique_lock<std::mutex> lock(c.mutex);
       c.ready.wait(lock, [&] { return c.dead || !c.queue.empty(); });
       if (c.dead) break;
-      m = std::move(c.queue.front());
+      m = c.queue.front();
+      offset = c.sentOfFirst;
+      c.writing = true;
+    }
+    const bool ok = sendAll(c.fd, m->bytes.data() + offset, m->bytes.size() - offset);
+    const Clock::time_point done = Clock::now();
+    {
+      std::lock_guard<std::mutex> lock(c.mutex);
+      c.writing = false;
       c.queue.pop_front();
+      c.sentOfFirst = 0;
       c.queuedBytes -= m->bytes.size();
     }
-    if (!sendAll(c.fd, m->bytes.data(), m->bytes.size())) {
+    if (!ok) {
       kill(c, "write failed (disconnected)");
       break;
     }
-    if (m->timed) latency_.record(m->readAt, Clock::now());
+    if (m->timed) latency_.record(m->readAt, done);
   }
   --c.running;
 }
@@ -92,14 +107,31 @@ void ClientSet::broadcast(const std::shared_ptr<const Message>& m) {
     {
       std::lock_guard<std::mutex> cl(c->mutex);
       if (c->dead) continue;
-      if (c->queue.size() >= queueLimit_ || c->queuedBytes + m->bytes.size() > kQueueBytesLimit) {
+      std::size_t sent = 0;
+      if (c->queue.empty() && !c->writing) {
+        // Nothing ahead of it: write at once, without waiting (the usual case, and one
+        // thread hand-off less). What the socket does not take now is queued.
+        const ssize_t n = ::send(c->fd, m->bytes.data(), m->bytes.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+        if (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) {
+          killLocked(c->fd, c->dead, c->name, "write failed (disconnected)");
+          wake = true;
+        } else if (n > 0) {
+          sent = std::size_t(n);
+        }
+        if (sent == m->bytes.size() && m->timed) latency_.record(m->readAt, Clock::now());
+      }
+      if (c->dead || sent == m->bytes.size()) {
+        // written whole (or the client is gone)
+      } else if (c->queue.size() >= queueLimit_ || c->queuedBytes + m->bytes.size() > kQueueBytesLimit) {
         killLocked(c->fd, c->dead, c->name, "too slow (its queue is full)");
         ++dropped_;
+        wake = true;
       } else {
+        if (c->queue.empty()) c->sentOfFirst = sent;
         c->queue.push_back(m);
         c->queuedBytes += m->bytes.size();
+        wake = true;
       }
-      wake = true;
     }
     if (wake) c->ready.notify_one();
   }

@@ -1,5 +1,7 @@
 // The viewers: an accept thread, and for each client a writer thread with a bounded
-// queue and a reader thread (what the client sends goes upstream). A client that
+// queue and a reader thread (what the client sends goes upstream). A message goes
+// straight into the socket when nothing is queued ahead of it and the socket takes it
+// without waiting (MSG_DONTWAIT); otherwise the writer thread sends it. A client that
 // disconnects, fails a write, or lets its queue fill (too slow) is dropped alone;
 // broadcast() never blocks on a client.
 #pragma once

@@ -1,6 +1,7 @@
 // Latency inside serve: for each corrected or passed message and each downstream client,
 // from the moment its last byte was read from the upstream socket to the moment the last
-// byte of it was written to that client's socket (send() returned). Thread-safe.
+// byte of it was written to that client's socket (send() returned: by the upstream thread
+// when the socket took it at once, else by the client's writer thread). Thread-safe.
 #pragma once
 
 #include <cstddef>
