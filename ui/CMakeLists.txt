@@ -27,7 +27,7 @@ add_library(fieldcal_ui_model STATIC
 )
 set_target_properties(fieldcal_ui_model PROPERTIES AUTOMOC ON POSITION_INDEPENDENT_CODE ON)
 target_include_directories(fieldcal_ui_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fieldcal_ui_model PUBLIC fieldcal::internal Qt5::Core Qt5::Concurrent
+target_link_libraries(fieldcal_ui_model PUBLIC fieldcal::internal fieldcal::import Qt5::Core Qt5::Concurrent
   VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore VTK::FiltersSources VTK::IOXML)
 fieldcal_warnings(fieldcal_ui_model)
 

@@ -20,6 +20,7 @@
 #include "fieldcal/base/errors.h"
 #include "fieldcal/quality/evaluate.h"
 #include "fieldcal/io/snapshot_problem.h"
+#include "fieldcal/import/import.h"
 
 namespace fieldcal::ui {
 
@@ -234,10 +235,41 @@ std::pair<double, double> Document::parameterRange() const {
   return fieldcal::parameterRange(*problem_, resolvedSpec().kernel.value, freeParameter());
 }
 
+namespace {
+
+// A peer's measured table (VR Juggler XML, COVISE calib.asc) opened as a snapshot is
+// imported as `fieldcal-cli import` does; a snapshot CSV is read as it is. nullopt: CSV.
+std::optional<import::Format> peerTableFormat(const std::string& path) {
+  QFile file(QString::fromLocal8Bit(path.c_str()));
+  if (!file.open(QIODevice::ReadOnly)) return std::nullopt;  // the reader names the error
+  const QByteArray head = file.read(64 * 1024);
+  return import::detectFormat(std::string_view(head.constData(), std::size_t(head.size())));
+}
+
+Snapshot readSnapshotOrPeerTable(const std::string& path, QString* importedAs) {
+  const auto format = peerTableFormat(path);
+  if (!format) return readSnapshotFile(path);
+  if (*format == import::Format::Fcsv)
+    throw InputError(path, 0, 0,
+                     "a 3D Slicer markups file: a snapshot needs two of them (true points and "
+                     "readings); make it with fieldcal-cli import TRUE.fcsv READINGS.fcsv -o snapshot.csv");
+  import::Result imported = import::importFiles(format, {path}, import::Options{});
+  Snapshot snap = std::move(imported.snapshot);
+  // The calibration's provenance names the file the user opened, with its bytes' hash.
+  for (const auto& [key, value] : snap.metadata)
+    if (key == "import_sha256") snap.sha256 = value;
+  if (importedAs) *importedAs = QString::fromUtf8(import::formatName(*format));
+  return snap;
+}
+
+}  // namespace
+
 bool Document::openSnapshot(const QString& path, QString* error) {
   if (isTracksFile(path, error)) return false;
   try {
-    auto snap = std::make_shared<Snapshot>(readSnapshotFile(toLocal(path)));
+    QString importedAs;
+    auto snap = std::make_shared<Snapshot>(readSnapshotOrPeerTable(toLocal(path), &importedAs));
+    importedFormat_ = importedAs;
     // As the CLI builds it: orientations and lattice planes when the snapshot has them.
     auto problem = std::make_shared<FitProblem>(makeFitProblem(*snap));
     // Swap in only now that everything validated.

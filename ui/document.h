@@ -141,6 +141,9 @@ class Document : public QObject {
   const Snapshot* comparisonSnapshot() const { return comparisonSnapshot_.get(); }
   const SnapshotComparison* comparison() const { return comparison_.get(); }
   QString snapshotPath() const { return snapshotPath_; }
+  // The peer format the snapshot was imported from ("vrjuggler", "covise"), or empty
+  // for a snapshot CSV (File > Open Snapshot reads both; docs/FORMATS.md "Importing").
+  QString importedFormat() const { return importedFormat_; }
   QString tracksPath() const { return tracksPath_; }
   QString comparisonPath() const { return comparisonPath_; }
   QString unitName() const;
@@ -314,6 +317,7 @@ class Document : public QObject {
   std::shared_ptr<const Snapshot> comparisonSnapshot_;
   std::shared_ptr<const SnapshotComparison> comparison_;
   QString snapshotPath_, tracksPath_, comparisonPath_;
+  QString importedFormat_;
 
   ModelSpec spec_ = recommendedSpec();
   ModelSpec committedSpec_ = recommendedSpec();  // committedSpec() while modified

@@ -26,6 +26,7 @@
 #include "control_panel.h"
 #include "distortion_view.h"
 #include "document.h"
+#include "fieldcal/base/units.h"
 #include "layer_keys.h"
 #include "node_table.h"
 #include "plot_panel.h"
@@ -231,9 +232,13 @@ QString MainWindow::startDirectory() const {
   return QString();
 }
 
-QString MainWindow::askOpenPath(const QString& title) {
+QString MainWindow::askOpenPath(const QString& title, bool peerTables) {
   if (!interactive_) return {};
-  return QFileDialog::getOpenFileName(this, title, startDirectory(), tr("CSV files (*.csv);;All files (*)"));
+  const QString filter = peerTables
+      ? tr("Snapshots and peers' tables (*.csv *.xml *.asc);;Snapshot CSV (*.csv);;"
+           "VR Juggler CalibrationTable (*.xml);;COVISE calib.asc (*.asc);;All files (*)")
+      : tr("CSV files (*.csv);;All files (*)");
+  return QFileDialog::getOpenFileName(this, title, startDirectory(), filter);
 }
 
 QString MainWindow::askSavePath(const QString& title, const QString& suggestedName, const QString& filter) {
@@ -258,7 +263,13 @@ bool MainWindow::openSnapshotFile(const QString& path, bool siblingTracks) {
   }
   lastDir_ = QFileInfo(path).absolutePath();
   addRecent(doc_->snapshotPath());
-  info(tr("Opened %1: %2 nodes").arg(displayName(path)).arg(doc_->snapshot()->nodes.size()));
+  if (doc_->importedFormat().isEmpty())
+    info(tr("Opened %1: %2 nodes").arg(displayName(path)).arg(doc_->snapshot()->nodes.size()));
+  else
+    info(tr("Imported %1 (%2 table): %3 nodes, %4")
+             .arg(displayName(path), doc_->importedFormat())
+             .arg(doc_->snapshot()->nodes.size())
+             .arg(QString::fromUtf8(unitName(doc_->snapshot()->unit))));
   if (siblingTracks) {
     const QString tracks = QFileInfo(path).absoluteDir().absoluteFilePath(QStringLiteral("tracks.csv"));
     if (QFileInfo::exists(tracks) && QFileInfo(tracks) != QFileInfo(path)) openTracksFile(tracks);

@@ -126,7 +126,8 @@ class MainWindow : public QMainWindow {
   void report(const QString& title, const QString& message);
   void info(const QString& message);
   QString askSavePath(const QString& title, const QString& suggestedName, const QString& filter);
-  QString askOpenPath(const QString& title);
+  // peerTables: the filter also offers the formats File > Open Snapshot imports.
+  QString askOpenPath(const QString& title, bool peerTables = false);
   QString startDirectory() const;
 
   Document* doc_;

@@ -72,10 +72,11 @@ void MainWindow::createActions() {
 void MainWindow::createFileActions() {
   openAct_ = new QAction(QIcon::fromTheme(QStringLiteral("document-open")), tr("&Open Snapshot…"), this);
   openAct_->setShortcut(QKeySequence::Open);
-  openAct_->setStatusTip(tr("Open a snapshot CSV (and the tracks.csv beside it, if any)"));
+  openAct_->setStatusTip(tr("Open a snapshot CSV (and the tracks.csv beside it, if any), or import a "
+                            "VR Juggler CalibrationTable or COVISE calib.asc"));
   connect(openAct_, &QAction::triggered, this, [this] {
     const auto open = [this] {
-      const QString path = askOpenPath(tr("Open Snapshot"));
+      const QString path = askOpenPath(tr("Open Snapshot"), true);
       if (!path.isEmpty()) openSnapshotFile(path);
     };
     if (maybeSave(open)) open();
