@@ -23,6 +23,7 @@ foreach(pair
     "flag:FlagsReadingsOutsideTheTrustedRegion"
     "reconnect:ReconnectsToTheTracker"
     "two_viewers:OneViewerVanishingDoesNotDisturbTheOther"
+    "slow_viewer:DropsAViewerThatDoesNotKeepUp"
     "reload:ReloadsTheCalibration"
     "cli:CommandLineErrors")
   string(REPLACE ":" ";" parts "${pair}")

@@ -301,15 +301,16 @@ void FakeViewer::join() {
 
 // --- processes --------------------------------------------------------------------------
 int run(const std::vector<std::string>& argv, const std::string& out, const std::string& err) {
+  // Everything the child needs is prepared before fork (other threads may hold locks).
+  std::vector<char*> a;
+  for (const auto& s : argv) a.push_back(const_cast<char*>(s.c_str()));
+  a.push_back(nullptr);
   const pid_t pid = ::fork();
   if (pid == 0) {
     int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (o >= 0) ::dup2(o, 1);
     if (e >= 0) ::dup2(e, 2);
-    std::vector<char*> a;
-    for (const auto& s : argv) a.push_back(const_cast<char*>(s.c_str()));
-    a.push_back(nullptr);
     ::execv(a[0], a.data());
     ::_exit(127);
   }
@@ -339,16 +340,16 @@ int occurrences(const std::string& text, const std::string& what) {
 ServeProcess::ServeProcess(const std::string& cli, const std::vector<std::string>& args, const std::string& logFile)
     : logFile_(logFile) {
   writeText(logFile_, "");
+  std::string sub = "serve";
+  std::vector<char*> a;  // prepared before fork (other threads may hold locks)
+  a.push_back(const_cast<char*>(cli.c_str()));
+  a.push_back(sub.data());
+  for (const auto& s : args) a.push_back(const_cast<char*>(s.c_str()));
+  a.push_back(nullptr);
   pid_ = ::fork();
   if (pid_ == 0) {
     int e = ::open(logFile.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (e >= 0) ::dup2(e, 2);
-    std::vector<char*> a;
-    a.push_back(const_cast<char*>(cli.c_str()));
-    std::string sub = "serve";
-    a.push_back(sub.data());
-    for (const auto& s : args) a.push_back(const_cast<char*>(s.c_str()));
-    a.push_back(nullptr);
     ::execv(a[0], a.data());
     ::_exit(127);
   }

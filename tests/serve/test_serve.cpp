@@ -590,7 +590,46 @@ TEST(Serve, OneViewerVanishingDoesNotDisturbTheOther) {
   const std::string log = chain.serve->log();
   std::printf("  serve log:\n%s", log.c_str());
   EXPECT_EQ(readByA, 50);
-  EXPECT_NE(log.find("dropped: disconnected"), std::string::npos);
+  // Seen by its reader (EOF/reset) or by a write that failed, whichever comes first.
+  EXPECT_TRUE(log.find("dropped: disconnected") != std::string::npos ||
+              log.find("dropped: write failed (disconnected)") != std::string::npos);
+}
+
+TEST(Serve, DropsAViewerThatDoesNotKeepUp) {
+  Work w("slow_viewer");
+  Chain chain(w, {w.calA, "--queue", "32"});
+  FakeViewer slow(chain.serve->port(), false);  // connects, never reads
+  ASSERT_TRUE(slow.connected());
+  ASSERT_TRUE(chain.serve->waitLog(" connected (", 10s, 1));
+  auto fast = chain.viewer(2);
+  // 60 images of 1 MiB, 20 ms apart: far more than the slow viewer's socket buffers and
+  // queue (32) hold; the other keeps up.
+  igtl::ImageMessage::Pointer img = igtl::ImageMessage::New();
+  img->SetDeviceName("Video");
+  int size[3] = {1024, 1024, 1};
+  img->SetDimensions(size);
+  img->SetScalarType(igtl::ImageMessage::TYPE_UINT8);
+  img->AllocateScalars();
+  std::memset(img->GetScalarPointer(), 7, 1024 * 1024);
+  const std::string frame = packed(img.GetPointer());
+  const int total = 60;
+  for (int i = 0; i < total; ++i) {
+    ASSERT_EQ(chain.tracker.send(frame), 1u);
+    std::this_thread::sleep_for(20ms);
+  }
+  ASSERT_TRUE(fast->waitCount(std::size_t(total), 20s)) << chain.serve->log();
+  ASSERT_TRUE(chain.serve->waitLog("too slow", 10s)) << chain.serve->log();
+  EXPECT_EQ(chain.serve->stop(), 0);
+  fast->join();
+  const auto got = fast->messages();
+  std::size_t identical = 0;
+  for (const Raw& r : got) identical += r.bytes == frame;
+  const std::string log = chain.serve->log();
+  std::printf("serve.slow_viewer: %d IMAGE messages of %zu bytes; the viewer that reads got %zu (%zu identical), the "
+              "one that never reads was dropped\n  serve log:\n%s",
+              total, frame.size(), got.size(), identical, log.c_str());
+  EXPECT_EQ(identical, std::size_t(total));
+  EXPECT_NE(log.find("1 viewers dropped as too slow"), std::string::npos);
 }
 
 TEST(Serve, ReloadsTheCalibration) {

@@ -1,6 +1,7 @@
 #include "upstream.h"
 
 #include <sys/socket.h>
+#include <sys/time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -42,6 +43,9 @@ void Upstream::run() {
       backoff = std::min(backoff * 2, most);
       continue;
     }
+    // A server that stops reading cannot hold a viewer's command (and stop()) forever.
+    timeval sendTimeout{2, 0};
+    ::setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &sendTimeout, sizeof sendTimeout);
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (stop_) {
