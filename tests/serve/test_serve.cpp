@@ -14,6 +14,7 @@
 #include <sys/stat.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <random>
 #include <sstream>
@@ -31,7 +32,8 @@ using namespace std::chrono_literals;
 
 namespace {
 
-const std::string kCli = FIELDCAL_CLI;
+// SERVE_TEST_CLI overrides the binary under test (e.g. one built with a sanitizer).
+const std::string kCli = std::getenv("SERVE_TEST_CLI") ? std::getenv("SERVE_TEST_CLI") : FIELDCAL_CLI;
 const std::string kWork = SERVE_WORK_DIR;
 
 // A work directory with calibrations: A (simulate ac seed 1, fitted with orientations)
