@@ -30,24 +30,32 @@ done
 deb() { ls debs/${1}_"$version"_*.deb; }
 
 echo "== contents"
-dpkg-deb -c "$(deb libfieldcal)" | grep -q 'libfieldcal\.so\.1'
-! dpkg-deb -c "$(deb libfieldcal)" | grep -E 'include/|\.pc$|libfieldcal\.so$'
-dpkg-deb -c "$(deb libfieldcal-dev)" | grep -q 'include/fieldcal/fieldcal.h'
-dpkg-deb -c "$(deb libfieldcal-dev)" | grep -q 'pkgconfig/fieldcal.pc'
-dpkg-deb -c "$(deb libfieldcal-dev)" | grep -q 'cmake/fieldcal/fieldcalConfig.cmake'
-dpkg-deb -c "$(deb fieldcal-cli)" | grep -q 'bin/fieldcal-cli$'
-dpkg-deb -c "$(deb fieldcal)" | grep -q 'bin/fieldcal$'
-dpkg-deb -c "$(deb fieldcal)" | grep -q 'share/applications/fieldcal.desktop'
-dpkg-deb -c "$(deb fieldcal)" | grep -q 'share/fieldcal/samples/'
+# (Listings go to files first: `dpkg-deb -c | grep -q` would end dpkg-deb with SIGPIPE.)
+for pkg in libfieldcal libfieldcal-dev fieldcal-cli fieldcal; do dpkg-deb -c "$(deb $pkg)" > "$pkg.list"; done
+has() { grep -Eq "$2" "$1.list" || { echo "package $1 lacks $2"; exit 1; }; }
+has libfieldcal 'libfieldcal\.so\.1'
+if grep -E 'include/|\.pc$|libfieldcal\.so$' libfieldcal.list; then
+  echo "the runtime package holds development files"; exit 1
+fi
+has libfieldcal-dev 'include/fieldcal/fieldcal\.h'
+has libfieldcal-dev 'pkgconfig/fieldcal\.pc'
+has libfieldcal-dev 'pkgconfig/fieldcal-cxx\.pc'
+has libfieldcal-dev 'cmake/fieldcal/fieldcalConfig\.cmake'
+has fieldcal-cli 'bin/fieldcal-cli$'
+has fieldcal 'bin/fieldcal$'
+has fieldcal 'share/applications/fieldcal\.desktop'
+has fieldcal 'share/fieldcal/samples/'
 
 echo "== dependencies"
 # The dev package needs the same version of the library; the tools need what they link
 # (OpenIGTLink for serve, Qt and VTK for the app, a LAPACK for the library's fits).
-dpkg-deb -f "$(deb libfieldcal-dev)" Depends | grep -q "libfieldcal (= $version)"
-dpkg-deb -f "$(deb libfieldcal)" Depends | grep -Eq 'lib(openblas|lapack|blas)'
-dpkg-deb -f "$(deb fieldcal-cli)" Depends | grep -q 'libopenigtlink'
-dpkg-deb -f "$(deb fieldcal)" Depends | grep -q 'libqt5widgets5'
-dpkg-deb -f "$(deb fieldcal)" Depends | grep -q 'libvtk9'
+depends() { dpkg-deb -f "$(deb "$1")" Depends; }
+needs() { grep -Eq "$2" <<< "$(depends "$1")" || { echo "package $1 does not depend on $2"; exit 1; }; }
+needs libfieldcal-dev "libfieldcal \\(= $version\\)"
+needs libfieldcal 'lib(openblas|lapack|blas)'
+needs fieldcal-cli 'libopenigtlink'
+needs fieldcal 'libqt5widgets5'
+needs fieldcal 'libvtk9'
 # Each dependency clause is satisfied on this machine (installed, version ok) or by one
 # of the four packages: so `apt install ./*.deb` has nothing it cannot resolve.
 for f in debs/*.deb; do dpkg-deb -f "$f" Depends; done | tr ',' '\n' | sed 's/^ *//' | sort -u \
