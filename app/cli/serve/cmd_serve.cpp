@@ -14,6 +14,7 @@
 #include <condition_variable>
 #include <csignal>
 #include <cstdio>
+#include <chrono>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -157,7 +158,16 @@ int cmdServe(int argc, char** argv) {
       else ++n.upLost;
     });
     DropLog dropLog;                          // upstream thread only
-    std::map<std::string, bool> untrusted;  // per device; upstream thread only
+    // Per device (upstream thread only): in or out of the trusted region, and the log's
+    // rate limit. A tool moving along the hull's edge at 100 Hz can change state on every
+    // reading; the STATUS messages follow every change, the log at most one line per device
+    // a second, with the count of the changes it left out.
+    struct TrustState {
+      bool untrusted = false;
+      std::chrono::steady_clock::time_point lastLogged{};
+      unsigned long unlogged = 0;
+    };
+    std::map<std::string, TrustState> trustOf;
     serve::Upstream upstream(upstreamAddr, kMaxBody, [&](serve::Message&& m) {
       const serve::Header h = serve::parseHeader(reinterpret_cast<const unsigned char*>(m.bytes.data()));
       if (!serve::isPoseType(h.type)) {
@@ -175,16 +185,27 @@ int cmdServe(int argc, char** argv) {
       ++n.corrected;
       clients.broadcast(std::make_shared<const serve::Message>(std::move(m)));
       for (const serve::ReadingFlag& f : r.flags) {
-        bool& was = untrusted[f.device];
-        if (f.untrusted == was) continue;
-        was = f.untrusted;
+        TrustState& state = trustOf[f.device];
+        if (f.untrusted == state.untrusted) continue;
+        state.untrusted = f.untrusted;
         char text[200];
         if (f.untrusted)
           std::snprintf(text, sizeof text, "outside the trusted region: %s%.4g %s beyond the snapshot's hull%s",
                         "", f.outside, unitName(wireUnit), f.fold ? ", the correction folds here" : "");
         else
           std::snprintf(text, sizeof text, "back in the trusted region");
-        serve::logLine("device '%s': %s", f.device.c_str(), text);
+        const auto now = std::chrono::steady_clock::now();
+        if (now - state.lastLogged >= std::chrono::seconds(1)) {
+          if (state.unlogged > 0)
+            serve::logLine("device '%s': %s (%lu more changes of trust in the last second not logged)",
+                           f.device.c_str(), text, state.unlogged);
+          else
+            serve::logLine("device '%s': %s", f.device.c_str(), text);
+          state.lastLogged = now;
+          state.unlogged = 0;
+        } else {
+          ++state.unlogged;
+        }
         auto s = std::make_shared<serve::Message>();
         s->bytes = serve::statusMessage(f.device, h.timestamp, f.untrusted ? 13 : 1,
                                         f.untrusted ? "fieldcal:untrusted" : "fieldcal:trusted", text);
