@@ -20,9 +20,12 @@ expect_error "space without mha" "--space is for --format mha only" "$CLI" bake 
 expect_error "negative margin" "--margin must be 0 or more" "$CLI" bake ac.json --format mha --step 10 --margin -1 -o kept
 expect_error "no output" "missing -o" "$CLI" bake ac.json --format mha --step 10
 expect_error "grid too large" "cap of 1000000 grid points" "$CLI" bake ac.json --format mha --step 0.01 -o kept --report kept.json
+expect_error "step wider than the box" "wider than the box to bake" "$CLI" bake ac.json --format mha --step 1e300 -o kept
 expect_error "vrjuggler step" "the step must be 1 in the table's units" "$CLI" bake ac.json --format vrjuggler --step 2 --units ft -o kept
 expect_error "vrjuggler too many points" "at most 15 x 10 x 15 points" "$CLI" bake ac.json --format vrjuggler --step 1 --units in -o kept
-expect_error "covise too few points" "fewer than 3 points per axis" "$CLI" bake ac.json --format covise --step 5000 --units mm -o kept
+# 2011 mm: just under the AC sample's widest side in true space (2011.8 mm), so one axis gets 3
+# points and the others 2.
+expect_error "covise too few points" "fewer than 3 points per axis" "$CLI" bake ac.json --format covise --step 2011 --units mm -o kept
 expect_error "missing calibration" "missing.json" "$CLI" bake missing.json --format mha --step 10 -o kept
 printf '{\n "format": "fieldcal-calibration",\n "version": 1,\n "units": \n}\n' > broken.json
 expect_error "broken calibration (file:line)" "broken.json:5:1" "$CLI" bake broken.json --format mha --step 10 -o kept

@@ -20,6 +20,14 @@ Grid gridOverBox(const Box& box, double step, std::size_t maxPoints) {
   if (!(std::isfinite(step) && step > 0)) throw Error("the step must be a positive finite number");
   if (!box.lo.allFinite() || !box.hi.allFinite() || (box.hi - box.lo).minCoeff() < 0)
     throw Error("the box to bake is not finite");
+  // A step wider than the whole box makes a table of one cell whose far corners lie a step
+  // away, possibly light-years off (--step 1e300): nothing a runtime can use, and no error
+  // sample falls inside the nodes' hull to say so. Refuse it.
+  const double widest = (box.hi - box.lo).maxCoeff();
+  if (step > widest)
+    throw Error("a step of " + formatDouble(step) + " is wider than the box to bake (its widest side is " +
+                formatDouble(widest) + "): the table would be a single cell; use a step of at most " +
+                formatDouble(widest / 2) + " for a useful table");
   Grid g;
   g.origin = box.lo;
   g.step = step;
