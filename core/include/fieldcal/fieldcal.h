@@ -49,7 +49,11 @@ typedef enum fieldcal_status {
   /** The corrector or a required input or output pointer was NULL. */
   FIELDCAL_ERROR_NULL_ARGUMENT = 1,
   /** A reading cannot be corrected: a coordinate or quaternion component is NaN or
-   * infinite, or the quaternion is zero. The outputs are not written. */
+   * infinite; a coordinate is beyond any tracker's range (|coordinate| over 10^6 m,
+   * converted to the calibration's units: 10^9 mm, 10^8 cm, 10^6 m, about 3.9e7 in,
+   * 3.3e6 ft); the quaternion's length is not between 1e-6 and 1e6 (zero, or so long it
+   * cannot be normalised); or the correction itself came out NaN or infinite. Never NaN
+   * with FIELDCAL_OK. The outputs are not written (fieldcal_correct_batch: see there). */
   FIELDCAL_ERROR_INVALID_READING = 2,
   /** The library could not complete the call (out of memory, no thread could be started).
    * The outputs may be partly written. */
@@ -78,7 +82,8 @@ FIELDCAL_EXPORT fieldcal_corrector* fieldcal_open(const char* path, char* err, s
  * \param in  the reading x, y, z in tracker space, in the calibration's units.
  * \param out the corrected position; may alias in.
  * \return a fieldcal_status: FIELDCAL_OK, FIELDCAL_ERROR_NULL_ARGUMENT, or
- *         FIELDCAL_ERROR_INVALID_READING when a coordinate is not finite.
+ *         FIELDCAL_ERROR_INVALID_READING when a coordinate is not finite or out of range,
+ *         or the correction is not finite (out is then not written).
  */
 FIELDCAL_EXPORT int fieldcal_correct(const fieldcal_corrector* c, const double in[3],
                                      double out[3]);
@@ -88,7 +93,7 @@ FIELDCAL_EXPORT int fieldcal_correct(const fieldcal_corrector* c, const double i
  *
  * The position is corrected as by fieldcal_correct. The orientation (a quaternion w, x,
  * y, z, Hamilton convention, rotating sensor-frame vectors into the tracker frame; any
- * non-zero length, it is normalised) is corrected by the interpolated orientation error:
+ * length from 1e-6 to 1e6, it is normalised) is corrected by the interpolated orientation error:
  * q_out = G(p) q_in. Without an orientation model in the calibration (see
  * fieldcal_has_orientation) the normalised quaternion is passed through.
  * \param c        an open corrector.
@@ -97,7 +102,8 @@ FIELDCAL_EXPORT int fieldcal_correct(const fieldcal_corrector* c, const double i
  * \param out_pos  the corrected position.
  * \param out_quat the corrected orientation, a unit quaternion.
  * \return a fieldcal_status: FIELDCAL_OK, FIELDCAL_ERROR_NULL_ARGUMENT, or
- *         FIELDCAL_ERROR_INVALID_READING for a non-finite value or a zero quaternion.
+ *         FIELDCAL_ERROR_INVALID_READING for a non-finite or out-of-range value, a
+ *         quaternion too short or too long, or a correction that is not finite.
  */
 FIELDCAL_EXPORT int fieldcal_correct_pose(const fieldcal_corrector* c, const double in_pos[3],
                                           const double in_quat[4], double out_pos[3],
@@ -115,8 +121,9 @@ FIELDCAL_EXPORT int fieldcal_correct_pose(const fieldcal_corrector* c, const dou
  * \param fold         1 where the map is not one-to-one (det <= 0.2 or >= 5), else 0.
  * Any of outside, jacobian_det and fold may be NULL.
  * \return a fieldcal_status: FIELDCAL_OK, FIELDCAL_ERROR_NULL_ARGUMENT (c or in),
- *         FIELDCAL_ERROR_INVALID_READING, or FIELDCAL_ERROR_INTERNAL when the hull could
- *         not be built.
+ *         FIELDCAL_ERROR_INVALID_READING (a coordinate not finite or out of range, or an
+ *         outside distance or determinant that is not finite; nothing written), or
+ *         FIELDCAL_ERROR_INTERNAL when the hull could not be built.
  */
 FIELDCAL_EXPORT int fieldcal_quality(const fieldcal_corrector* c, const double in[3],
                                      double* outside, double* jacobian_det, int* fold);
@@ -137,8 +144,9 @@ FIELDCAL_EXPORT int fieldcal_has_orientation(const fieldcal_corrector* c);
  * \param out the n corrected triples; may alias in.
  * \param n   the number of readings; with 0, in and out may be NULL.
  * \return a fieldcal_status: FIELDCAL_OK, FIELDCAL_ERROR_NULL_ARGUMENT,
- *         FIELDCAL_ERROR_INVALID_READING when any coordinate is not finite (nothing is
- *         written), or FIELDCAL_ERROR_INTERNAL.
+ *         FIELDCAL_ERROR_INVALID_READING when any coordinate is not finite or out of
+ *         range (nothing is written), or when a correction came out not finite (then out
+ *         has been written and must not be used), or FIELDCAL_ERROR_INTERNAL.
  */
 FIELDCAL_EXPORT int fieldcal_correct_batch(const fieldcal_corrector* c, const double* in,
                                            double* out, size_t n);
@@ -165,6 +173,14 @@ FIELDCAL_EXPORT const char* fieldcal_version(void);
 
 /**
  * \brief Frees a corrector.
+ *
+ * What is guaranteed: fieldcal_close(NULL) does nothing; closing a pointer that is not an
+ * open corrector (one already closed, or one fieldcal_open never returned) does nothing
+ * either: the library keeps the set of open correctors and looks the pointer up there,
+ * without reading the memory it points to. So a second close of the same handle is
+ * harmless. What is not: if fieldcal_open has since returned the same address for a new
+ * corrector (freed memory may be reused), a stale close closes that new corrector. Every
+ * other function takes the handle as it is: using a closed handle with them is undefined.
  * \param c the corrector to free; NULL is allowed (nothing happens).
  */
 FIELDCAL_EXPORT void fieldcal_close(fieldcal_corrector* c);
