@@ -36,7 +36,28 @@ class Engine {
 
   // Processes one complete line (without its '\n').
   void line(std::string_view raw) {
-    switch (reader_.next(raw)) {
+    if (raw.size() > opt_.maxLineBytes) fatal({lineNo() + 1, 0, csvLineTooLongText(raw.size(), opt_.maxLineBytes)});
+    if (const void* nul = std::memchr(raw.data(), '\0', raw.size())) {
+      nulLine(long(static_cast<const char*>(nul) - raw.data()) + 1);
+      return;
+    }
+    CsvReader::Kind kind = CsvReader::Kind::Blank;
+    if (!reader_.hasHeader()) {
+      // Binary data is called binary, not its first odd line: when a line before the
+      // data (a comment, the header) is refused, a NUL byte later in the input read so
+      // far is reported instead.
+      try {
+        kind = reader_.next(raw);
+        if (kind == CsvReader::Kind::Header) header();
+      } catch (const InputError&) {
+        const std::size_t nul = lookahead_.find('\0');
+        if (nul != std::string_view::npos) reader_.checkText(lookahead_.substr(0, nul + 1), lineNo() + 1);
+        throw;
+      }
+    } else {
+      kind = reader_.next(raw);
+    }
+    switch (kind) {
       case CsvReader::Kind::Blank:
         passThrough(reader_.text());
         return;
@@ -48,7 +69,6 @@ class Engine {
         passThrough(reader_.text());
         return;
       case CsvReader::Kind::Header:
-        header();
         passThrough(opt_.quality ? std::string(reader_.text()) + ",outside,jacobian_det,fold"
                                  : std::string(reader_.text()));
         return;
@@ -102,10 +122,25 @@ class Engine {
     flushOutput();
   }
 
-  // Refuses binary input; `data` continues the line after the last one taken.
-  void checkText(std::string_view data) const { reader_.checkText(data, reader_.lineNumber() + 1); }
+  // A line that cannot be complete within the limit: refused (never skipped), after the
+  // rows before it are written. `partial` is what has come of it so far.
+  [[noreturn]] void tooLong(std::string_view partial) {
+    if (const void* nul = std::memchr(partial.data(), '\0', partial.size()))
+      fatal({lineNo() + 1, long(static_cast<const char*>(nul) - partial.data()) + 1, kCsvNulByteText});
+    fatal({lineNo() + 1, 0, "line longer than the limit of " + std::to_string(opt_.maxLineBytes) + " bytes"});
+  }
+
+  // Writes what came before a fatal problem (the pending rows first: an earlier bad row
+  // among them is the one reported), then throws it.
+  [[noreturn]] void fatal(const CsvProblem& problem) {
+    flushPending();
+    stopAt(problem);
+  }
 
   long lineNo() const { return reader_.lineNumber(); }
+  bool hasHeader() const { return reader_.hasHeader(); }
+  // The input read after the next line, until the header is taken (see line()).
+  void lookahead(std::string_view rest) { lookahead_ = rest; }
   std::size_t buffered() const { return buf_.size(); }
 
  private:
@@ -141,9 +176,12 @@ class Engine {
       }
       in[k] = k < 3 ? v * toCal_ : v;
     }
-    const ReadingCheck check = rotate_ ? checkPose(in, in + 3) : checkPosition(in);
+    const Unit unit = opt_.calibrationUnit;
+    const ReadingCheck check = rotate_ ? checkPose(in, in + 3, unit) : checkPosition(in, unit);
     if (!check) {
-      const int k = check.problem == ReadingProblem::NonFinitePosition ? check.component : 3 + check.component;
+      const bool position =
+          check.problem == ReadingProblem::NonFinitePosition || check.problem == ReadingProblem::PositionOutOfRange;
+      const int k = position ? check.component : 3 + check.component;
       part.bad.push_back({line, sp[k].column, readingProblemText(check.problem)});
       return false;
     }
@@ -151,12 +189,27 @@ class Engine {
   }
 
   // Corrects a good reading and appends its row: the replaced columns in order of
-  // position, every other byte kept.
-  void writeRow(std::string_view text, bool cr, const double in[7], const CsvSpan sp[7], Part& part) const {
+  // position, every other byte kept. False with a problem recorded (and nothing appended)
+  // when the correction or its quality is not finite.
+  bool writeRow(std::string_view text, long line, bool cr, const double in[7], const CsvSpan sp[7],
+                Part& part) const {
     const int cols = rotate_ ? 7 : 3;
     double out[7];
     if (rotate_) corrector_.correctPose(in, in + 3, out, out + 3);
     else corrector_.correct(in, out);
+    if (const ReadingCheck c = checkCorrected(out, cols); !c) {
+      part.bad.push_back({line, sp[c.component].column, readingProblemText(c.problem)});
+      return false;
+    }
+    ReadingQuality rq;
+    if (opt_.quality) {
+      rq = opt_.quality->assess(in);
+      const double q[2] = {rq.outsideDistance, rq.jacobianDet};
+      if (!checkCorrected(q, 2)) {
+        part.bad.push_back({line, sp[0].column, "the quality of the correction is not finite"});
+        return false;
+      }
+    }
     int order[7] = {0, 1, 2, 3, 4, 5, 6};
     for (int u = 1; u < cols; ++u)  // insertion sort of at most 7 spans by position
       for (int w = u; w > 0 && sp[order[w]].begin < sp[order[w - 1]].begin; --w) std::swap(order[w], order[w - 1]);
@@ -169,7 +222,6 @@ class Engine {
     }
     part.out.append(text.substr(pos));
     if (opt_.quality) {
-      ReadingQuality rq = opt_.quality->assess(in);
       part.out += ',';
       appendDouble(part.out, rq.outsideDistance / toCal_);
       part.out += ',';
@@ -179,6 +231,7 @@ class Engine {
     if (cr) part.out += '\r';
     part.out += '\n';
     ++part.rows;
+    return true;
   }
 
   void processRange(std::size_t b, std::size_t e, Part& part) const {
@@ -192,22 +245,32 @@ class Engine {
       double in[7];
       CsvSpan sp[7];
       if (!reader_.splitRow(text, p.line, part.spans, problem)) part.bad.push_back(std::move(problem));
-      else if (readReading(text, p.line, part, in, sp)) {
-        writeRow(text, p.cr, in, sp, part);
+      else if (readReading(text, p.line, part, in, sp) && writeRow(text, p.line, p.cr, in, sp, part))
         continue;
-      }
       if (opt_.onBadLine == OnBadLine::Stop) return;  // rows after a fatal one are not written
     }
   }
 
+  [[noreturn]] void stopAt(const CsvProblem& bad) {
+    pending_.clear();
+    chunk_.clear();
+    if (!buf_.empty() && !closed_ && !sink_(buf_)) closed_ = true;  // rows before it are complete
+    buf_.clear();
+    throw InputError(opt_.inputName, bad.line, bad.column, bad.what);
+  }
+
+  // A line holding a NUL byte at `column`: a bad row (stopped at, or skipped with
+  // --on-error skip, in order with the rows around it); before the header it is fatal.
+  void nulLine(long column) {
+    reader_.next(std::string_view());  // counts the line, as a blank one
+    const CsvProblem problem{lineNo(), column, kCsvNulByteText};
+    if (!reader_.hasHeader() || opt_.onBadLine == OnBadLine::Stop) fatal(problem);
+    flushPending();
+    reportBad(problem);
+  }
+
   void reportBad(const CsvProblem& bad) {
-    if (opt_.onBadLine == OnBadLine::Stop) {
-      pending_.clear();
-      chunk_.clear();
-      if (!buf_.empty() && !closed_ && !sink_(buf_)) closed_ = true;  // rows before it are complete
-      buf_.clear();
-      throw InputError(opt_.inputName, bad.line, bad.column, bad.what);
-    }
+    if (opt_.onBadLine == OnBadLine::Stop) stopAt(bad);
     ++stats.skipped;
     std::string msg = InputError(opt_.inputName, bad.line, bad.column, bad.what + " (line skipped)").what();
     std::fprintf(stderr, "fieldcal-cli correct: warning: %s\n", msg.c_str());
@@ -249,6 +312,7 @@ class Engine {
   std::vector<Part> parts_;
   std::string chunk_;  // text of the pending rows
   std::string buf_;
+  std::string_view lookahead_;
 };
 
 }  // namespace
@@ -265,12 +329,14 @@ CorrectStats correctStream(int fd, const Corrector& corrector, const CorrectOpti
       throw InputError(options.inputName, engine.lineNo(), 0, std::string("read failed: ") + std::strerror(errno));
     }
     if (got == 0) break;
+    // A NUL byte is found line by line (Engine::line), so the rows before it are written
+    // and its line and column are the ones reported.
     std::string_view data(chunk.data(), std::size_t(got));
-    engine.checkText(data);
     std::size_t start = 0;
     for (;;) {
       std::size_t nl = data.find('\n', start);
       if (nl == std::string_view::npos) break;
+      if (!engine.hasHeader()) engine.lookahead(data.substr(nl + 1));
       if (carry.empty()) {
         engine.line(data.substr(start, nl - start));
       } else {
@@ -281,15 +347,15 @@ CorrectStats correctStream(int fd, const Corrector& corrector, const CorrectOpti
       start = nl + 1;
       if (engine.closed()) break;
     }
+    if (engine.closed()) break;
     carry.append(data.substr(start));
-    if (carry.size() > options.maxLineBytes)
-      throw InputError(options.inputName, engine.lineNo() + 1, 0,
-                       "line longer than " + std::to_string(options.maxLineBytes) + " bytes");
+    if (carry.size() > options.maxLineBytes) engine.tooLong(carry);
     // Nothing more to read right now: emit what we have, so streams see no delay; and
     // never hold more than a few MiB, so memory stays constant on any input size.
     if (!inputReady(fd) || engine.buffered() > (std::size_t(4) << 20)) engine.flushOutput();
     if (engine.closed()) break;
   }
+  engine.lookahead({});
   if (!engine.closed() && !carry.empty()) engine.line(carry);  // last line without '\n'
   if (!engine.closed()) engine.finish();
   if (outputClosed) *outputClosed = engine.closed();

@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <unordered_map>
 
 #include "fieldcal/base/errors.h"
 #include "fieldcal/base/io_util.h"
@@ -148,6 +149,11 @@ std::optional<Unit> csvUnitsComment(const CsvComment& c, const std::string& sour
   return u;
 }
 
+std::string csvLineTooLongText(std::size_t bytes, std::size_t limit) {
+  return "line of " + std::to_string(bytes) + " bytes is longer than the limit of " + std::to_string(limit) +
+         " bytes";
+}
+
 CsvReader::CsvReader(std::string source) : source_(std::move(source)) {}
 
 CsvReader::Kind CsvReader::next(std::string_view line) {
@@ -192,11 +198,27 @@ void CsvReader::readHeader() {
   long errCol = 0;
   if (!splitCsvSpans(text_, spans_, errCol))
     throw InputError(source_, line_, errCol, "unterminated quoted field");
-  for (const CsvSpan& sp : spans_) {
-    std::string name = lower(csvFieldValue(text_, sp, scratch_));
+  // Names are compared lower-cased (column names are case-insensitive), through a hash
+  // map: linear in the number of columns (a header of 10^5 names is read at once).
+  std::unordered_map<std::string, std::size_t> seen;
+  seen.reserve(spans_.size());
+  header_.reserve(spans_.size());
+  for (std::size_t i = 0; i < spans_.size(); ++i) {
+    const CsvSpan& sp = spans_[i];
+    std::string_view raw = csvFieldValue(text_, sp, scratch_);
+    std::string name = lower(raw);
     if (name.empty()) throw InputError(source_, line_, sp.column, "empty column name in header");
-    if (findColumn(name) >= 0)
-      throw InputError(source_, line_, sp.column, "duplicate column '" + name + "' in header");
+    auto [it, added] = seen.emplace(name, i);
+    if (!added) {
+      const CsvSpan& first = spans_[it->second];
+      std::string firstRaw(csvFieldValue(text_, first, scratch_));
+      std::string thisRaw(csvFieldValue(text_, sp, scratch_));
+      throw InputError(source_, line_, sp.column,
+                       "duplicate column '" + name + "' in header: column " + std::to_string(i + 1) + " '" +
+                           thisRaw + "' (at byte " + std::to_string(sp.column) + ") repeats column " +
+                           std::to_string(it->second + 1) + " '" + firstRaw + "' (at byte " +
+                           std::to_string(first.column) + "); names are case-insensitive");
+    }
     header_.push_back(std::move(name));
   }
   headerLine_ = line_;
@@ -237,7 +259,9 @@ void CsvReader::checkText(std::string_view data, long firstLine) const {
   size_t pos = data.find('\0');
   if (pos == std::string_view::npos) return;
   long line = firstLine + long(std::count(data.begin(), data.begin() + long(pos), '\n'));
-  throw InputError(source_, line, 0, "binary data (NUL byte): not a CSV text file");
+  size_t lineStart = pos == 0 ? std::string_view::npos : data.rfind('\n', pos - 1);
+  long column = long(lineStart == std::string_view::npos ? pos : pos - lineStart - 1) + 1;
+  throw InputError(source_, line, column, kCsvNulByteText);
 }
 
 void CsvReader::finish() const {
@@ -282,6 +306,8 @@ CsvTable parseCsvTable(std::string_view text, const std::string& source) {
     if (nl == std::string_view::npos) nl = text.size();
     std::string_view line = text.substr(pos, nl - pos);
     pos = nl + 1;
+    if (line.size() > kCsvMaxLineBytes)
+      throw InputError(source, reader.lineNumber() + 1, 0, csvLineTooLongText(line.size()));
     switch (reader.next(line)) {
       case CsvReader::Kind::Blank:
         break;

@@ -6,8 +6,9 @@
 // The dialect: lines end in '\n' (a '\r' before it is dropped), a UTF-8 BOM may open the
 // first line; blank lines are skipped; a line whose first non-blank character is '#' is a
 // comment ("# key: value" gives a key); the first other line is the header (names are
-// trimmed and lower-cased, none empty, none twice); every later line is a row with as
-// many fields as the header. Fields are separated by commas and trimmed of blanks and
+// trimmed and lower-cased, none empty, none twice: a repeated name, in any case, is
+// refused naming both columns); every later line is a row with as many fields as the
+// header; no line is longer than kCsvMaxLineBytes. Fields are separated by commas and trimmed of blanks and
 // tabs. A field whose first non-blank character is '"' is quoted: it runs to the next
 // lone '"' ('""' inside is one quote), and what follows the closing quote up to the comma
 // is ignored. A '"' anywhere else is an ordinary character (so `12" ruler` is one field).
@@ -23,6 +24,14 @@
 #include "fieldcal/base/units.h"
 
 namespace fieldcal {
+
+// The longest line accepted, without its '\n' (docs/FORMATS.md: lines over 1 MiB are
+// refused), from a file (parseCsvTable) as from a stream (`fieldcal-cli correct`).
+constexpr std::size_t kCsvMaxLineBytes = std::size_t(1) << 20;
+// "line of N bytes is longer than the limit of 1048576 bytes".
+std::string csvLineTooLongText(std::size_t bytes, std::size_t limit = kCsvMaxLineBytes);
+// What a line holding a NUL byte is called.
+constexpr const char* kCsvNulByteText = "binary data (NUL byte): not a CSV text file";
 
 // One field of a line, as byte offsets into the line (no copy).
 struct CsvSpan {
@@ -102,8 +111,8 @@ class CsvReader {
   // The same, throwing InputError.
   void readRow(std::string_view text, long line, std::vector<CsvSpan>& spans) const;
 
-  // Throws InputError when `data`, whose first byte is on line `firstLine`, holds a NUL
-  // byte (binary data, not CSV text).
+  // Throws InputError when `data`, whose first byte opens line `firstLine`, holds a NUL
+  // byte (binary data, not CSV text), at the line and column of the first one.
   void checkText(std::string_view data, long firstLine) const;
 
   // At the end of the input: throws InputError when there was no line or no header.
