@@ -8,6 +8,7 @@
 #include <dirent.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "fieldcal/base/errors.h"
 #include "fieldcal/base/io_util.h"
@@ -31,6 +32,16 @@ TEST(Numbers, FormatDoubleRoundTripsBitExactly) {
   EXPECT_FALSE(parseDouble("1e999", v));
   EXPECT_FALSE(parseDouble("1.5x", v));
   EXPECT_FALSE(parseDouble("", v));
+  // One sign at most (issue 16): "+-1" used to be read as -1.
+  for (const char* bad : {"+-1", "-+1", "++1", "--1", "+", "-", "+-", "+-1e3"})
+    EXPECT_FALSE(parseDouble(bad, v)) << bad;
+  EXPECT_TRUE(parseDouble("-1", v));
+  EXPECT_EQ(v, -1.0);
+  long n = 0;
+  EXPECT_FALSE(parseInt("+-1", n));
+  EXPECT_FALSE(parseInt("++1", n));
+  EXPECT_TRUE(parseInt("+7", n));
+  EXPECT_EQ(n, 7);
 }
 
 TEST(Sha256, KnownVectors) {
@@ -82,4 +93,74 @@ TEST(AtomicWrite, ReplacesOrLeavesTheOldFileIntact) {
   }
   EXPECT_EQ(entries, 0) << "a temporary file was left behind";
   EXPECT_THROW(readFileBytes(path, 2), InputError);  // over the size limit
+}
+
+// Whole-file reads refuse non-regular files before reading: a FIFO without a writer must
+// not block (alarm() is the hang guard), /dev/zero must not be read up to the cap.
+TEST(ReadFileBytes, RefusesFifosAndDevicesAtOnce) {
+  std::string dir = ::testing::TempDir() + "read_special";
+  ::mkdir(dir.c_str(), 0755);
+  std::string fifo = dir + "/cal.fifo";
+  ::unlink(fifo.c_str());
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+  ::alarm(20);
+  try {
+    readFileBytes(fifo, 1 << 20);
+    ADD_FAILURE() << "a FIFO was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cal.fifo: is a FIFO"), std::string::npos) << e.what();
+  }
+  for (const char* dev : {"/dev/zero", "/dev/urandom", "/dev/null"}) {
+    try {
+      readFileBytes(dev, std::size_t(1) << 28);
+      ADD_FAILURE() << dev << " was read";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("is a character device"), std::string::npos) << e.what();
+    }
+  }
+  ::alarm(0);
+  EXPECT_THROW(readFileBytes(dir, 100), InputError);  // a directory
+  ::unlink(fifo.c_str());
+}
+
+// -o never replaces a special file or a symbolic link, and a set of files can be
+// finished before any is renamed into place.
+TEST(AtomicWrite, RefusesSpecialFilesAndSymlinks) {
+  std::string dir = ::testing::TempDir() + "atomic_special";
+  ::mkdir(dir.c_str(), 0755);
+  std::string fifo = dir + "/out.fifo", target = dir + "/target.txt", link = dir + "/link.txt";
+  ::unlink(fifo.c_str());
+  ::unlink(link.c_str());
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+  EXPECT_THROW(AtomicFile f(fifo), Error);
+  struct stat st {};
+  ASSERT_EQ(::lstat(fifo.c_str(), &st), 0);
+  EXPECT_TRUE(S_ISFIFO(st.st_mode));
+  writeFileAtomically(target, "old\n");
+  ASSERT_EQ(::symlink("target.txt", link.c_str()), 0);
+  EXPECT_THROW(writeFileAtomically(link, "new\n"), Error);
+  ASSERT_EQ(::lstat(link.c_str(), &st), 0);
+  EXPECT_TRUE(S_ISLNK(st.st_mode));
+  EXPECT_EQ(readFileBytes(target, 100), "old\n");
+  EXPECT_THROW(writeFileAtomically("/dev/null", "x"), Error);  // refused before any temporary
+  ASSERT_EQ(::stat("/dev/null", &st), 0);
+  EXPECT_TRUE(S_ISCHR(st.st_mode));
+
+  // finish() then commit(): both files are new only after both renames.
+  std::string a = dir + "/a.txt", b = dir + "/b.txt";
+  writeFileAtomically(a, "a1");
+  writeFileAtomically(b, "b1");
+  {
+    AtomicFile fa(a), fb(b);
+    fa.write("a2");
+    fb.write("b2");
+    fa.finish();
+    fb.finish();
+    EXPECT_EQ(readFileBytes(a, 100), "a1");
+    fa.commit();
+    fb.commit();
+  }
+  EXPECT_EQ(readFileBytes(a, 100), "a2");
+  EXPECT_EQ(readFileBytes(b, 100), "b2");
+  ::unlink(fifo.c_str());
 }

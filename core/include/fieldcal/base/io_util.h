@@ -6,13 +6,16 @@
 
 namespace fieldcal {
 
-// Reads a whole file; throws InputError (file missing, a directory, unreadable, or
-// larger than maxBytes).
+// Reads a whole regular file; throws InputError naming it when it is missing, unreadable,
+// larger than maxBytes, or not a regular file (a directory, FIFO, device or socket is
+// refused before any byte is read: the open is non-blocking, so a FIFO without a writer
+// cannot hang it, and /dev/zero is not read up to the cap).
 std::string readFileBytes(const std::string& path, std::size_t maxBytes);
 
 // Writes `content` to a temporary file in the same directory, flushes it to disk and
 // renames it over `path`, so a failure leaves any existing file untouched.
-// Throws Error on failure (and removes the temporary file).
+// Throws Error on failure (and removes the temporary file). `path` must be a new name or
+// an existing regular file: see AtomicFile.
 void writeFileAtomically(const std::string& path, std::string_view content);
 
 // Shortest decimal text that parses back to exactly the same double.
@@ -29,6 +32,13 @@ std::string sha256Hex(std::string_view bytes);
 // A file written progressively and put in place only by commit(): until then an
 // existing file at `path` is untouched; destroying an uncommitted AtomicFile removes
 // the temporary.
+// The constructor throws Error unless `path` is a new name or an existing regular file:
+// a directory, FIFO, device, socket or symbolic link is refused before anything is
+// created (a rename would replace the special file, or the link itself, with a new regular
+// file; a symlink is refused rather than followed, so the message names the target to give
+// instead). commit() checks the path again just before the rename; a file swapped in
+// between that check and the rename is the one window left.
+// While it exists the temporary's name is registered for removeTemporariesOnSignal().
 class AtomicFile {
  public:
   explicit AtomicFile(std::string path);
@@ -36,13 +46,29 @@ class AtomicFile {
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
   void write(std::string_view data);
+  // Flushes the data to disk and closes the temporary; throws Error on a write failure.
+  // After it only the rename is left, so a set of files can all be finished first and
+  // then committed together (the renames are the only window in which part of the set
+  // is new). commit() calls it when it has not been called.
+  void finish();
   void commit();  // throws Error on failure
   const std::string& path() const { return path_; }
+  bool ok() const { return error_ == 0; }  // false once a write has failed
 
  private:
+  void discard();
   std::string path_, tmp_;
   int fd_ = -1;
-  bool failed_ = false;
+  int slot_ = -1;  // in the signal-cleanup table
+  int error_ = 0;  // errno of the first failed write
+  bool finished_ = false;
 };
+
+// Installs handlers for SIGINT, SIGTERM and SIGHUP (each only where the disposition is
+// still the default, so an ignored signal stays ignored) that unlink every AtomicFile
+// temporary still registered, then die by the same signal (exit status 128 + signal).
+// Async-signal-safe: the handler only reads names copied in advance into a fixed table
+// and calls unlink(2). A command that installs its own handlers later takes over.
+void removeTemporariesOnSignal();
 
 }  // namespace fieldcal
