@@ -2,9 +2,12 @@
 // printing to stdout.
 #pragma once
 
+#include <cerrno>
 #include <cstdio>
 #include <exception>
 #include <string>
+#include <string_view>
+#include <unistd.h>
 
 #include "command_line.h"
 #include "fieldcal/base/errors.h"
@@ -21,6 +24,34 @@ inline const char* remedyHint(FitRemedy remedy) {
     case FitRemedy::None: break;
   }
   return "";
+}
+
+// Standard output, written through its descriptor (streaming commands) or through stdio
+// (printf): every write is checked. main.cpp's finishStdout() flushes and closes stdout
+// after the command returns and turns any error into exit status 1 with "write error on
+// standard output: <reason>" -- except EPIPE (the reader has gone, as with `| head -1`),
+// which is quiet. Commands that leave SIGPIPE at its default die of it then (status 141,
+// as Unix filters do); `correct` ignores SIGPIPE, stops reading and exits 0.
+
+// The errno of the first failed writeStdout(), 0 while none has failed.
+inline int& stdoutErrno() {
+  static int e = 0;
+  return e;
+}
+
+// Writes all of `data` to descriptor 1; false (errno kept in stdoutErrno()) on failure.
+inline bool writeStdout(std::string_view data) {
+  if (stdoutErrno()) return false;
+  while (!data.empty()) {
+    ssize_t put = ::write(STDOUT_FILENO, data.data(), data.size());
+    if (put < 0) {
+      if (errno == EINTR) continue;
+      stdoutErrno() = errno ? errno : EIO;
+      return false;
+    }
+    data.remove_prefix(std::size_t(put));
+  }
+  return true;
 }
 
 template <class Body>

@@ -3,6 +3,7 @@
 #include <optional>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -34,17 +35,6 @@ const char* kUsage =
     "                         hull, input units), jacobian_det (of the correction) and fold\n"
     "                         (1 where the map is not one-to-one: det <= 0.2 or >= 5)\n";
 
-bool writeAll(int fd, std::string_view data) {
-  while (!data.empty()) {
-    ssize_t put = ::write(fd, data.data(), data.size());
-    if (put < 0) {
-      if (errno == EINTR) continue;
-      return false;  // EPIPE and friends: the reader has gone
-    }
-    data.remove_prefix(std::size_t(put));
-  }
-  return true;
-}
 }  // namespace
 
 int cmdCorrect(int argc, char** argv) {
@@ -103,13 +93,19 @@ int cmdCorrect(int argc, char** argv) {
       AtomicFile file(*output);
       OutputSink sink = [&](std::string_view d) {
         file.write(d);
-        return true;
+        return file.ok();  // a failed write (disk full) stops the run; commit() reports it
       };
       stats = correctStream(fd, corrector, opt, sink, &closed);
       file.commit();
     } else {
-      OutputSink sink = [](std::string_view d) { return writeAll(1, d); };
+      // EPIPE (the reader has gone) ends the run quietly with status 0; any other failure
+      // (a full disk, a closed stdout) is an error: the corrected data did not arrive.
+      OutputSink sink = [](std::string_view d) { return writeStdout(d); };
       stats = correctStream(fd, corrector, opt, sink, &closed);
+      if (const int e = stdoutErrno(); e && e != EPIPE) {
+        stdoutErrno() = 0;  // reported here, with the exit status; not again at exit
+        throw Error(std::string("write error on standard output: ") + std::strerror(e));
+      }
     }
     if (stats.skipped)
       std::fprintf(stderr, "fieldcal-cli correct: %zu bad line(s) skipped, %zu corrected\n",

@@ -125,9 +125,22 @@ int cmdSimulate(int argc, char** argv) {
     if (ec || !std::filesystem::is_directory(dir))
       throw Error("cannot create output directory '" + dir.string() + "'" +
                   (ec ? ": " + ec.message() : ""));
-    writeSnapshotFile(sim::toSnapshot(site), (dir / "snapshot.csv").string());
-    writeTracksFile(sim::toTrackSet(site), (dir / "tracks.csv").string());
-    writeFileAtomically((dir / "README.md").string(), sim::siteReadme(site, canonicalCommand(o)));
+    // The three files are one set: every temporary is written and flushed before the first
+    // rename, so a file that cannot be written (a full disk, tracks.csv being a directory)
+    // leaves all the old ones in place. The window left is the three renames themselves: a
+    // crash between two of them leaves part of the set new.
+    AtomicFile snapshotFile((dir / "snapshot.csv").string());
+    AtomicFile tracksFile((dir / "tracks.csv").string());
+    AtomicFile readmeFile((dir / "README.md").string());
+    snapshotFile.write(formatSnapshot(sim::toSnapshot(site)));
+    tracksFile.write(formatTracks(sim::toTrackSet(site)));
+    readmeFile.write(sim::siteReadme(site, canonicalCommand(o)));
+    snapshotFile.finish();
+    tracksFile.finish();
+    readmeFile.finish();
+    snapshotFile.commit();
+    tracksFile.commit();
+    readmeFile.commit();
 
     const sim::ErrorStats st = sim::latticeErrorStats(site);
     std::size_t trackSamples = 0;
