@@ -78,8 +78,22 @@ TEST(Calibration, RefusesAlteredHostileAndForeignFiles) {
   expectRefused(mutate([](json& j) { j["coefficients"][3][1] = j["coefficients"][3][1].get<double>() * 1.001; }),
                 "does not reproduce");
   expectRefused(mutate([](json& j) { j["r2"] = j["r2"].get<double>() * 1.01; }), "does not reproduce");
+  // Centre 0 is on the box's edge: moving it changes the centres' box, which the stated
+  // bounds no longer match (checked before the node values).
   expectRefused(mutate([](json& j) { j["centers"][0][0] = j["centers"][0][0].get<double>() + 0.01; }),
-                "does not reproduce");
+                "are not the box of the centres");
+  // The tolerance does not grow with the file's figures (issue 16).
+  expectRefused(mutate([](json& j) {
+                  j["coefficients"][3][1] = j["coefficients"][3][1].get<double>() * 50;
+                  j["bounds"]["min"] = json::array({-1e300, -1e300, -1e300});
+                  j["bounds"]["max"] = json::array({1e300, 1e300, 1e300});
+                }),
+                "'bounds'");
+  expectRefused(mutate([](json& j) {
+                  for (auto& c : j["coefficients"]) c = json::array({1e307, 1e307, 1e307});
+                }),
+                "'coefficients' are beyond what a fit can produce");
+  expectRefused(mutate([](json& j) { j["r2"] = 1e30; }), "'r2' 1e+30");
   expectRefused(mutate([](json& j) { j["polynomial"]["coefficients"][1][1] = 0.5; }), "does not reproduce");
   expectRefused(mutate([](json& j) { j["kernel"] = "rmq"; j["mu"] = -0.5; }), "does not reproduce");
   expectRefused(mutate([](json& j) { j["version"] = 2; }), "unsupported calibration version");

@@ -246,10 +246,18 @@ json localModelJson(const Model& m) {
 
 double nodeVerificationTolerance(const Calibration& c) {
   const Model& m = c.model;
+  // The scale: the centres' own box (never the stated bounds) and the node values' spread,
+  // both bounded by the loader before it verifies (calibration_reader.cpp, checkScales).
+  const double extent = detail::centresExtent(m);
+  double scale = extent;
+  if (!c.nodeValues.empty()) {
+    Eigen::Vector3d lo = c.nodeValues.front(), hi = lo;
+    for (const auto& v : c.nodeValues) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+    if (std::isfinite((hi - lo).norm())) scale = std::max(scale, (hi - lo).norm());
+  }
   if (m.local) {
     // Each node value is a blend (weights summing to 1) of its boxes' values: the worst
     // box's tolerance covers it.
-    const double extent = detail::centresExtent(m);
     double tol = 1e-9 * extent;
     for (std::size_t b = 0; b < m.local->boxes.size(); ++b)
       tol = std::max(tol, detail::localBoxTolerance(m, b, extent));
@@ -257,8 +265,9 @@ double nodeVerificationTolerance(const Calibration& c) {
   }
   // Evaluation order differs between instruction sets (the corrector is multi-versioned),
   // so allow rounding of the direct sum: relative 1e-11 of the largest term magnitude
-  // sum, plus 1e-9 of the snapshot's extent.
-  double extent = std::max(1.0, (c.boundsMax - c.boundsMin).norm());
+  // sum, plus 1e-9 of the scale; and never more than 1e-6 of the scale, whatever the
+  // coefficients say (they come from the file: a larger allowance would let altered
+  // coefficients pass).
   double termSum = 0;
   for (std::size_t k = 0; k < m.centers.size(); ++k) {
     double s = 0;
@@ -267,7 +276,8 @@ double nodeVerificationTolerance(const Calibration& c) {
            std::abs(m.kernel((m.centers[k] - m.centers[i]).squaredNorm(), m.r2));
     termSum = std::max(termSum, s);
   }
-  return 1e-9 * extent + 1e-11 * termSum;
+  const double tol = 1e-9 * scale + 1e-11 * termSum;
+  return std::isfinite(tol) ? std::min(tol, 1e-6 * scale) : 1e-6 * scale;
 }
 
 }  // namespace fieldcal

@@ -89,7 +89,8 @@ FIELDCAL_EXPORT Calibration parseCalibration(std::string_view json, const std::s
 /// \endcode
 FIELDCAL_EXPORT Calibration readCalibrationFile(const std::string& path);
 
-/// Tolerance used when verifying node values: relative to the size of the snapshot.
+/// Tolerance used when verifying node values: relative to the centres' box and the node
+/// values' spread (never to the stated bounds), at most 1e-6 of that scale.
 FIELDCAL_EXPORT double nodeVerificationTolerance(const Calibration& calibration);
 
 }  // namespace fieldcal
