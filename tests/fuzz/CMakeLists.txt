@@ -4,7 +4,7 @@
 #  - FIELDCAL_BUILD_FUZZERS=ON (clang; scripts/fuzz.sh): fieldcal_fuzz_<target>, the
 #    libFuzzer binaries. Configure the whole tree with -fsanitize=fuzzer-no-link,address,
 #    undefined in CMAKE_CXX_FLAGS so the core is instrumented too.
-set(fieldcal_fuzz_targets snapshot tracks calibration open)
+set(fieldcal_fuzz_targets snapshot tracks calibration open calibration_numbers)
 
 foreach(t ${fieldcal_fuzz_targets})
   if(FIELDCAL_BUILD_TESTS)
