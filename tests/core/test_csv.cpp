@@ -6,6 +6,7 @@
 #include "fieldcal/io/csv_reader.h"
 #include "fieldcal/io/snapshot.h"
 #include "fieldcal/io/tracks.h"
+#include "io/csv_table.h"
 #include "synthetic.h"
 
 using namespace fieldcal;
@@ -215,7 +216,9 @@ TEST(CsvReader, RefusesWhatTheTableReaderRefusesInTheSameWords) {
       {"open quote", {"x,y,z", "1,\"2,3"}, 2, 3, "unterminated quoted field"},
       {"open quote in header", {"x,\"y,z"}, 1, 3, "unterminated quoted field"},
       {"empty name", {"x,,z"}, 1, 3, "empty column name in header"},
-      {"duplicate name", {"x,y,X"}, 1, 5, "duplicate column 'x' in header"},
+      {"duplicate name", {"x,y,X"}, 1, 5,
+       "duplicate column 'x' in header: column 3 'X' (at byte 5) repeats column 1 'x' (at byte 1); names are "
+       "case-insensitive"},
       {"unknown units", {"# units: parsecs"}, 1, 10, "unknown units 'parsecs' (expected mm, cm, m, in or ft)"},
       {"partial quaternion", {"x,y,z,qw,qx"}, 1, 0, "missing column 'qy' (orientation needs qw,qx,qy,qz)"},
       {"missing column", {"a,b,c"}, 1, 0, "missing required column 'x'"},
@@ -276,6 +279,7 @@ TEST(CsvReader, RefusesWhatTheTableReaderRefusesInTheSameWords) {
     ADD_FAILURE();
   } catch (const InputError& e) {
     EXPECT_EQ(e.line(), 13);
+    EXPECT_EQ(e.column(), 3);
     EXPECT_EQ(e.reason(), "binary data (NUL byte): not a CSV text file");
   }
   CsvReader empty("e.csv");
@@ -289,5 +293,62 @@ TEST(CsvReader, RefusesWhatTheTableReaderRefusesInTheSameWords) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.line(), 1);
     EXPECT_EQ(e.reason(), "no header row (only comments)");
+  }
+}
+
+// Issue 16, item 7: the header was read in time quadratic in the number of columns (a
+// duplicate search per name). 300 000 distinct names, and a duplicate at the very end still
+// found naming both columns. (No timing threshold: the quadratic search compared 4.5e10
+// pairs of names here.)
+TEST(CsvReader, WideHeaderIsLinearAndDuplicatesNameBothColumns) {
+  std::string header;
+  const int n = 300000;
+  for (int i = 0; i < n; ++i) header += "c" + std::to_string(i) + ",";
+  header += "x,y,z";
+  CsvReader r("wide.csv");
+  ASSERT_EQ(r.next(header), CsvReader::Kind::Header);
+  EXPECT_EQ(r.header().size(), std::size_t(n) + 3);
+  EXPECT_EQ(r.requireColumn("z"), n + 2);
+  CsvReader d("wide.csv");
+  const std::string dup = header + ",C17";
+  try {
+    d.next(dup);
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 1);
+    EXPECT_EQ(e.column(), long(dup.size()) - 2);
+    EXPECT_NE(e.reason().find("duplicate column 'c17' in header: column 300004 'C17'"), std::string::npos)
+        << e.reason();
+    EXPECT_NE(e.reason().find("repeats column 18 'c17' (at byte"), std::string::npos) << e.reason();
+  }
+}
+
+// Issue 16, item 12b: a line over 1 MiB was accepted from a file (the stream refused it).
+TEST(CsvTable, LinesOverOneMiBAreRefusedWithTheirLine) {
+  const std::string head = "true_x,true_y,true_z,meas_x,meas_y,meas_z,note\n0,0,0,0,0,0,a\n";
+  std::string ok = "1,2,3,4,5,6,";
+  ok += std::string(kCsvMaxLineBytes - ok.size(), 'a');
+  EXPECT_EQ(ok.size(), kCsvMaxLineBytes);
+  EXPECT_NO_THROW(detail::parseCsvTable(head + ok + "\n", "s.csv"));
+  try {
+    detail::parseCsvTable(head + ok + "a\n", "s.csv");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 3);
+    EXPECT_EQ(e.reason(), "line of 1048577 bytes is longer than the limit of 1048576 bytes");
+  }
+}
+
+// Issue 16, item 9: a NUL byte is reported at its own line and column.
+TEST(CsvTable, NulByteIsReportedAtItsLineAndColumn) {
+  std::string text = "true_x,true_y,true_z,meas_x,meas_y,meas_z\n";
+  for (int i = 0; i < 1498; ++i) text += std::to_string(i) + ",0,0,0,0,0\n";
+  text += std::string("1,2,") + '\0' + "3,4,5,6\n";
+  try {
+    detail::parseCsvTable(text, "n.csv");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 1500);
+    EXPECT_EQ(e.column(), 5);
   }
 }
