@@ -3,12 +3,14 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
 #include <optional>
 
 #include <sys/ioctl.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
@@ -256,8 +258,45 @@ struct FitRun {
   double seconds = 0;
 };
 
+FitRun chooseFitOf(const FitRequest& req, ProgressLine& progress, Snapshot snap);
+
+// The process's address-space limit (`ulimit -v`) in bytes, or 0 when there is none.
+std::uint64_t addressSpaceLimit() {
+  struct rlimit limit {};
+  if (::getrlimit(RLIMIT_AS, &limit) != 0 || limit.rlim_cur == RLIM_INFINITY) return 0;
+  return std::uint64_t(limit.rlim_cur);
+}
+
+// Reads the snapshot and fits it. Every error of the fit names the snapshot (core's
+// FitError says what is wrong with the nodes, not which file they came from), and running
+// out of memory says how much the fit needed.
 FitRun chooseFit(const FitRequest& req, ProgressLine& progress) {
   Snapshot snap = readSnapshotFile(req.snapshotPath);
+  const std::size_t n = snap.nodes.size();
+  try {
+    return chooseFitOf(req, progress, std::move(snap));
+  } catch (const FitError& e) {
+    throw FitError(req.snapshotPath + ": " + e.what(), e.remedy());
+  } catch (const std::bad_alloc&) {
+    progress.clear();
+    // A dense fit holds the (N+4)^2 system and its factor, a choice also blocks of the
+    // inverse: 16 to 32 N^2 bytes (docs/PERFORMANCE.md "Fitting end to end").
+    const double mib = 16.0 * double(n + 4) * double(n + 4) / double(1u << 20);
+    char text[240];
+    const int used = std::snprintf(text, sizeof text,
+                                   "out of memory fitting %zu nodes (a dense fit needs at least %.0f MiB, "
+                                   "a choice of the model about twice that",
+                                   n, mib);
+    if (const std::uint64_t limit = addressSpaceLimit(); limit && used > 0 && std::size_t(used) < sizeof text)
+      std::snprintf(text + used, sizeof text - std::size_t(used), "; the address-space limit (ulimit -v) is %.0f MiB)",
+                    double(limit) / double(1u << 20));
+    else if (used > 0 && std::size_t(used) < sizeof text)
+      std::snprintf(text + used, sizeof text - std::size_t(used), ")");
+    throw Error(req.snapshotPath + ": " + text);
+  }
+}
+
+FitRun chooseFitOf(const FitRequest& req, ProgressLine& progress, Snapshot snap) {
   std::optional<TrackSet> tracks;
   if (req.tracksPath) {
     tracks = readTracksFile(*req.tracksPath);
@@ -280,6 +319,10 @@ FitRun chooseFit(const FitRequest& req, ProgressLine& progress) {
   std::optional<ScopedSingleThreadedBlas> singleBlas;
   if (const char* t = std::getenv("FIELDCAL_THREADS")) {
     options.threads = std::max(0, std::atoi(t));
+  } else if (addressSpaceLimit() != 0) {
+    // Under `ulimit -v` every thread reserves its stack and a malloc arena (64 MiB of
+    // address space each): at 200 MB a choice on two threads ran out where one fits.
+    options.threads = 1;
   } else if (!local && req.spec.method != R2Method::Fixed && snap.nodes.size() + 4 >= 400 &&
              ScopedSingleThreadedBlas::available()) {
     singleBlas.emplace();  // candidates on every core, BLAS on one each (blas_threads.h)

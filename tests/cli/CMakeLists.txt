@@ -8,7 +8,7 @@ fieldcal_warnings(fieldcal_cli_reference_tests)
 gtest_discover_tests(fieldcal_cli_reference_tests DISCOVERY_TIMEOUT 60)
 
 find_program(BASH bash REQUIRED)
-foreach(script bad_inputs pipeline streaming trustmap interrupt)
+foreach(script bad_inputs pipeline streaming trustmap interrupt hostile_files hostile_loader hostile_csv hostile_fit)
   add_test(NAME cli.${script}
     COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/${script}.sh $<TARGET_FILE:fieldcal-cli>
             ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work-${script})

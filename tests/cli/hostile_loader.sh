@@ -60,6 +60,9 @@ sed '0,/^ "units": "cm",/s//&\n "\\u0075nits": "in",/' pos.json > dup_escaped.js
 expect_error "duplicate key spelled with an escape" "duplicate key 'units'" "$CLI" correct dup_escaped.json in.csv
 expect_ok "distinct keys with the same prefix load" "$CLI" correct pos.json in.csv -o ok.csv
 
+if sanitized; then
+  echo "skipped: the padded file's memory bound (a sanitizer build keeps freed memory in quarantine)"
+else
 # A calibration padded with 200 MB of unknown keys loads within its size + 64 MiB.
 python3 - <<'PY' || fail "python padding"
 j = open("pos.json").read().rstrip()
@@ -80,6 +83,7 @@ if /usr/bin/time -f '%M' -o padded.rss "$CLI" correct padded.json in.csv -o padd
   else fail "padded calibration peak $rss KiB > file $size_kib KiB + 64 MiB"; fi
 else
   fail "padded calibration refused"
+fi
 fi
 rm -f padded.json
 finish

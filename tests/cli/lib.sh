@@ -9,6 +9,11 @@ cd "$WORK" || exit 1
 failures=0
 checks=0
 
+# Whether CLI is built with a sanitizer (scripts/sanitize.sh): ASan reserves terabytes of
+# address space and holds freed memory in quarantine, so `ulimit -v` runs and peak-memory
+# bounds do not apply there; the scripts skip those checks and say so.
+sanitized() { ldd "$CLI" 2>/dev/null | grep -Eq 'lib(asan|tsan|ubsan)'; }
+
 fail() {
   echo "FAIL: $*"
   failures=$((failures + 1))

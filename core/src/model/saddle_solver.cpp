@@ -8,6 +8,8 @@
 #include <cstdlib>
 #include <limits>
 
+#include <sys/resource.h>
+
 #include "fieldcal/base/errors.h"
 #include "model/lapack_api.h"
 
@@ -135,9 +137,21 @@ bool compactWY(const Eigen::MatrixXd& P, Eigen::MatrixXd& V, Eigen::MatrixXd& T,
 
 }  // namespace
 
+// Whether OpenBLAS can be trusted with memory here. Under an address-space limit
+// (`ulimit -v`, RLIMIT_AS) OpenBLAS's blas_memory_alloc retries a failed malloc of its
+// 128 MiB per-thread buffer for ever: a fit spun at 100 % CPU for more than 10 minutes
+// (issue 16). A failed allocation on the Eigen path is a std::bad_alloc that the front
+// ends report. So with any finite limit the fit uses Eigen (slower past 400 unknowns, the
+// same results to rounding); without one, LAPACK as before.
+bool addressSpaceUnlimited() {
+  struct rlimit limit {};
+  if (::getrlimit(RLIMIT_AS, &limit) != 0) return true;
+  return limit.rlim_cur == RLIM_INFINITY;
+}
+
 bool lapackAvailable() {
   static const bool off = std::getenv("FIELDCAL_NO_LAPACK") != nullptr;
-  return kBuiltWithLapack && !off;
+  return kBuiltWithLapack && !off && addressSpaceUnlimited();
 }
 
 SaddleSolver::SaddleSolver(Eigen::MatrixXd matrix, Eigen::Index n, int sign, int kernelOrder,

@@ -1,5 +1,6 @@
 // The recommended fit past the dense limit (select/local_recommended.h).
 #include "fieldcal/select/local_recommended.h"
+#include "fieldcal/select/recommended_fit.h"
 
 #include <cmath>
 #include <cstdio>
@@ -75,6 +76,7 @@ LocalNodes localNodesOf(const FitProblem& problem) {
 
 RecommendedFit recommendLocalFit(const LocalNodes& nodes, const ModelSpec& request, const RecommendOptions& opts,
                                  const LocalFitOptions& localOptions) {
+  checkFitSize(nodes.measured.size());
   if (request.method == R2Method::Tracks)
     throw FitError("R^2 by tracks is not available for a local fit (past " + std::to_string(kDenseFitLimit) +
                    " nodes, or asked for): the tracks cross the whole site, the subset the model is chosen on does not");

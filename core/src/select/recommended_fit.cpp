@@ -264,7 +264,23 @@ void resolvePlane(const FitProblem& problem, ModelSpec& s, RecommendedFit& out) 
 }
 }  // namespace
 
+void checkFitSize(std::size_t nodes) {
+  if (nodes <= kMaxCalibrationNodes) return;
+  // A dense fit holds at least the (N+4)^2 system twice (the matrix and its factor):
+  // 16 N^2 bytes; a choice of the model also holds the kernel block of its inverse.
+  const double n = double(nodes);
+  const double denseGiB = 16.0 * n * n / double(1u << 30);
+  char need[64];
+  std::snprintf(need, sizeof need, "%.0f", denseGiB);
+  throw FitError(std::to_string(nodes) + " nodes: a calibration file holds at most " +
+                 std::to_string(kMaxCalibrationNodes) +
+                 " (the loader's cap), so a fit of them could not be loaded back (a dense fit of " +
+                 std::to_string(nodes) + " nodes would also need at least " + need +
+                 " GiB of memory); thin the snapshot, or split the site into parts");
+}
+
 RecommendedFit recommendFit(const FitProblem& problem, const ModelSpec& request, const RecommendOptions& opts) {
+  checkFitSize(problem.size());
   // Past the dense limit: the local fit, its parts chosen on a subset (local_recommended.h).
   if (fitsLocally(problem.size())) return recommendLocalFit(problem, request, opts);
   RecommendedFit out;

@@ -65,6 +65,12 @@ struct RecommendOptions {
 RecommendedFit recommendFit(const FitProblem& problem, const ModelSpec& request,
                             const RecommendOptions& options = {});
 
+// Throws FitError when `nodes` is more than a calibration file holds (kMaxCalibrationNodes,
+// the loader's cap): such a fit could not be loaded back, so it is refused before any work,
+// with the memory a dense fit of that size would need. recommendFit and recommendLocalFit
+// call it first.
+void checkFitSize(std::size_t nodes);
+
 // The calibration of a recommended fit (with its spec).
 Calibration makeCalibration(const RecommendedFit& fit, Unit unit, Provenance provenance);
 
