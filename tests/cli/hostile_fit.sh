@@ -38,15 +38,17 @@ PY
 checks=$((checks + 1))
 
 # 2. A fit larger than the limit: a clear error naming the file and the memory it needs.
-"$CLI" simulate --profile ac --seed 1 --lattice 30x30x4 -o sim3600 >/dev/null || fail "simulate 3600"
+# 5000 nodes: the system alone (5004^2 doubles, 191 MiB) does not fit in 195 MiB, on the
+# LAPACK build's Eigen fallback and in the Eigen-only build alike.
+"$CLI" simulate --profile ac --seed 1 --lattice 50x50x2 -o sim5000 >/dev/null || fail "simulate 5000"
 checks=$((checks + 1))
-err=$( (ulimit -v 200000; timeout 300 "$CLI" fit sim3600/snapshot.csv -o big.json --r2 2000) 2>&1 >/dev/null)
+err=$( (ulimit -v 200000; timeout 300 "$CLI" fit sim5000/snapshot.csv -o big.json --r2 2000) 2>&1 >/dev/null)
 rc=$?
-if [ $rc -eq 124 ]; then fail "fit 3600 nodes under ulimit -v 200000: hang"
-elif [ $rc -eq 0 ]; then fail "fit 3600 nodes under ulimit -v 200000 succeeded (expected out of memory)"
-elif [ $rc -ge 128 ]; then fail "fit 3600 nodes under ulimit -v 200000: killed by signal $((rc - 128)): $err"
-elif [[ "$err" != *"sim3600/snapshot.csv: out of memory fitting 3600 nodes"*"MiB"* ]]; then
-  fail "fit 3600 nodes: message does not name the file and the memory: $err"
+if [ $rc -eq 124 ]; then fail "fit 5000 nodes under ulimit -v 200000: hang"
+elif [ $rc -eq 0 ]; then fail "fit 5000 nodes under ulimit -v 200000 succeeded (expected out of memory)"
+elif [ $rc -ge 128 ]; then fail "fit 5000 nodes under ulimit -v 200000: killed by signal $((rc - 128)): $err"
+elif [[ "$err" != *"sim5000/snapshot.csv: out of memory fitting 5000 nodes"*"MiB"* ]]; then
+  fail "fit 5000 nodes: message does not name the file and the memory: $err"
 else echo "ok: out of memory -> $err"; fi
 [ -e big.json ] && fail "big.json written by a failed fit"
 fi

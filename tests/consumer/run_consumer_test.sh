@@ -60,7 +60,8 @@ export PKG_CONFIG_PATH="$LIBDIR/pkgconfig"
 if grep -q "^prefix=/" "$LIBDIR/pkgconfig/fieldcal.pc"; then
   echo "fieldcal.pc has an absolute prefix: not relocatable"; exit 1
 fi
-case "$(pkg-config --cflags fieldcal)" in *eigen*) echo "fieldcal.pc's Cflags carry Eigen"; exit 1 ;; esac
+# (The include flag, not any "eigen" in a path: the Eigen-only build lives in build-eigen/.)
+case " $(pkg-config --cflags fieldcal)" in *eigen3*) echo "fieldcal.pc's Cflags carry Eigen"; exit 1 ;; esac
 echo "pkg-config --cflags --libs fieldcal: $(pkg-config --cflags --libs fieldcal)"
 cc -o pc_correct "$SRC/correct_points.c" $(pkg-config --cflags --libs fieldcal)
 LD_LIBRARY_PATH="$LIBDIR" ./pc_correct cal.json < points.txt > pc.out

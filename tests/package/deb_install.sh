@@ -115,7 +115,7 @@ export LD_LIBRARY_PATH=$LIBDIR
 export PKG_CONFIG_PATH=$LIBDIR/pkgconfig
 cflags=$(pkg-config --cflags fieldcal)
 echo "pkg-config --cflags fieldcal: $cflags"
-case "$cflags" in *eigen*) echo "the C API's Cflags carry Eigen"; exit 1 ;; esac
+case "$cflags" in *eigen3*) echo "the C API's Cflags carry Eigen"; exit 1 ;; esac
 cc -std=c99 -Wall -Werror -o c_host "$SRC/correct_points.c" $(pkg-config --cflags --libs fieldcal)
 ./c_host cal.json < points.txt > pc_c.out
 c++ -std=c++17 -o cxx_host "$SRC/correct_points_cpp.cpp" $(pkg-config --cflags --libs fieldcal-cxx)
