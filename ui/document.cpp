@@ -44,11 +44,17 @@ namespace {
 
 // The header's column names of a CSV file (the first line that is neither empty nor a
 // '#' comment), trimmed; empty when the file cannot be read.
+// Only a regular file is peeked at: opening a FIFO blocks until a writer comes, and a
+// device such as /dev/zero has no end (and no newline). Anything else is left to core's
+// reader, which refuses it with a message (io_util readFileBytes).
+bool isRegularFile(const QString& path) { return QFileInfo(path).isFile(); }
+
 QStringList csvColumns(const QString& path) {
+  if (!isRegularFile(path)) return {};
   QFile f(path);
   if (!f.open(QIODevice::ReadOnly | QIODevice::Text)) return {};
   for (int i = 0; i < 1000 && !f.atEnd(); ++i) {
-    const QString line = QString::fromUtf8(f.readLine()).trimmed();
+    const QString line = QString::fromUtf8(f.readLine(1 << 20)).trimmed();  // the CSV line limit
     if (line.isEmpty() || line.startsWith(QLatin1Char('#'))) continue;
     QStringList columns = line.split(QLatin1Char(','));
     for (QString& c : columns) c = c.trimmed().toLower();
@@ -240,6 +246,7 @@ namespace {
 // A peer's measured table (VR Juggler XML, COVISE calib.asc) opened as a snapshot is
 // imported as `fieldcal-cli import` does; a snapshot CSV is read as it is. nullopt: CSV.
 std::optional<import::Format> peerTableFormat(const std::string& path) {
+  if (!isRegularFile(QString::fromLocal8Bit(path.c_str()))) return std::nullopt;  // core refuses it
   QFile file(QString::fromLocal8Bit(path.c_str()));
   if (!file.open(QIODevice::ReadOnly)) return std::nullopt;  // the reader names the error
   const QByteArray head = file.read(64 * 1024);

@@ -10,6 +10,8 @@
 
 #include <cmath>
 
+#include <sys/stat.h>
+
 #include "document.h"
 #include "fieldcal/io/calibration.h"
 #include "fieldcal/model/model_spec.h"
@@ -126,6 +128,22 @@ class TestOpenPeerTables : public QObject {
     QVERIFY(std::abs(last.measPos.y() - (1.0 - 0.02)) < 1e-15);
     QVERIFY(doc.waitForIdle(60000));
     QVERIFY(doc.fitState() && doc.fitState()->ok());
+  }
+
+  // A FIFO or a device opened as the snapshot is refused at once by core's reader, and the
+  // app's peeks at the file (tracks? a peer's table?) neither block on the FIFO nor read
+  // /dev/zero for ever.
+  void specialFilesAreRefusedWithoutBlocking() {
+    QTemporaryDir dir;
+    const QString fifo = dir.filePath(QStringLiteral("snapshot.fifo"));
+    QVERIFY(::mkfifo(fifo.toLocal8Bit().constData(), 0600) == 0);
+    for (const QString& path : {fifo, QStringLiteral("/dev/zero")}) {
+      Document doc;
+      QString error;
+      QVERIFY(!doc.openSnapshot(path, &error));
+      QVERIFY2(error.contains(QStringLiteral("not a regular file")), qPrintable(error));
+      QVERIFY(!doc.hasSnapshot());
+    }
   }
 
   void slicerMarkupsAloneIsRefusedWithWhatToDo() {
