@@ -20,6 +20,7 @@ foreach(pair
     "correction:CorrectsTransformPositionTdata"
     "units_cm:UnitsCentimetre"
     "passthrough:PassesOtherMessagesByteForByte"
+    "absurd_values:DropsReadingsBeyondAnyTrackersRange"
     "flag:FlagsReadingsOutsideTheTrustedRegion"
     "reconnect:ReconnectsToTheTracker"
     "two_viewers:OneViewerVanishingDoesNotDisturbTheOther"

@@ -16,6 +16,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstdio>
+#include <cstring>
+#include <limits>
 #include <random>
 #include <sstream>
 
@@ -443,6 +445,68 @@ TEST(Serve, PassesOtherMessagesByteForByte) {
   EXPECT_NE(log.find("dropped TRANSFORM 'V3': header version 3"), std::string::npos);
   EXPECT_NE(log.find("2 messages corrected, 4 passed through, 2 dropped"), std::string::npos);
   EXPECT_NE(log.find("2 viewer messages forwarded upstream"), std::string::npos);
+}
+
+// Finite but absurd readings (issue 16): the same checks as `correct` and the C API, in the
+// calibration's units (cm here; 10^6 m = 10^9 mm on the wire), and a correction that would
+// not fit in float32. Each is dropped and logged by reason; the good one after them passes.
+TEST(Serve, DropsReadingsBeyondAnyTrackersRange) {
+  Work w("absurd");
+  Chain chain(w, {w.calA});
+  auto viewer = chain.viewer();
+  const double good[3] = {1000, 1200, 1000}, id[4] = {1, 0, 0, 0};
+  const double far[3] = {2e9, 0, 0}, huge[3] = {0, 0, 3e38};
+  std::vector<std::string> bad = {
+      transformMessage("Far", 1, 0, far, id),
+      transformMessage("Huge", 1, 1, huge, id),
+      positionMessage("FarPos", 1, 2, far, id, true),
+      tdataMessage("Tracker", 1, 3, {{"Tool1", {1000, 1200, 1000}, {1, 0, 0, 0}}, {"Tool2", {0, -5e9, 0}, {1, 0, 0, 0}}}),
+  };
+  // A POSITION whose quaternion is finite but 1e30 long (x,y,z,w on the wire).
+  {
+    const double q[4] = {0, 1e30, 0, 0};
+    bad.push_back(positionMessage("LongQuat", 1, 4, good, q, true));
+  }
+  // A TRANSFORM at a good position whose 3x3 has every entry at float32's maximum: G(p) R
+  // leaves float32's range (a rotation of (1,1,1) has a component above 1).
+  {
+    std::string m = transformMessage("BigMatrix", 1, 5, good, id);
+    const float big = std::numeric_limits<float>::max();
+    std::uint32_t bits;
+    std::memcpy(&bits, &big, 4);
+    for (int i = 0; i < 9; ++i)
+      for (int b = 0; b < 4; ++b) m[size_t(58 + 4 * i + b)] = char((bits >> (24 - 8 * b)) & 0xff);
+    auto* body = reinterpret_cast<unsigned char*>(&m[58]);
+    const std::uint64_t crc = crc64(body, 48, 0ULL);
+    for (int i = 0; i < 8; ++i) m[size_t(50 + i)] = char((crc >> (56 - 8 * i)) & 0xff);
+    bad.push_back(m);
+  }
+  for (const auto& m : bad) ASSERT_EQ(chain.tracker.send(m), 1u);
+  ASSERT_EQ(chain.tracker.send(transformMessage("Good", 2, 0, good, id)), 1u);
+  ASSERT_TRUE(viewer->waitCount(1, 10s)) << chain.serve->log();
+  EXPECT_EQ(chain.serve->stop(), 0);
+  viewer->join();
+  const auto got = viewer->messages();
+  const std::string log = chain.serve->log();
+  std::printf("serve.absurd_values: sent %zu pose messages with absurd values and one good TRANSFORM; the viewer "
+              "got %zu message(s)%s%s\n  serve log:\n%s",
+              bad.size(), got.size(), got.empty() ? "" : ", the first from ", got.empty() ? "" : got[0].device().c_str(),
+              log.c_str());
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].device(), "Good");
+  float m[12];
+  ASSERT_TRUE(decodeTransform(got[0], m));
+  for (float v : m) EXPECT_TRUE(std::isfinite(v));
+  const char* reasons[] = {
+      "dropped TRANSFORM 'Far': position is beyond any tracker's range",
+      "dropped TRANSFORM 'Huge': position is beyond any tracker's range",
+      "dropped POSITION 'FarPos': position is beyond any tracker's range",
+      "dropped TDATA 'Tracker': position is beyond any tracker's range (|coordinate| over 1e6 m) in element 'Tool2'",
+      "dropped POSITION 'LongQuat': orientation quaternion is too long",
+      "dropped TRANSFORM 'BigMatrix': the corrected rotation matrix does not fit in float32",
+  };
+  for (const char* r : reasons) EXPECT_NE(log.find(r), std::string::npos) << r;
+  EXPECT_NE(log.find("1 messages corrected, 0 passed through, 6 dropped"), std::string::npos);
 }
 
 TEST(Serve, FlagsReadingsOutsideTheTrustedRegion) {

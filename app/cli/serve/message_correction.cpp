@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 
 #include <Eigen/Geometry>
 
@@ -29,25 +30,42 @@ std::string MessageCorrector::flaggedName(const std::string& name) const {
   return name.substr(0, keep) + suffix_;
 }
 
+namespace {
+// What goes back on the wire is float32: a finite double beyond its range would become
+// infinity there, so a correction is forwarded only when every value fits.
+bool fitsFloat(double v) { return std::isfinite(v) && std::abs(v) <= double(std::numeric_limits<float>::max()); }
+
+std::string refusal(const ReadingCheck& c) { return readingProblemText(c.problem); }
+}  // namespace
+
 // TRANSFORM matrix (also a TDATA element's): the position as Corrector::correctPose, the
 // 3x3 as R' = G(p) R with G(p) the field's rotation at p (correctPose of the identity), so
-// a matrix that is not exactly orthonormal is not re-orthonormalised.
-bool MessageCorrector::correctMatrix(unsigned char* m, const ActiveCalibration& cal, ReadingFlag& flag) const {
+// a matrix that is not exactly orthonormal is not re-orthonormalised. The reading passes
+// the same checks as in `correct` and the C API (reading_checks.h, in the calibration's
+// units), and the result must be finite in float32; otherwise the reason is returned.
+std::string MessageCorrector::correctMatrix(unsigned char* m, const ActiveCalibration& cal, ReadingFlag& flag) const {
   const double toCal = unitFactor(wireUnit_, cal.unit);
   float f[12];
   for (int i = 0; i < 12; ++i) {
     f[i] = getFloat(m + 4 * i);
-    if (!std::isfinite(f[i])) return false;
+    if (!std::isfinite(f[i])) return i < 9 ? "rotation matrix is not finite" : "position is not finite";
   }
   const double p[3] = {double(f[9]) * toCal, double(f[10]) * toCal, double(f[11]) * toCal};
+  if (const ReadingCheck c = checkPosition(p, cal.unit); !c) return refusal(c);
   const double identity[4] = {1, 0, 0, 0};
   double out[3], g[4];
   cal.corrector.correctPose(p, identity, out, g);
+  if (const ReadingCheck c = checkCorrected(out, 3); !c) return refusal(c);
+  if (const ReadingCheck c = checkCorrected(g, 4); !c) return refusal(c);
   const Eigen::Matrix3d G = Eigen::Quaterniond(g[0], g[1], g[2], g[3]).normalized().toRotationMatrix();
   Eigen::Matrix3d R;
   for (int c = 0; c < 3; ++c)
     for (int r = 0; r < 3; ++r) R(r, c) = f[3 * c + r];
   const Eigen::Matrix3d Rc = G * R;
+  for (int k = 0; k < 9; ++k)
+    if (!fitsFloat(Rc(k % 3, k / 3))) return "the corrected rotation matrix does not fit in float32";
+  for (int k = 0; k < 3; ++k)
+    if (!fitsFloat(out[k] / toCal)) return "the corrected position does not fit in float32";
   for (int c = 0; c < 3; ++c)
     for (int r = 0; r < 3; ++r) putFloat(m + 4 * (3 * c + r), float(Rc(r, c)));
   for (int k = 0; k < 3; ++k) putFloat(m + 4 * (9 + k), float(out[k] / toCal));
@@ -55,13 +73,13 @@ bool MessageCorrector::correctMatrix(unsigned char* m, const ActiveCalibration& 
   flag.untrusted = q.outsideDistance > 0 || q.fold;
   flag.outside = q.outsideDistance / toCal;
   flag.fold = q.fold;
-  return true;
+  return {};
 }
 
 // POSITION: x,y,z then the quaternion as ox,oy,oz,w (OpenIGTLink's order; 3 components
 // mean w = sqrt(1 - |v|^2) >= 0). The orientation is corrected as `correct` does: G(p) q.
-bool MessageCorrector::correctPosition(unsigned char* body, std::size_t size, const ActiveCalibration& cal,
-                                       ReadingFlag& flag) const {
+std::string MessageCorrector::correctPosition(unsigned char* body, std::size_t size, const ActiveCalibration& cal,
+                                              ReadingFlag& flag) const {
   const double toCal = unitFactor(wireUnit_, cal.unit);
   const std::size_t n = size / 4;
   float f[7];
@@ -73,24 +91,31 @@ bool MessageCorrector::correctPosition(unsigned char* body, std::size_t size, co
     q[2] = f[4];
     q[3] = f[5];
     q[0] = n == 7 ? double(f[6]) : std::sqrt(std::max(0.0, 1.0 - q[1] * q[1] - q[2] * q[2] - q[3] * q[3]));
-    if (!checkPose(p, q)) return false;
+    if (const ReadingCheck c = checkPose(p, q, cal.unit); !c) return refusal(c);
     cal.corrector.correctPose(p, q, out, qo);
+    if (const ReadingCheck c = checkCorrected(qo, 4); !c) return refusal(c);
     if (n == 6 && qo[0] < 0)  // w is implied non-negative: send the same rotation as -q
       for (double& c : qo) c = -c;
+  } else {
+    if (const ReadingCheck c = checkPosition(p, cal.unit); !c) return refusal(c);
+    cal.corrector.correct(p, out);
+  }
+  if (const ReadingCheck c = checkCorrected(out, 3); !c) return refusal(c);
+  for (int k = 0; k < 3; ++k)
+    if (!fitsFloat(out[k] / toCal)) return "the corrected position does not fit in float32";
+  // The quaternion is unit length (the corrector normalises it): it always fits.
+  if (n >= 6) {
     putFloat(body + 12, float(qo[1]));
     putFloat(body + 16, float(qo[2]));
     putFloat(body + 20, float(qo[3]));
     if (n == 7) putFloat(body + 24, float(qo[0]));
-  } else {
-    if (!checkPosition(p)) return false;
-    cal.corrector.correct(p, out);
   }
   for (int k = 0; k < 3; ++k) putFloat(body + 4 * k, float(out[k] / toCal));
   const ReadingQuality rq = cal.trust.assess(p);
   flag.untrusted = rq.outsideDistance > 0 || rq.fold;
   flag.outside = rq.outsideDistance / toCal;
   flag.fold = rq.fold;
-  return true;
+  return {};
 }
 
 CorrectionResult MessageCorrector::correct(std::string& message, const ActiveCalibration& cal) const {
@@ -136,8 +161,8 @@ CorrectionResult MessageCorrector::correct(std::string& message, const ActiveCal
     }
     ReadingFlag flag;
     flag.device = h.device;
-    if (!correctMatrix(body, cal, flag)) {
-      res.reason = "non-finite value";
+    if (const std::string why = correctMatrix(body, cal, flag); !why.empty()) {
+      res.reason = why;
       return res;
     }
     if (flag.untrusted && !suffix_.empty()) putName(raw + 14, kDeviceNameSize, flaggedName(h.device));
@@ -149,8 +174,8 @@ CorrectionResult MessageCorrector::correct(std::string& message, const ActiveCal
     }
     ReadingFlag flag;
     flag.device = h.device;
-    if (!correctPosition(body, size, cal, flag)) {
-      res.reason = "non-finite or zero value";
+    if (const std::string why = correctPosition(body, size, cal, flag); !why.empty()) {
+      res.reason = why;
       return res;
     }
     if (flag.untrusted && !suffix_.empty()) putName(raw + 14, kDeviceNameSize, flaggedName(h.device));
@@ -164,8 +189,8 @@ CorrectionResult MessageCorrector::correct(std::string& message, const ActiveCal
       unsigned char* el = body + e * kElementSize;
       ReadingFlag flag;
       flag.device = getName(el, kDeviceNameSize);
-      if (!correctMatrix(el + 22, cal, flag)) {
-        res.reason = "non-finite value in element '" + flag.device + "'";
+      if (const std::string why = correctMatrix(el + 22, cal, flag); !why.empty()) {
+        res.reason = why + " in element '" + flag.device + "'";
         res.flags.clear();
         return res;  // the message is refused whole (the caller drops it)
       }

@@ -3,7 +3,8 @@
 // kept) get their positions and orientations corrected in place, every other byte kept (device
 // name, timestamp, element names and types, the reserved byte); the CRC is recomputed.
 // A pose message that cannot be corrected (bad CRC, unknown header version, wrong body
-// size, a non-finite value) is refused with a reason: it is never forwarded uncorrected.
+// size, a value that is not finite or beyond any tracker's range, a correction that is
+// not finite in float32) is refused with a reason: it is never forwarded uncorrected.
 #pragma once
 
 #include <memory>
@@ -55,9 +56,10 @@ class MessageCorrector {
   CorrectionResult correct(std::string& message, const ActiveCalibration& cal) const;
 
  private:
-  bool correctMatrix(unsigned char* m, const ActiveCalibration& cal, ReadingFlag& flag) const;
-  bool correctPosition(unsigned char* body, std::size_t size, const ActiveCalibration& cal,
-                       ReadingFlag& flag) const;
+  // Each corrects one reading in place and returns "", or leaves it and returns why not.
+  std::string correctMatrix(unsigned char* m, const ActiveCalibration& cal, ReadingFlag& flag) const;
+  std::string correctPosition(unsigned char* body, std::size_t size, const ActiveCalibration& cal,
+                              ReadingFlag& flag) const;
   std::string flaggedName(const std::string& name) const;
   Unit wireUnit_;
   std::string suffix_;
