@@ -1,10 +1,13 @@
 #include "window_grab.h"
 
 #include <QPainter>
-#include <QSaveFile>
+#include <QBuffer>
+#include <QFile>
 #include <QVTKOpenGLNativeWidget.h>
 
 #include <vtkRenderWindow.h>
+
+#include "fieldcal/base/io_util.h"
 
 namespace fieldcal::ui {
 
@@ -24,18 +27,20 @@ QImage grabWindowWithViews(QWidget* window) {
 }
 
 bool saveImageAtomically(const QImage& image, const QString& path, QString* error) {
-  QSaveFile file(path);
-  if (!file.open(QIODevice::WriteOnly)) {
-    if (error) *error = QObject::tr("%1: cannot write: %2").arg(path, file.errorString());
-    return false;
-  }
-  if (!image.save(&file, "PNG")) {
-    file.cancelWriting();
+  // Encoded in memory, then written by core's atomic writer, as every other export: it
+  // refuses a FIFO, a device or a symbolic link (QSaveFile would rename its temporary over
+  // the FIFO or write through the link), checks every write and never leaves a temporary.
+  QByteArray png;
+  QBuffer buffer(&png);
+  buffer.open(QIODevice::WriteOnly);
+  if (!image.save(&buffer, "PNG")) {
     if (error) *error = QObject::tr("%1: could not encode the PNG image").arg(path);
     return false;
   }
-  if (!file.commit()) {
-    if (error) *error = QObject::tr("%1: cannot write: %2").arg(path, file.errorString());
+  try {
+    writeFileAtomically(QFile::encodeName(path).toStdString(), std::string_view(png.constData(), std::size_t(png.size())));
+  } catch (const std::exception& e) {
+    if (error) *error = QString::fromUtf8(e.what());  // names the file and what is wrong
     return false;
   }
   return true;

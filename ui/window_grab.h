@@ -11,7 +11,8 @@ class QWidget;
 namespace fieldcal::ui {
 
 QImage grabWindowWithViews(QWidget* window);
-// PNG written through QSaveFile (temporary + rename): an existing file survives failure.
+// PNG written through core's writeFileAtomically (temporary + rename): an existing file
+// survives failure, and a FIFO, device or symbolic link is refused, not replaced.
 bool saveImageAtomically(const QImage& image, const QString& path, QString* error);
 
 }  // namespace fieldcal::ui

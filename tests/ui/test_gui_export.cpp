@@ -22,6 +22,7 @@
 #include <QSurfaceFormat>
 #include <QTemporaryDir>
 #include <QVTKOpenGLNativeWidget.h>
+#include <sys/stat.h>
 
 #include <vector>
 
@@ -360,6 +361,43 @@ class TestGuiExport : public QObject {
     QVERIFY2(r.err.contains("cannot export the calibration"), r.err.constData());
     QCOMPARE(readAll(existing), QByteArray("previous calibration\n"));
     QCOMPARE(QDir(dir.path()).entryList(QDir::Files | QDir::Hidden), (QStringList{QStringLiteral("cal.json"), QStringLiteral("plain")}));
+  }
+
+  // 4''. A FIFO, a device or a symbolic link as the output is refused, not replaced: the
+  // calibration export and the screenshot both go through core's atomic writer (the
+  // screenshot went through QSaveFile, which renamed its temporary over a FIFO).
+  void specialOutputsAreRefused() {
+    QTemporaryDir dir, config;
+    const QString fifo = dir.filePath(QStringLiteral("fifo"));
+    QVERIFY(::mkfifo(QFile::encodeName(fifo).constData(), 0644) == 0);
+    const QString target = dir.filePath(QStringLiteral("target.png"));
+    QFile t(target);
+    QVERIFY(t.open(QIODevice::WriteOnly));
+    t.write("keep\n");
+    t.close();
+    const QString link = dir.filePath(QStringLiteral("link.png"));
+    QVERIFY(QFile::link(target, link));
+    struct Case {
+      QString option, path;
+      QByteArray says;
+    };
+    const Case cases[] = {
+        {QStringLiteral("--export-calibration"), fifo, "is a FIFO (named pipe), not a regular file"},
+        {QStringLiteral("--screenshot"), fifo, "is a FIFO (named pipe), not a regular file"},
+        {QStringLiteral("--screenshot"), link, "is a symbolic link to"},
+        {QStringLiteral("--screenshot"), QStringLiteral("/dev/null"), "is a character device"},
+    };
+    for (const Case& c : cases) {
+      const Run r = run(QStringLiteral(FIELDCAL_GUI_EXE), {sampleSnapshot(), c.option, c.path}, config.path(), false);
+      QCOMPARE(r.exitCode, 1);
+      QVERIFY2(r.err.contains(c.says), (c.option + QLatin1Char(' ') + c.path + QStringLiteral(": ") + QString::fromUtf8(r.err)).toUtf8().constData());
+    }
+    struct stat st {};
+    QVERIFY(::stat(QFile::encodeName(fifo).constData(), &st) == 0 && S_ISFIFO(st.st_mode));
+    QCOMPARE(readAll(target), QByteArray("keep\n"));
+    QVERIFY(QFileInfo(link).isSymLink());
+    QCOMPARE(QDir(dir.path()).entryList(QDir::Files | QDir::System | QDir::Hidden),
+             (QStringList{QStringLiteral("fifo"), QStringLiteral("link.png"), QStringLiteral("target.png")}));
   }
 
  private:
