@@ -1,13 +1,9 @@
 // Which peer format a file is, from its content alone (the extension is not trusted), and
 // how an input file is read: regular files only, size-capped, text only.
 #include <algorithm>
-#include <cerrno>
-#include <cstring>
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include "fieldcal/base/errors.h"
+#include "fieldcal/base/io_util.h"
 #include "fieldcal/import/import.h"
 #include "fieldcal/import/text_util.h"
 
@@ -56,54 +52,9 @@ std::string detectionHint() {
 }
 
 std::string readImportFile(const std::string& path) {
-  // O_NONBLOCK: opening a FIFO must not wait for a writer; it is refused below anyway.
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
-  if (fd < 0) {
-    struct stat st {};
-    if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
-      throw InputError(path, 0, 0, "is a directory, not a file");
-    throw InputError(path, 0, 0, std::string("cannot open: ") + std::strerror(errno));
-  }
-  struct stat st {};
-  if (::fstat(fd, &st) != 0) {
-    const int e = errno;
-    ::close(fd);
-    throw InputError(path, 0, 0, std::string("cannot read: ") + std::strerror(e));
-  }
-  if (!S_ISREG(st.st_mode)) {
-    ::close(fd);
-    if (S_ISDIR(st.st_mode)) throw InputError(path, 0, 0, "is a directory, not a file");
-    if (S_ISFIFO(st.st_mode))
-      throw InputError(path, 0, 0, "is a FIFO (named pipe), not a file: give a regular file");
-    throw InputError(path, 0, 0, "is not a regular file (a device or socket)");
-  }
-  if (std::uintmax_t(st.st_size) > kMaxImportBytes) {
-    ::close(fd);
-    throw InputError(path, 0, 0,
-                     "file is larger than the limit of " + std::to_string(kMaxImportBytes) +
-                         " bytes (256 MiB)");
-  }
-  std::string out;
-  out.reserve(std::size_t(st.st_size));
-  char buf[1 << 16];
-  for (;;) {
-    const ssize_t got = ::read(fd, buf, sizeof buf);
-    if (got < 0) {
-      if (errno == EINTR || errno == EAGAIN) continue;
-      const int e = errno;
-      ::close(fd);
-      throw InputError(path, 0, 0, std::string("read failed: ") + std::strerror(e));
-    }
-    if (got == 0) break;
-    if (out.size() + std::size_t(got) > kMaxImportBytes) {  // grew while being read
-      ::close(fd);
-      throw InputError(path, 0, 0,
-                       "file is larger than the limit of " + std::to_string(kMaxImportBytes) +
-                           " bytes (256 MiB)");
-    }
-    out.append(buf, std::size_t(got));
-  }
-  ::close(fd);
+  // The same reader as snapshots and calibrations: regular files only (a FIFO or device is
+  // refused before any byte is read), size-capped before and while reading.
+  std::string out = readFileBytes(path, kMaxImportBytes);
   if (out.empty()) throw InputError(path, 0, 0, "file is empty");
   const auto nul = out.find('\0');
   if (nul != std::string::npos) {

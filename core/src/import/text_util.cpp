@@ -8,7 +8,8 @@
 
 #include "fieldcal/base/errors.h"
 #include "fieldcal/base/io_util.h"
-#include "fieldcal/model/fit.h"
+#include "fieldcal/io/snapshot.h"
+#include "fieldcal/runtime/reading_checks.h"
 
 namespace fieldcal::import {
 
@@ -75,24 +76,12 @@ double numberAt(std::string_view text, const std::string& source, long line, lon
 
 namespace {
 void checkCoincident(const Snapshot& s, bool measured) {
-  std::vector<Eigen::Vector3d> pts = measured ? s.measuredPoints() : s.truePoints();
-  Eigen::Vector3d lo = pts[0], hi = pts[0];
-  for (const auto& p : pts) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  const double tol = 1e-9 * std::max(1.0, (hi - lo).norm());
-  if (auto dup = findCoincidentPoints(pts, tol)) {
-    const auto& a = s.nodes[dup->first];
-    const auto& b = s.nodes[dup->second];
-    const auto& later = a.line > b.line ? a : b;
-    const auto& earlier = a.line > b.line ? b : a;
-    throw InputError(s.source, later.line, 0,
-                     std::string("duplicate ") + (measured ? "reading" : "true point") +
-                         ": equals that of line " + std::to_string(earlier.line) +
+  if (auto dup = findCoincidentNodes(s, measured))
+    throw InputError(s.source, dup->later->line, 0,
+                     std::string("duplicate ") + (measured ? "reading" : "true point") + ": equals that of line " +
+                         std::to_string(dup->earlier->line) +
                          (measured ? " (the interpolation system would be singular)"
                                    : " (a table lists each true point once)"));
-  }
 }
 }  // namespace
 
@@ -109,6 +98,16 @@ void checkImportedSnapshot(const Snapshot& s) {
                              ") also on line " + std::to_string(it->second));
     }
   }
+  // As the snapshot reader: a coordinate beyond any tracker's range is no measurement.
+  const double bound = maxReadingCoordinate(s.unit);
+  for (const auto& n : s.nodes)
+    for (const auto* p : {&n.measPos, &n.truePos})
+      for (int k = 0; k < 3; ++k)
+        if (!(std::abs((*p)[k]) <= bound))
+          throw InputError(s.source, n.line, 0,
+                           std::string(p == &n.measPos ? "reading" : "true point") + " coordinate " +
+                               formatDouble((*p)[k]) + " is beyond any tracker's range (|coordinate| over 1e6 m, " +
+                               formatDouble(bound) + " " + unitName(s.unit) + ")");
   checkCoincident(s, true);
   checkCoincident(s, false);
 }

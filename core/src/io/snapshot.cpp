@@ -30,25 +30,28 @@ Eigen::Vector3d parseTransmitter(const detail::CsvComment& c, const std::string&
 }
 
 void checkDuplicates(const Snapshot& s) {
-  auto pts = s.measuredPoints();
+  if (auto dup = findCoincidentNodes(s, true))
+    throw InputError(s.source, dup->later->line, 0,
+                     "duplicate node: measured position equals that of line " + std::to_string(dup->earlier->line) +
+                         " (the interpolation system would be singular)");
+}
+}  // namespace
+
+std::optional<CoincidentNodes> findCoincidentNodes(const Snapshot& s, bool measured) {
+  if (s.nodes.empty()) return std::nullopt;
+  const std::vector<Eigen::Vector3d> pts = measured ? s.measuredPoints() : s.truePoints();
   Eigen::Vector3d lo = pts[0], hi = pts[0];
   for (const auto& p : pts) {
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
-  double tol = 1e-9 * std::max(1.0, (hi - lo).norm());
-  if (auto dup = findCoincidentPoints(pts, tol)) {
-    const auto& a = s.nodes[dup->first];
-    const auto& b = s.nodes[dup->second];
-    const auto& later = a.line > b.line ? a : b;
-    const auto& earlier = a.line > b.line ? b : a;
-    throw InputError(s.source, later.line, 0,
-                     "duplicate node: measured position equals that of line " +
-                         std::to_string(earlier.line) +
-                         " (the interpolation system would be singular)");
-  }
+  const double tol = 1e-9 * std::max(1.0, (hi - lo).norm());
+  const auto dup = findCoincidentPoints(pts, tol);
+  if (!dup) return std::nullopt;
+  const SnapshotNode& a = s.nodes[dup->first];
+  const SnapshotNode& b = s.nodes[dup->second];
+  return a.line > b.line ? CoincidentNodes{&b, &a} : CoincidentNodes{&a, &b};
 }
-}  // namespace
 
 bool Snapshot::hasLattice() const {
   return !nodes.empty() &&
@@ -114,8 +117,8 @@ Snapshot parseSnapshot(std::string_view text, const std::string& source) {
   for (const auto& row : t.rows) {
     SnapshotNode n;
     n.line = row.line;
-    n.truePos = detail::readVector(row, tc, t, source);
-    n.measPos = detail::readVector(row, mc, t, source);
+    n.truePos = detail::readPosition(row, tc, t, source, s.unit);
+    n.measPos = detail::readPosition(row, mc, t, source, s.unit);
     if (ijkFound == 3) {
       std::array<int, 3> idx{};
       for (size_t k = 0; k < 3; ++k) {

@@ -50,6 +50,15 @@ Snapshot parseSnapshot(std::string_view text, const std::string& source);
 // Writes a snapshot CSV (atomic replace). Numbers are written so they round-trip exactly.
 void writeSnapshotFile(const Snapshot& snapshot, const std::string& path);
 std::string formatSnapshot(const Snapshot& snapshot);
+// Two nodes of one snapshot whose positions coincide: `later` is the one on the later line.
+struct CoincidentNodes {
+  const SnapshotNode* earlier;
+  const SnapshotNode* later;
+};
+// The first pair of nodes whose measured (or, with measured = false, true) positions agree
+// to 1e-9 of the diagonal of their box (at least 1e-9 units), or nothing. The readers of
+// snapshots and of peers' tables refuse such a pair, each in its own words.
+std::optional<CoincidentNodes> findCoincidentNodes(const Snapshot& snapshot, bool measured);
 // Rescales all lengths (positions, spreads, transmitter) to `unit`.
 void convertUnits(Snapshot& snapshot, Unit unit);
 
