@@ -32,6 +32,9 @@ for base in ("cal", "pos"):
     j = load(base + ".json")
     j["bounds"]["max"][0] += 5
     save(j, base + "_bounds_off.json")
+    j = load(base + ".json")
+    j["mean_node_spacing"] = 1e300
+    save(j, base + "_spacing.json")
     for r2 in (1e30, 1e300):
         j = load(base + ".json")
         j["r2"] = r2
@@ -45,6 +48,8 @@ for base in cal pos; do
   expect_error "$base widened bounds named" "'bounds'" "$CLI" correct ${base}_wide.json in.csv -o out.csv
   expect_error "$base bounds off the centres" "'bounds'" "$CLI" correct ${base}_bounds_off.json in.csv -o out.csv
   expect_error "$base r2 1e30 names r2" "'r2'" "$CLI" correct ${base}_r2_1e+30.json in.csv -o out.csv
+  expect_error "$base node spacing altered" "'mean_node_spacing' 1e+300 is not the centres' mean nearest-neighbour distance" \
+    "$CLI" correct ${base}_spacing.json in.csv -o out.csv
 done
 expect_error "coefficient 1e307 names the coefficients" "coefficients" "$CLI" correct pos_coef_huge.json in.csv -o out.csv
 checks=$((checks + 1))

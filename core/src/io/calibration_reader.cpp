@@ -585,7 +585,8 @@ double quantile(std::vector<double>& v, double q) {
 // Before the node check: the figures its tolerance is made of, and what the mapping can
 // reach, come from quantities the file cannot inflate (issue 16), or the file is refused:
 //  - the scale is the centres' own box and the node values' spread (never the stated
-//    `bounds`, which must be the centres' box up to rounding);
+//    `bounds`, which must be the centres' box up to rounding; the stated
+//    `mean_node_spacing` is checked likewise, after the mapping: checkNodeSpacing);
 //  - a centre may not lie far beyond the rest: the box is at most 1000 times the diagonal
 //    of the centres' interquartile box, so one moved centre cannot widen the scale;
 //  - a node value may not move its node by more than 1000 times the box (no tracker's
@@ -645,6 +646,16 @@ void checkScales(const Reader& rd, const Calibration& c, std::size_t n) {
   if (m.local)
     for (std::size_t b = 0; b < m.local->boxes.size(); ++b)
       reach(m.local->boxes[b].coefficients, "local.boxes[" + std::to_string(b) + "].coefficients");
+}
+
+// The recorded node spacing h is the centres' own, as the bounds are: recomputed, it must
+// agree up to rounding. Checked after the mapping, so that an altered centre is reported
+// as a mapping that does not reproduce its nodes.
+void checkNodeSpacing(const Reader& rd, const Calibration& c) {
+  const double h = meanNearestNeighbourDistance(c.model.centers);
+  if (!(std::abs(c.meanNodeSpacing - h) <= 1e-9 * std::max(h, 1e-300)))
+    rd.fail("'mean_node_spacing' " + formatDouble(c.meanNodeSpacing) + " is not the centres' mean nearest-neighbour " +
+            "distance (" + formatDouble(h) + "): the file was altered");
 }
 
 void verifyNodeValues(const Reader& rd, const Calibration& c, std::size_t n) {
@@ -859,6 +870,7 @@ Calibration parseCalibration(std::string_view text, const std::string& source) {
   checkScales(rd, c, n);
   if (c.model.local) verifyLocalBoxes(rd, c);
   verifyNodeValues(rd, c, n);
+  checkNodeSpacing(rd, c);
   readSpec(rd, j, source, c);
   return c;
 }
