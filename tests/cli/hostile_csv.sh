@@ -60,6 +60,49 @@ else
   expect_error "quaternion of length 1e200" "bigq.csv:2:7: orientation quaternion is too long" $T "$CLI" correct calq.json bigq.csv
 fi
 
+# Finite but absurd coordinates in the tables themselves (a snapshot, a tracks file, a
+# peer's table): refused at their field. Before, a snapshot with one reading at 1e200 was
+# refused as "duplicate node ... line 14" (the tolerance grew with the box), one with a
+# true point at 1e200 as "no candidate model could be fitted", and compare took it.
+python3 - <<'PY' || fail "python absurd tables"
+def edit(src, dst, column, value, row=3):
+    lines = open(src).read().splitlines()
+    h = next(i for i, l in enumerate(lines) if not l.startswith("#"))
+    cols = lines[h].split(",")
+    r = lines[h + 1 + row].split(",")
+    col = 1 + sum(len(f) + 1 for f in r[:cols.index(column)])
+    r[cols.index(column)] = value
+    lines[h + 1 + row] = ",".join(r)
+    open(dst, "w").write("\n".join(lines) + "\n")
+    open(dst + ".want", "w").write("%s:%d:%d: '%s' %s is beyond any tracker's range" % (dst, h + 2 + row, col, column, value))
+edit("sim/snapshot.csv", "abs_meas.csv", "meas_x", "1e200")
+edit("sim/snapshot.csv", "abs_true.csv", "true_y", "-1e12")
+edit("sim/tracks.csv", "abs_track.csv", "meas_z", "2e8")
+PY
+expect_error "snapshot reading at 1e200" "$(cat abs_meas.csv.want)" $T "$CLI" fit abs_meas.csv -o abs.json
+expect_error "snapshot true point at -1e12" "$(cat abs_true.csv.want)" $T "$CLI" fit abs_true.csv -o abs.json
+expect_error "compare with a true point at -1e12" "$(cat abs_true.csv.want)" $T "$CLI" compare sim/snapshot.csv abs_true.csv
+expect_error "tracks reading at 2e8 cm" "$(cat abs_track.csv.want)" $T "$CLI" evaluate cal.json abs_track.csv
+expect_error "a baked COVISE table edited to 1e200" "beyond any tracker's range" \
+  bash -c "$T '$CLI' bake cal.json --format covise --step 50 -o t.asc >/dev/null 2>&1 && awk '/^0 0 0 / { \$4 = \"1e200\" } { print }' t.asc > t2.asc && $T '$CLI' import t2.asc -o t.csv"
+checks=$((checks + 1))
+[ ! -e abs.json ] && [ ! -e t.csv ] || fail "a refused table wrote an output"
+# The same i,j,k with another true point: the snapshots do not share a lattice (compare
+# matched the readings of different places and reported 0 cm).
+python3 - <<'PY' || fail "python lattice"
+lines = open("sim/snapshot.csv").read().splitlines()
+h = next(i for i, l in enumerate(lines) if not l.startswith("#"))
+cols = lines[h].split(",")
+out = lines[:h + 1]
+for l in lines[h + 1:]:
+    r = l.split(",")
+    r[cols.index("true_x")] = repr(float(r[cols.index("true_x")]) + 20.0)
+    out.append(",".join(r))
+open("shifted.csv", "w").write("\n".join(out) + "\n")
+PY
+expect_error "compare: same indices, true points 20 cm apart" "shifted.csv:" $T "$CLI" compare sim/snapshot.csv shifted.csv
+expect_error "compare: the message says why" "the snapshots do not share a lattice" $T "$CLI" compare sim/snapshot.csv shifted.csv
+
 # --- item 7: the header is read in linear time ----------------------------------------------
 # 200 000 distinct four-letter names: one line under 1 MiB (a quadratic duplicate search
 # took minutes on it). Read by `correct` (the stream) and by `fit` (a whole table).

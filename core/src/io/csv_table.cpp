@@ -1,6 +1,8 @@
 // The CSV dialect (fieldcal/io/csv_reader.h) and the whole tables built with it (csv_table.h).
 #include "io/csv_table.h"
 
+#include "fieldcal/runtime/reading_checks.h"
+
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -362,6 +364,23 @@ Eigen::Vector3d readVector(const CsvRow& row, const std::array<int, 3>& cols, co
   Eigen::Vector3d v;
   for (size_t k = 0; k < 3; ++k)
     v[long(k)] = fieldNumber(row.fields[size_t(cols[k])], row.line, source, t.header[size_t(cols[k])]);
+  return v;
+}
+
+void checkCoordinate(double value, const CsvField& f, long line, const std::string& source,
+                     const std::string& columnName, Unit unit) {
+  const double bound = maxReadingCoordinate(unit);
+  if (!(std::abs(value) <= bound))
+    throw InputError(source, line, f.column,
+                     "'" + columnName + "' " + f.text + " is beyond any tracker's range (|coordinate| over 1e6 m, " +
+                         formatDouble(bound) + " " + unitName(unit) + ")");
+}
+
+Eigen::Vector3d readPosition(const CsvRow& row, const std::array<int, 3>& cols, const CsvTable& t,
+                             const std::string& source, Unit unit) {
+  const Eigen::Vector3d v = readVector(row, cols, t, source);
+  for (size_t k = 0; k < 3; ++k)
+    checkCoordinate(v[long(k)], row.fields[size_t(cols[k])], row.line, source, t.header[size_t(cols[k])], unit);
   return v;
 }
 

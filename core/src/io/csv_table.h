@@ -63,6 +63,15 @@ Eigen::Quaterniond readQuaternion(const CsvRow& row, const std::array<int, 4>& c
 // Reads three numeric columns.
 Eigen::Vector3d readVector(const CsvRow& row, const std::array<int, 3>& cols, const CsvTable& t,
                            const std::string& source);
+// Reads three numeric columns of a position in `unit`: a coordinate beyond any tracker's
+// range (|c| over 10^6 m, reading_checks.h) is refused at its field. Such a value is no
+// measurement, and would set the scale of every later tolerance (next to a node at 1e200,
+// nodes 36 cm apart "coincide").
+Eigen::Vector3d readPosition(const CsvRow& row, const std::array<int, 3>& cols, const CsvTable& t,
+                             const std::string& source, Unit unit);
+// The same bound for one coordinate already read from field `f` of column `columnName`.
+void checkCoordinate(double value, const CsvField& f, long line, const std::string& source,
+                     const std::string& columnName, Unit unit);
 // Required column index, or an InputError naming the missing column at the header line.
 int requireColumn(const CsvTable& t, const std::string& name, const std::string& source);
 // Units from a "# units: X" comment (default cm); InputError for an unknown unit.

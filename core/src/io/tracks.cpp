@@ -51,13 +51,15 @@ TrackSet parseTracks(std::string_view text, const std::string& source) {
                        "axis must be x, y or z, got '" + axisField.text + "'");
     TrackSample s;
     s.line = row.line;
-    s.meas = detail::readVector(row, mc, t, source);
+    s.meas = detail::readPosition(row, mc, t, source, set.unit);
     for (size_t k = 0; k < 3; ++k) {
       const auto& f = row.fields[size_t(tc[k])];
       if (int(k) == axis && f.text.empty())
         s.truth[long(k)] = std::numeric_limits<double>::quiet_NaN();
-      else
+      else {
         s.truth[long(k)] = detail::fieldNumber(f, row.line, source, t.header[size_t(tc[k])]);
+        detail::checkCoordinate(s.truth[long(k)], f, row.line, source, t.header[size_t(tc[k])], set.unit);
+      }
     }
     if (mq) s.measQuat = detail::readQuaternion(row, *mq, t, source);
     if (tq) s.trueQuat = detail::readQuaternion(row, *tq, t, source);

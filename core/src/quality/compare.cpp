@@ -6,6 +6,8 @@
 #include <map>
 
 #include "fieldcal/base/errors.h"
+#include "fieldcal/base/io_util.h"
+#include "fieldcal/model/local_fit.h"
 
 namespace fieldcal {
 
@@ -71,9 +73,24 @@ SnapshotComparison compareSnapshots(const Snapshot& a, const Snapshot& bIn) {
     cmp.matchedBy = "ijk";
     std::map<std::array<int, 3>, std::size_t> index;
     for (std::size_t j = 0; j < b.nodes.size(); ++j) index[*b.nodes[j].ijk] = j;
+    // The same index must name the same true point: else the two snapshots do not share a
+    // lattice, and the distances between their readings would compare different places.
+    const double h = meanNearestNeighbourDistance(a.truePoints());
     for (std::size_t i = 0; i < a.nodes.size(); ++i) {
       auto it = index.find(*a.nodes[i].ijk);
       if (it == index.end()) continue;
+      const SnapshotNode& na = a.nodes[i];
+      const SnapshotNode& nb = b.nodes[it->second];
+      const double apart = (na.truePos - nb.truePos).norm();
+      if (!(apart <= 0.1 * h)) {
+        const auto& ijk = *na.ijk;
+        throw InputError(b.source, nb.line, 0,
+                         "node (" + std::to_string(ijk[0]) + "," + std::to_string(ijk[1]) + "," +
+                             std::to_string(ijk[2]) + ") has its true point " + formatDouble(apart) + " " +
+                             unitName(a.unit) + " from that of the same index in " + a.source + " (line " +
+                             std::to_string(na.line) + "; more than a tenth of the node spacing " +
+                             formatDouble(h) + "): the snapshots do not share a lattice");
+      }
       usedB[it->second] = true;
       cmp.pairs.push_back({i, it->second, (a.nodes[i].measPos - b.nodes[it->second].measPos).norm()});
     }

@@ -43,7 +43,9 @@ struct SnapshotComparison {
 
 // Matches nodes by i,j,k when both snapshots have them, else by true position (nearest
 // true point within 1 % of A's mean node spacing, one-to-one). B is converted to A's
-// units. Throws InputError when nothing matches.
+// units. Throws InputError when nothing matches, and when two nodes of the same i,j,k have
+// true points more than a tenth of A's node spacing apart (the snapshots then do not share
+// a lattice), naming B's line.
 SnapshotComparison compareSnapshots(const Snapshot& a, const Snapshot& b);
 
 }  // namespace fieldcal
