@@ -20,6 +20,7 @@
 #include "fieldcal/base/io_util.h"
 #include "fieldcal/io/calibration.h"
 #include "fieldcal/runtime/corrector.h"
+#include "fieldcal/runtime/reading_checks.h"
 
 namespace fieldcal::cli {
 
@@ -130,6 +131,15 @@ int cmdBake(int argc, char** argv) {
     // --step and --margin are in --units when given, else in the calibration's units.
     const double toOut = a.units ? 1.0 : frame.scale;
     const double step = a.step * toOut, margin = a.margin * toOut;
+    // A box grown beyond any tracker's range (reading_checks.h) is no table a runtime can use,
+    // and the grid-size advice would divide infinity.
+    if (!(margin <= maxReadingCoordinate(out)))
+    {
+      const Unit given = a.units ? out : cal.unit;  // the unit --margin was given in
+      throw UsageError("--margin " + formatDouble(a.margin) + " " + unitName(given) +
+                       " is beyond any tracker's range (at most 1e6 m, " +
+                       formatDouble(maxReadingCoordinate(given)) + " " + unitName(given) + ")");
+    }
 
     Corrector corrector(cal.model);
     bake::CorrectorField calField(corrector);

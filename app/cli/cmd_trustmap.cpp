@@ -14,6 +14,7 @@
 #include "commands.h"
 #include "fieldcal/io/calibration.h"
 #include "fieldcal/runtime/corrector.h"
+#include "fieldcal/runtime/reading_checks.h"
 #include "fieldcal/base/errors.h"
 #include "fieldcal/base/io_util.h"
 #include "fieldcal/quality/reading_quality.h"
@@ -124,6 +125,11 @@ std::string sliceCsv(const TrustSlice& slice, const SliceSpec& spec, const std::
     for (int iu = 0; iu < spec.nu; ++iu) {
       const std::size_t i = slice.index(iu, iv);
       const Eigen::Vector3d p = slice.point(iu, iv);
+      // Never NaN with success: a sample whose figures are not finite fails the command.
+      if (!std::isfinite(slice.estimatedError[i]) || !std::isfinite(slice.outsideDistance[i]) ||
+          !std::isfinite(slice.jacobianDet[i]))
+        throw Error("the trust map is not finite at (" + formatDouble(p[0]) + ", " + formatDouble(p[1]) + ", " +
+                    formatDouble(p[2]) + ") " + unitName(unit) + ": the slice lies too far from the calibration");
       for (int k = 0; k < 3; ++k) {
         appendDouble(csv, p[k]);
         csv += ',';
@@ -191,7 +197,15 @@ int cmdTrustmap(int argc, char** argv) {
     Corrector corrector(cal.model);
     TrustEstimator trust(corrector);
     SliceSpec spec = defaultSliceSpec(problem, a.axis, a.fraction, a.cells);
-    if (a.position) spec.position = *a.position;
+    if (a.position) {
+      // A slice beyond any tracker's range (reading_checks.h) is no place a reading comes
+      // from; at 1e300 the Jacobian's finite differences were NaN.
+      if (!(std::abs(*a.position) <= maxReadingCoordinate(cal.unit)))
+        throw UsageError("--position " + formatDouble(*a.position) + " " + unitName(cal.unit) +
+                         " is beyond any tracker's range (|coordinate| over 1e6 m, " +
+                         formatDouble(maxReadingCoordinate(cal.unit)) + " " + unitName(cal.unit) + ")");
+      spec.position = *a.position;
+    }
     TrustSlice slice = computeTrustSlice(errors, trust, spec);
 
     SliceSummary sum;

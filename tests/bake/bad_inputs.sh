@@ -18,6 +18,7 @@ expect_error "bad units" "--units must be" "$CLI" bake ac.json --format mha --st
 expect_error "bad space" "--space must be LPS or RAS" "$CLI" bake ac.json --format mha --step 10 --space XYZ -o kept
 expect_error "space without mha" "--space is for --format mha only" "$CLI" bake ac.json --format covise --step 10 --space RAS -o kept
 expect_error "negative margin" "--margin must be 0 or more" "$CLI" bake ac.json --format mha --step 10 --margin -1 -o kept
+expect_error "margin beyond any tracker's range" "--margin 1e+300 cm is beyond any tracker's range" "$CLI" bake ac.json --format mha --step 10 --margin 1e300 -o kept
 expect_error "no output" "missing -o" "$CLI" bake ac.json --format mha --step 10
 expect_error "grid too large" "cap of 1000000 grid points" "$CLI" bake ac.json --format mha --step 0.01 -o kept --report kept.json
 expect_error "step wider than the box" "wider than the box to bake" "$CLI" bake ac.json --format mha --step 1e300 -o kept

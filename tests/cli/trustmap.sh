@@ -40,6 +40,10 @@ expect_error "trustmap on another snapshot" "was not fitted from this snapshot" 
   "$CLI" trustmap ac.json "$SAMPLE/dc/snapshot.csv" -o kept.csv
 expect_error "trustmap bad axis" "--axis must be x, y or z" \
   "$CLI" trustmap ac.json "$SAMPLE/ac/snapshot.csv" -o kept.csv --axis w
+expect_error "trustmap --position beyond any tracker's range" "--position 1e+300 cm is beyond any tracker's range" \
+  "$CLI" trustmap ac.json "$SAMPLE/ac/snapshot.csv" -o absurd.csv --position 1e300
+checks=$((checks + 1))
+[ ! -e absurd.csv ] || fail "a refused --position wrote its slice"
 expect_error "trustmap bad fraction" "--at must be between 0 and 1" \
   "$CLI" trustmap ac.json "$SAMPLE/ac/snapshot.csv" -o kept.csv --at 2
 expect_error "trustmap missing calibration" "missing.json" \
