@@ -19,6 +19,8 @@ add_library(fieldcal_ui_model STATIC
   document_export.cpp
   document_text.h
   document.h
+  file_peek.cpp
+  file_peek.h
   fit_state.h
   scene_builders.cpp
   scene_builders.h

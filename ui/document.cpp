@@ -1,4 +1,5 @@
 #include "document.h"
+#include "file_peek.h"
 #include "document_text.h"
 
 #include <QCoreApplication>
@@ -41,27 +42,6 @@ QString inGuiWords(const std::exception& e) {
 }
 
 namespace {
-
-// The header's column names of a CSV file (the first line that is neither empty nor a
-// '#' comment), trimmed; empty when the file cannot be read.
-// Only a regular file is peeked at: opening a FIFO blocks until a writer comes, and a
-// device such as /dev/zero has no end (and no newline). Anything else is left to core's
-// reader, which refuses it with a message (io_util readFileBytes).
-bool isRegularFile(const QString& path) { return QFileInfo(path).isFile(); }
-
-QStringList csvColumns(const QString& path) {
-  if (!isRegularFile(path)) return {};
-  QFile f(path);
-  if (!f.open(QIODevice::ReadOnly | QIODevice::Text)) return {};
-  for (int i = 0; i < 1000 && !f.atEnd(); ++i) {
-    const QString line = QString::fromUtf8(f.readLine(1 << 20)).trimmed();  // the CSV line limit
-    if (line.isEmpty() || line.startsWith(QLatin1Char('#'))) continue;
-    QStringList columns = line.split(QLatin1Char(','));
-    for (QString& c : columns) c = c.trimmed().toLower();
-    return columns;
-  }
-  return {};
-}
 
 // Whether two fits have the same shape (everything but the free parameter `p`, which the
 // objective curves scan).
@@ -246,10 +226,9 @@ namespace {
 // A peer's measured table (VR Juggler XML, COVISE calib.asc) opened as a snapshot is
 // imported as `fieldcal-cli import` does; a snapshot CSV is read as it is. nullopt: CSV.
 std::optional<import::Format> peerTableFormat(const std::string& path) {
-  if (!isRegularFile(QString::fromLocal8Bit(path.c_str()))) return std::nullopt;  // core refuses it
-  QFile file(QString::fromLocal8Bit(path.c_str()));
-  if (!file.open(QIODevice::ReadOnly)) return std::nullopt;  // the reader names the error
-  const QByteArray head = file.read(64 * 1024);
+  // Not a regular file, or unreadable: core's reader refuses it and names the error.
+  const QByteArray head = fileHead(QString::fromLocal8Bit(path.c_str()), 64 * 1024);
+  if (head.isEmpty()) return std::nullopt;
   return import::detectFormat(std::string_view(head.constData(), std::size_t(head.size())));
 }
 

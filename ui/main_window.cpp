@@ -18,7 +18,6 @@
 #include <QScrollArea>
 #include <QSettings>
 #include <QStatusBar>
-#include <QTextStream>
 
 #include <algorithm>
 #include <cstdio>
@@ -33,6 +32,7 @@
 #include "recent_files.h"
 #include "sample_data.h"
 #include "window_grab.h"
+#include "file_peek.h"
 
 // Resources of a static library must be registered explicitly (outside any namespace).
 static void initFieldcalResources() { Q_INIT_RESOURCE(fieldcal); }
@@ -42,20 +42,6 @@ namespace fieldcal::ui {
 namespace {
 
 constexpr int kMaxRecent = 8;
-
-// Tracks files have "track" and "axis" columns; anything else is taken as a snapshot.
-bool looksLikeTracks(const QString& path) {
-  QFile f(path);
-  if (!f.open(QIODevice::ReadOnly | QIODevice::Text)) return false;
-  QTextStream in(&f);
-  for (int i = 0; i < 50 && !in.atEnd(); ++i) {
-    const QString line = in.readLine().trimmed();
-    if (line.isEmpty() || line.startsWith(QLatin1Char('#'))) continue;
-    const QStringList cols = line.toLower().split(QLatin1Char(','));
-    return cols.contains(QStringLiteral("track")) && cols.contains(QStringLiteral("axis"));
-  }
-  return false;
-}
 
 // "site/snapshot.csv": sample sites and repeat measurements share file names.
 QString displayName(const QString& path) {

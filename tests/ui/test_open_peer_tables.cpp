@@ -13,6 +13,7 @@
 #include <sys/stat.h>
 
 #include "document.h"
+#include "file_peek.h"
 #include "fieldcal/io/calibration.h"
 #include "fieldcal/model/model_spec.h"
 #include "test_support.h"
@@ -144,6 +145,30 @@ class TestOpenPeerTables : public QObject {
       QVERIFY2(error.contains(QStringLiteral("not a regular file")), qPrintable(error));
       QVERIFY(!doc.hasSnapshot());
     }
+  }
+
+  // The main window's drop and Recent Files handlers ask looksLikeTracks first: it opened
+  // a FIFO (blocking the GUI thread until a writer came) and read /dev/zero line by line
+  // without end. Now only regular files are peeked at.
+  void peekingAtSpecialFilesDoesNotBlock() {
+    QTemporaryDir dir;
+    const QString fifo = dir.filePath(QStringLiteral("tracks.fifo"));
+    QVERIFY(::mkfifo(fifo.toLocal8Bit().constData(), 0600) == 0);
+    for (const QString& path : {fifo, QStringLiteral("/dev/zero"), dir.path()}) {
+      QVERIFY(!ui::looksLikeTracks(path));
+      QVERIFY(ui::csvColumns(path).isEmpty());
+      QVERIFY(ui::fileHead(path, 64).isEmpty());
+    }
+    const QString tracks = dir.filePath(QStringLiteral("tracks.csv"));
+    QFile f(tracks);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write("# units: cm\n\nTrack, Axis,meas_x,meas_y,meas_z,true_x,true_y,true_z\n");
+    f.close();
+    QVERIFY(ui::looksLikeTracks(tracks));
+    QCOMPARE(ui::csvColumns(tracks).mid(0, 3), (QStringList{QStringLiteral("track"), QStringLiteral("axis"), QStringLiteral("meas_x")}));
+    const QString link = dir.filePath(QStringLiteral("link.csv"));
+    QVERIFY(QFile::link(tracks, link));
+    QVERIFY(ui::looksLikeTracks(link));  // a link to a regular file is read through
   }
 
   void slicerMarkupsAloneIsRefusedWithWhatToDo() {
