@@ -40,29 +40,12 @@ void usage(FILE* out) {
   for (const auto& c : kCommands) std::fprintf(out, "  %-10s %s\n", c.name, c.summary);
 }
 
-// A closed standard descriptor (`>&-`) gets a placeholder opened the wrong way round
-// (/dev/null read-only for 1 and 2, write-only for 0): writes to it fail with EBADF as
-// they would on the closed descriptor, and no file the command opens later (an output's
-// temporary, an input) can land on 0, 1 or 2 and receive the messages or the data.
-void occupyClosedStandardDescriptors() {
-  for (int fd = 0; fd <= 2; ++fd) {
-    if (::fcntl(fd, F_GETFD) != -1 || errno != EBADF) continue;
-    int got = ::open("/dev/null", (fd == 0 ? O_WRONLY : O_RDONLY) | O_NOCTTY);
-    if (got >= 0 && got != fd) ::close(got);  // cannot happen: open takes the lowest free
-  }
-}
-
 // Every byte the command wrote to stdout must have arrived: flush and close it, and turn a
 // failure (a full disk, a closed stdout) into exit status 1 with the reason. EPIPE is
 // quiet (cli_common.h); it is only seen where SIGPIPE is ignored.
 int finishStdout(const std::string& sub, int code) {
-  int e = 0;
-  const bool hadError = std::ferror(stdout) != 0;
-  errno = 0;
-  if (std::fflush(stdout) != 0) e = errno ? errno : EIO;
-  if (std::fclose(stdout) != 0 && !e) e = errno ? errno : EIO;
-  if (!e && hadError) e = EIO;  // an earlier printf failed and its data was dropped
-  if (!e) e = fieldcal::cli::stdoutErrno();
+  int e = fieldcal::closeStandardOutput();
+  if (!e) e = fieldcal::cli::stdoutErrno();  // a failed direct write(2) (writeStdout)
   if (!e || e == EPIPE) return code;
   std::fprintf(stderr, "fieldcal-cli%s%s: write error on standard output: %s\n", sub.empty() ? "" : " ",
                sub.c_str(), std::strerror(e));
@@ -72,7 +55,7 @@ int finishStdout(const std::string& sub, int code) {
 
 int main(int argc, char** argv) {
   fieldcal::keepFreedMemoryForReuse();  // fits reuse their big matrices (memory_policy.h)
-  occupyClosedStandardDescriptors();
+  fieldcal::occupyClosedStandardDescriptors();
   // SIGINT, SIGTERM, SIGHUP remove any output's temporary file before the process dies
   // (io_util.h); fit installs its own handlers for the length of the fit.
   fieldcal::removeTemporariesOnSignal();

@@ -14,12 +14,14 @@
 #include <QSurfaceFormat>
 #include <QVTKOpenGLNativeWidget.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <initializer_list>
 #include <optional>
 
 #include "document.h"
+#include "fieldcal/base/io_util.h"
 #include "fieldcal/base/memory_policy.h"
 #include "fieldcal/version.h"
 #include "headless.h"
@@ -54,15 +56,37 @@ bool haveDisplay() {
          !qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM");
 }
 
-// --help and --version need no display: a core application prints them and exits.
+// Every byte printed on stdout (the help, the version, the path a headless run wrote) must
+// have arrived: a full disk or a closed stdout is exit status 1 with the reason, as in
+// fieldcal-cli. A reader gone (EPIPE) is quiet.
+int finishStdout(int code, int writeErrno = 0) {
+  const int closed = fieldcal::closeStandardOutput();
+  const int e = writeErrno ? writeErrno : closed;  // the first failure's reason, if known
+  if (!e || e == EPIPE) return code;
+  std::fprintf(stderr, "fieldcal: write error on standard output: %s\n", std::strerror(e));
+  return code == 0 ? 1 : code;
+}
+
+// --help and --version need no display: a core application prints them and exits. They
+// are printed here rather than by QCommandLineParser::process, which exits with status 0
+// whether or not the text was written; --help-all (which adds Qt's own options, a text
+// QCommandLineParser does not expose) is still left to it.
 int printHelpOrVersion(int& argc, char** argv, const Options& o) {
   QCoreApplication app(argc, argv);
   QCoreApplication::setApplicationName(QStringLiteral("fieldcal"));
   QCoreApplication::setApplicationVersion(QString::fromLatin1(fieldcal::kVersion));
   QCommandLineParser parser;
   fieldcal::gui::configure(parser, o);
-  parser.process(app);
-  return 0;
+  if (hasArgument(argc, argv, {"--help-all"})) parser.process(app);  // prints and exits
+  if (!parser.parse(app.arguments())) {
+    std::fprintf(stderr, "fieldcal: %s\n", parser.errorText().toLocal8Bit().constData());
+    return 2;
+  }
+  errno = 0;
+  const int put = parser.isSet(QStringLiteral("help"))
+                      ? std::fputs(parser.helpText().toLocal8Bit().constData(), stdout)
+                      : std::printf("fieldcal %s\n", fieldcal::kVersion);
+  return finishStdout(0, put < 0 ? errno : 0);  // stdio may have flushed (and failed) midway
 }
 
 int reportNoDisplay() {
@@ -180,6 +204,7 @@ std::optional<Mode> modeOf(const QCommandLineParser& parser, const Options& o) {
 
 int main(int argc, char** argv) {
   fieldcal::keepFreedMemoryForReuse();  // fits reuse their big matrices (memory_policy.h)
+  fieldcal::occupyClosedStandardDescriptors();  // before Qt opens its own descriptors
   const Options opt;
   if (wantsHelpOrVersion(argc, argv)) return printHelpOrVersion(argc, argv, opt);
   if (!haveDisplay()) {
@@ -215,9 +240,9 @@ int main(int argc, char** argv) {
       window.show();
       return app.exec();
     case Mode::Screenshot:
-      return ok ? fieldcal::gui::writeScreenshot(window, parser.value(opt.size), parser.value(opt.screenshot)) : 2;
+      return finishStdout(ok ? fieldcal::gui::writeScreenshot(window, parser.value(opt.size), parser.value(opt.screenshot)) : 2);
     case Mode::ExportCalibration:
-      return ok ? fieldcal::gui::writeCalibration(window, parser.value(opt.exportCalibration)) : 2;
+      return finishStdout(ok ? fieldcal::gui::writeCalibration(window, parser.value(opt.exportCalibration)) : 2);
   }
   return 2;
 }

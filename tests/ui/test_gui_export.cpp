@@ -363,6 +363,34 @@ class TestGuiExport : public QObject {
     QCOMPARE(QDir(dir.path()).entryList(QDir::Files | QDir::Hidden), (QStringList{QStringLiteral("cal.json"), QStringLiteral("plain")}));
   }
 
+  // 4'''. What the app prints on stdout must arrive: --help, --version and the path a
+  // headless export wrote, to a full disk or a closed stdout, exit 1 with the reason (they
+  // exited 0: QCommandLineParser and printf ignored the failure).
+  void stdoutWriteErrorsExitOne() {
+    QTemporaryDir dir, config;
+    const QString out = dir.filePath(QStringLiteral("cal.json"));
+    struct Case {
+      QStringList args;
+      QString shell;
+      QByteArray says;
+    };
+    const Case cases[] = {
+        {{QStringLiteral("--help")}, QStringLiteral("exec >/dev/full;"), "write error on standard output: No space left on device"},
+        {{QStringLiteral("--version")}, QStringLiteral("exec >/dev/full;"), "write error on standard output: No space left on device"},
+        {{QStringLiteral("--version")}, QStringLiteral("exec >&-;"), "write error on standard output: Bad file descriptor"},
+        {{sampleSnapshot(), QStringLiteral("--export-calibration"), out}, QStringLiteral("exec >/dev/full;"),
+         "write error on standard output: No space left on device"},
+    };
+    for (const Case& c : cases) {
+      const Run r = run(QStringLiteral(FIELDCAL_GUI_EXE), c.args, config.path(), false, c.shell);
+      QCOMPARE(r.exitCode, 1);
+      QVERIFY2(r.err.contains(c.says), (c.args.join(QLatin1Char(' ')) + QStringLiteral(": ") + QString::fromUtf8(r.err)).toUtf8().constData());
+    }
+    const Run ok = run(QStringLiteral(FIELDCAL_GUI_EXE), {QStringLiteral("--version")}, config.path(), false);
+    QCOMPARE(ok.exitCode, 0);
+    QVERIFY2(ok.out.startsWith("fieldcal "), ok.out.constData());
+  }
+
   // 4''. A FIFO, a device or a symbolic link as the output is refused, not replaced: the
   // calibration export and the screenshot both go through core's atomic writer (the
   // screenshot went through QSaveFile, which renamed its temporary over a FIFO).

@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -68,6 +69,24 @@ extern "C" void onFatalSignal(int sig) {
 }
 
 }  // namespace
+
+void occupyClosedStandardDescriptors() {
+  for (int fd = 0; fd <= 2; ++fd) {
+    if (::fcntl(fd, F_GETFD) != -1 || errno != EBADF) continue;
+    const int got = ::open("/dev/null", (fd == 0 ? O_WRONLY : O_RDONLY) | O_NOCTTY);
+    if (got >= 0 && got != fd) ::close(got);  // cannot happen: open takes the lowest free
+  }
+}
+
+int closeStandardOutput() {
+  int e = 0;
+  const bool hadError = std::ferror(stdout) != 0;
+  errno = 0;
+  if (std::fflush(stdout) != 0) e = errno ? errno : EIO;
+  if (std::fclose(stdout) != 0 && !e) e = errno ? errno : EIO;
+  if (!e && hadError) e = EIO;  // an earlier printf failed and its data was dropped
+  return e;
+}
 
 void removeTemporariesOnSignal() {
   for (int sig : {SIGINT, SIGTERM, SIGHUP}) {

@@ -64,6 +64,19 @@ class AtomicFile {
   bool finished_ = false;
 };
 
+// For a tool's first step: a closed standard descriptor (`>&-`) gets a placeholder opened
+// the wrong way round (/dev/null read-only for 1 and 2, write-only for 0), so writes to it
+// fail with EBADF as they would on the closed descriptor, and no file the program opens
+// later (an output's temporary, an input, a library's eventfd) lands on 0, 1 or 2 and
+// receives the messages or the data.
+void occupyClosedStandardDescriptors();
+
+// Flushes and closes stdout, for a tool's last step: 0 when every byte written through
+// stdio arrived, else the errno of the failure (ENOSPC for a full disk, EBADF for a closed
+// stdout, EPIPE for a reader gone, EIO for a write that failed earlier and whose data stdio
+// dropped). The tools turn a failure into exit status 1 with the reason.
+int closeStandardOutput();
+
 // Installs handlers for SIGINT, SIGTERM and SIGHUP (each only where the disposition is
 // still the default, so an ignored signal stays ignored) that unlink every AtomicFile
 // temporary still registered, then die by the same signal (exit status 128 + signal).
