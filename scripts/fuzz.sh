@@ -2,7 +2,7 @@
 # Builds the libFuzzer harnesses with clang (ASan + UBSan, separate build dir) and runs each
 # for a bounded time. docs/RELIABILITY.md.
 #   FUZZ_SECONDS       seconds per target (default 60)
-#   FUZZ_TARGETS       subset, e.g. "snapshot calibration" (default: all four)
+#   FUZZ_TARGETS       subset, e.g. "snapshot calibration" (default: all five)
 #   FUZZ_BUILD_DIR     build directory (default: build-fuzz)
 #   FUZZ_JOBS          parallel fuzzing jobs per target (default 1)
 # A finding is written to $FUZZ_BUILD_DIR/findings/<target>/ and fails the script; copy it
@@ -13,7 +13,7 @@ set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 BUILD=${FUZZ_BUILD_DIR:-$ROOT/build-fuzz}
 SECONDS_PER=${FUZZ_SECONDS:-60}
-TARGETS=${FUZZ_TARGETS:-snapshot tracks calibration open}
+TARGETS=${FUZZ_TARGETS:-snapshot tracks calibration calibration_numbers open}
 JOBS=${FUZZ_JOBS:-1}
 werror=OFF
 if [ "${CI:-}" = "true" ]; then werror=ON; fi
