@@ -17,18 +17,8 @@ test -f prefix/include/fieldcal/fieldcal.h
 test -f prefix/lib/pkgconfig/fieldcal.pc || test -f prefix/lib/*/pkgconfig/fieldcal.pc
 LIBDIR=$(cd "$(dirname "$(find prefix -name 'libfieldcal.so' | head -1)")" && pwd)
 
-# A small snapshot and some readings.
-{
-  echo "true_x,true_y,true_z,meas_x,meas_y,meas_z"
-  for i in 0 1 2 3; do for j in 0 1 2; do for k in 0 1 2; do
-    echo "$((i*40)),$((j*40)),$((k*40)),$((i*40+j)),$((j*41-k)),$((k*40+i*2))"
-  done; done; done
-} > snap.csv
-"$CLI" fit snap.csv -o cal.json > /dev/null
-{ echo "x,y,z"; for s in 1 2 3 4 5 6 7 8 9; do echo "$((s*13)).25,$((s*7)).5,$((s*11)).125"; done; } > in.csv
-"$CLI" correct cal.json in.csv | tail -n +2 > cli.out
-"$CLI" correct cal.json in.csv --quality | tail -n +2 > cli_quality.out
-tail -n +2 in.csv > points.txt
+# A small snapshot, its calibration and some readings, with the CLI's corrections.
+source "$SRC/host_inputs.sh"
 
 # 1. find_package(fieldcal)
 cmake -S "$SRC" -B cmake-build -DCMAKE_PREFIX_PATH="$WORK/prefix" > cmake.log
