@@ -121,6 +121,39 @@ awk 'BEGIN { a = "abcdefghijklmnopqrstuvwxyz0123456789"; n = 0;
 expect_error "a snapshot with 200 000 names is read at once" "wide_snapshot.csv:1: header but no data rows" \
   timeout 20 "$CLI" fit wide_snapshot.csv -o wide.json
 
+# --- item 12a for tables: a snapshot and a tracks file padded with an unknown column of
+# about 100 MB peak at their size + 64 MiB, as a padded calibration does (they peaked at
+# twice their size: every field's text was kept until the table was read).
+if sanitized; then
+  echo "skipped: the padded tables' memory bound (a sanitizer build keeps freed memory in quarantine)"
+else
+  python3 - <<'PY' || fail "python padded tables"
+for src, dst, width in (("sim/snapshot.csv", "padded_snapshot.csv", 700000), ("sim/tracks.csv", "padded_tracks.csv", 370000)):
+    lines = open(src).read().splitlines()
+    h = next(i for i, l in enumerate(lines) if not l.startswith("#"))
+    pad = "x" * width
+    with open(dst, "w") as f:
+        f.write("\n".join(lines[:h]) + "\n" if h else "")
+        f.write(lines[h] + ",note\n")
+        for l in lines[h + 1:]:
+            f.write(l + "," + pad + "\n")
+PY
+  for run in "fit padded_snapshot.csv -o padded.json --r2 2000" "evaluate cal.json padded_tracks.csv"; do
+    file=$(echo "$run" | grep -o 'padded_[a-z]*\.csv')
+    size_kib=$(( $(stat -c %s "$file") / 1024 ))
+    checks=$((checks + 1))
+    if /usr/bin/time -f '%M' -o padded.rss $T "$CLI" $run > /dev/null 2>&1; then
+      rss=$(tail -1 padded.rss)
+      limit=$((size_kib + 64 * 1024))
+      if [ "$rss" -le "$limit" ]; then echo "ok: $file ($size_kib KiB) peak $rss KiB <= $limit KiB"
+      else fail "$file ($size_kib KiB) peak $rss KiB > its size + 64 MiB"; fi
+    else
+      fail "$run failed"
+    fi
+  done
+  rm -f padded_snapshot.csv padded_tracks.csv
+fi
+
 # --- item 8a: duplicate column names --------------------------------------------------------
 printf 'x,y,z,qw,qx,qy,qz,QW\n1,2,3,1,0,0,0,1\n' > dup_qw.csv
 expect_error "duplicate QW" "dup_qw.csv:1:19: duplicate column 'qw' in header: column 8 'QW' (at byte 19) repeats column 4 'qw' (at byte 7)" \

@@ -295,8 +295,9 @@ double fieldNumber(const CsvField& f, long line, const std::string& source,
   throw InputError(source, line, f.column, csvNumberProblem(f.text, columnName));
 }
 
-CsvTable parseCsvTable(std::string_view text, const std::string& source) {
+CsvTable parseCsvTable(std::string_view text, const std::string& source, const std::vector<std::string>* keep) {
   CsvTable table;
+  std::vector<bool> kept;  // per header column
   CsvReader reader(source);
   // The whole text first: a binary file is called binary, not its first odd line.
   reader.checkText(text, 1);
@@ -319,13 +320,20 @@ CsvTable parseCsvTable(std::string_view text, const std::string& source) {
       case CsvReader::Kind::Header:
         table.headerLine = reader.headerLine();
         table.header = reader.header();
+        for (const std::string& name : table.header)
+          kept.push_back(!keep || std::find(keep->begin(), keep->end(), name) != keep->end());
         break;
       case CsvReader::Kind::Row: {
         reader.readRow(reader.text(), reader.lineNumber(), spans);
         CsvRow row{reader.lineNumber(), {}};
         row.fields.reserve(spans.size());
-        for (const CsvSpan& sp : spans)
-          row.fields.push_back({std::string(csvFieldValue(reader.text(), sp, scratch)), sp.column});
+        for (std::size_t k = 0; k < spans.size(); ++k) {
+          const CsvSpan& sp = spans[k];
+          if (k < kept.size() && !kept[k])
+            row.fields.push_back({std::string(), sp.column});
+          else
+            row.fields.push_back({std::string(csvFieldValue(reader.text(), sp, scratch)), sp.column});
+        }
         table.rows.push_back(std::move(row));
         break;
       }

@@ -33,7 +33,11 @@ struct CsvTable {
 
 // Parses a whole table with CsvReader; throws InputError for binary data, unterminated
 // quotes, rows with the wrong number of fields, an empty file or a table without data rows.
-CsvTable parseCsvTable(std::string_view text, const std::string& source);
+// With `keep`, only the columns it names (lower-case) keep their text; every other field is
+// checked and counted like the rest but stored empty, so a file padded with unknown
+// columns costs its own size, not twice it.
+CsvTable parseCsvTable(std::string_view text, const std::string& source,
+                       const std::vector<std::string>* keep = nullptr);
 
 // Splits one line (without its line end) into fields. Returns false for an unterminated
 // quote, setting errorColumn.

@@ -79,7 +79,12 @@ std::vector<Eigen::Vector3d> Snapshot::truePoints() const {
 }
 
 Snapshot parseSnapshot(std::string_view text, const std::string& source) {
-  CsvTable t = detail::parseCsvTable(text, source);
+  // The columns this reader uses (FORMATS.md); the text of any other is not kept.
+  static const std::vector<std::string> kColumns = {
+      "true_x", "true_y", "true_z", "meas_x", "meas_y", "meas_z", "i", "j", "k",
+      "meas_qw", "meas_qx", "meas_qy", "meas_qz", "true_qw", "true_qx", "true_qy", "true_qz",
+      "sd_x", "sd_y", "sd_z", "samples", "sensor", "track", "axis"};
+  CsvTable t = detail::parseCsvTable(text, source, &kColumns);
   Snapshot s;
   s.source = source;
   s.unit = detail::unitsFromComments(t, source);

@@ -28,7 +28,11 @@ std::size_t TrackSet::sampleCount() const {
 }
 
 TrackSet parseTracks(std::string_view text, const std::string& source) {
-  detail::CsvTable t = detail::parseCsvTable(text, source);
+  // The columns this reader uses (FORMATS.md); the text of any other is not kept.
+  static const std::vector<std::string> kColumns = {
+      "track", "axis", "meas_x", "meas_y", "meas_z", "true_x", "true_y", "true_z",
+      "meas_qw", "meas_qx", "meas_qy", "meas_qz", "true_qw", "true_qx", "true_qy", "true_qz"};
+  detail::CsvTable t = detail::parseCsvTable(text, source, &kColumns);
   TrackSet set;
   set.source = source;
   set.unit = detail::unitsFromComments(t, source);
