@@ -205,6 +205,9 @@ std::optional<Mode> modeOf(const QCommandLineParser& parser, const Options& o) {
 int main(int argc, char** argv) {
   fieldcal::keepFreedMemoryForReuse();  // fits reuse their big matrices (memory_policy.h)
   fieldcal::occupyClosedStandardDescriptors();  // before Qt opens its own descriptors
+  // SIGINT, SIGTERM, SIGHUP remove an export's temporary file before the process dies, as
+  // in fieldcal-cli (io_util.h); the app installs no handlers of its own for them.
+  fieldcal::removeTemporariesOnSignal();
   const Options opt;
   if (wantsHelpOrVersion(argc, argv)) return printHelpOrVersion(argc, argv, opt);
   if (!haveDisplay()) {
