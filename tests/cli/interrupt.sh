@@ -51,11 +51,15 @@ interrupt INT 130 kept
 checks=$((checks + 1))
 [ "$(cat kept.json)" = "keep me" ] || fail "an interrupted fit changed the existing output"
 
-# A signal during the write (raised by the command itself between writing the temporary
-# file and renaming it, FIELDCAL_TEST_SIGNAL_IN_WRITE): the temporary is removed.
+# A signal during the write (raised after the first write to the temporary file, before
+# the rename, by the test-only LD_PRELOAD library SHIM, signal_in_write_shim.c): the
+# temporary is removed. Under ASan the sanitizer's runtime must stay first in the list of
+# libraries, which a preloaded library is not: tell it that is intended.
+SHIM=$4
 SMALL="$SRC/../../resources/samples/ac/snapshot.csv"
 checks=$((checks + 1))
-FIELDCAL_TEST_SIGNAL_IN_WRITE=1 "$CLI" fit "$SMALL" -o inwrite.json > /dev/null 2> err.txt
+LD_PRELOAD="$SHIM" ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}verify_asan_link_order=0" \
+  "$CLI" fit "$SMALL" -o inwrite.json > /dev/null 2> err.txt
 rc=$?
 if [ "$rc" -ne 130 ]; then fail "signal in the write: exit $rc, expected 130: $(cat err.txt)"; else echo "ok: signal in the write -> exit 130"; fi
 checks=$((checks + 1))
