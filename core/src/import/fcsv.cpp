@@ -47,6 +47,63 @@ int columnOf(const std::vector<std::string>& cols, const char* name) {
   return -1;
 }
 
+// A '#' line: the format's version, its coordinate system, its columns; else a comment.
+void readHeaderComment(std::string_view t, long lineNumber, const std::string& source, FcsvFile& f,
+                       std::vector<std::string>& cols, bool& haveVersion) {
+  const std::string_view body = trimBlanks(t.substr(1));
+  const auto eq = body.find('=');
+  if (eq == std::string_view::npos) return;  // a plain comment
+  const std::string key = lowerCase(trimBlanks(body.substr(0, eq)));
+  const std::string_view value = trimBlanks(body.substr(eq + 1));
+  if (key == "markups fiducial file version") {
+    f.version = std::string(value);
+    haveVersion = true;
+  } else if (key == "coordinatesystem") {
+    const std::string v = lowerCase(value);
+    if (v == "lps" || v == "1") {
+      f.space = Space::Lps;
+    } else if (v == "ras" || v == "0") {
+      f.space = Space::Ras;
+    } else {
+      throw InputError(source, lineNumber, 0,
+                       "unknown CoordinateSystem '" + std::string(value) + "' (LPS, RAS, 0 = RAS, 1 = LPS)");
+    }
+    f.spaceStated = true;
+  } else if (key == "columns") {
+    cols.clear();
+    std::size_t pos = 0;
+    while (pos <= value.size()) {
+      std::size_t end = value.find(',', pos);
+      if (end == std::string_view::npos) end = value.size();
+      cols.push_back(lowerCase(trimBlanks(value.substr(pos, end - pos))));
+      pos = end + 1;
+    }
+  }
+}
+
+// The point's orientation from its ow, ox, oy, oz columns (an angle in degrees about an
+// axis; an empty field keeps Slicer's default, angle 0 about z).
+template <class Field, class ColumnOf>
+void readOrientation(Point& p, const int (&oc)[4], const std::vector<std::string>& cols, Field&& field,
+                     ColumnOf&& columnOfField, const std::string& source) {
+  double o[4] = {0, 0, 0, 1};
+  for (int e = 0; e < 4; ++e) {
+    const std::string v = field(oc[e]);
+    if (!v.empty())
+      o[e] = numberAt(v, source, p.line, columnOfField(oc[e]), "orientation column " + cols[std::size_t(oc[e])]);
+  }
+  const Eigen::Vector3d axis(o[1], o[2], o[3]);
+  if (o[0] == 0.0) return;
+  if (!(axis.norm() > 0))
+    throw InputError(source, p.line, columnOfField(oc[1]),
+                     "orientation: angle " + std::string(field(oc[0])) + " about a zero axis");
+  const double half = 0.5 * o[0] * M_PI / 180.0;
+  const Eigen::Vector3d u = axis.normalized();
+  p.orientation =
+      Eigen::Quaterniond(std::cos(half), std::sin(half) * u.x(), std::sin(half) * u.y(), std::sin(half) * u.z());
+  p.rotated = true;
+}
+
 FcsvFile parseFcsv(std::string_view text, const std::string& source) {
   FcsvFile f;
   f.source = source;
@@ -60,35 +117,7 @@ FcsvFile parseFcsv(std::string_view text, const std::string& source) {
     const std::string_view t = trimBlanks(line.text);
     if (t.empty()) continue;
     if (t.front() == '#') {
-      const std::string_view body = trimBlanks(t.substr(1));
-      const auto eq = body.find('=');
-      if (eq == std::string_view::npos) continue;  // a plain comment
-      const std::string key = lowerCase(trimBlanks(body.substr(0, eq)));
-      const std::string_view value = trimBlanks(body.substr(eq + 1));
-      if (key == "markups fiducial file version") {
-        f.version = std::string(value);
-        haveVersion = true;
-      } else if (key == "coordinatesystem") {
-        const std::string v = lowerCase(value);
-        if (v == "lps" || v == "1") {
-          f.space = Space::Lps;
-        } else if (v == "ras" || v == "0") {
-          f.space = Space::Ras;
-        } else {
-          throw InputError(source, line.number, 0,
-                           "unknown CoordinateSystem '" + std::string(value) + "' (LPS, RAS, 0 = RAS, 1 = LPS)");
-        }
-        f.spaceStated = true;
-      } else if (key == "columns") {
-        cols.clear();
-        std::size_t pos = 0;
-        while (pos <= value.size()) {
-          std::size_t end = value.find(',', pos);
-          if (end == std::string_view::npos) end = value.size();
-          cols.push_back(lowerCase(trimBlanks(value.substr(pos, end - pos))));
-          pos = end + 1;
-        }
-      }
+      readHeaderComment(t, line.number, source, f, cols, haveVersion);
       continue;
     }
     if (!haveVersion)
@@ -126,24 +155,7 @@ FcsvFile parseFcsv(std::string_view text, const std::string& source) {
     p.orientation = Eigen::Quaterniond::Identity();
     if (cw >= 0 && cox >= 0 && coy >= 0 && coz >= 0) {
       const int oc[4] = {cw, cox, coy, coz};
-      double o[4] = {0, 0, 0, 1};  // Slicer's default: angle 0 about z
-      for (int e = 0; e < 4; ++e) {
-        const std::string v = field(oc[e]);
-        if (!v.empty())
-          o[e] = numberAt(v, source, line.number, spans[std::size_t(oc[e])].column,
-                          "orientation column " + cols[std::size_t(oc[e])]);
-      }
-      const Eigen::Vector3d axis(o[1], o[2], o[3]);
-      if (o[0] != 0.0) {
-        if (!(axis.norm() > 0))
-          throw InputError(source, line.number, spans[std::size_t(cox)].column,
-                           "orientation: angle " + std::string(field(cw)) + " about a zero axis");
-        const double half = 0.5 * o[0] * M_PI / 180.0;
-        const Eigen::Vector3d u = axis.normalized();
-        p.orientation = Eigen::Quaterniond(std::cos(half), std::sin(half) * u.x(), std::sin(half) * u.y(),
-                                           std::sin(half) * u.z());
-        p.rotated = true;
-      }
+      readOrientation(p, oc, cols, field, [&](int c) { return spans[std::size_t(c)].column; }, source);
     }
     f.points.push_back(std::move(p));
   }

@@ -84,6 +84,44 @@ HeldOut finish(std::vector<double> errors) {
   h.errors = std::move(errors);
   return h;
 }
+// The training fit without fold S, from the full system's inverse: its errors at S,
+// e_S = -B^-1 c_S; its coefficients at T, c' = c_T + Q_ST^T e_S; and the diagonal of its
+// inverse at T (for its own leave-one-out, to choose the grid value without S),
+// diag(M^-1)_T - diag(Q_ST^T B^-1 Q_ST). When the kernel block of s M^-1 is semidefinite
+// (a tail that covers the kernel's order), s B is positive definite: Cholesky, and the
+// diagonal as column norms of L^-1 Q_ST, a third of the LU solve's work. `score` is the
+// mean of the training fit's leave-one-out errors at T. False when the reduced system is
+// singular or a result is not finite. `inFold` is scratch of n entries.
+bool scoreFold(const Eigen::MatrixXd& Minv, const Eigen::MatrixXd& C, const std::vector<std::size_t>& S, double sign,
+               std::vector<char>& inFold, Eigen::MatrixXd& eS, double& score) {
+  const std::size_t n = inFold.size();
+  std::fill(inFold.begin(), inFold.end(), 0);
+  for (std::size_t i : S) inFold[i] = 1;
+  std::vector<long> Sidx(S.begin(), S.end()), Tidx;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!inFold[i]) Tidx.push_back(long(i));
+  const Eigen::MatrixXd B = Minv(Sidx, Sidx);
+  const Eigen::MatrixXd CS = C(Sidx, Eigen::all);
+  const Eigen::MatrixXd QST = Minv(Sidx, Tidx);
+  Eigen::VectorXd quad;  // diag(Q_ST^T B^-1 Q_ST)
+  const Eigen::LLT<Eigen::MatrixXd> llt(sign * B);
+  if (llt.info() == Eigen::Success && llt.rcond() >= kSelectionMinRcond) {
+    eS = -sign * llt.solve(CS);
+    quad = sign * llt.matrixL().solve(QST).colwise().squaredNorm().transpose();
+  } else {
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(B);
+    if (!lu.isInvertible() || !(lu.rcond() >= kSelectionMinRcond)) return false;
+    eS = -lu.solve(CS);
+    quad = QST.cwiseProduct(lu.solve(QST)).colwise().sum().transpose();
+  }
+  if (!eS.allFinite()) return false;
+  const Eigen::MatrixXd cT = C(Tidx, Eigen::all) + QST.transpose() * eS;
+  const Eigen::VectorXd diagT = Minv.diagonal()(Tidx) - quad;
+  Eigen::MatrixXd eT(cT.rows(), 3);
+  for (long r = 0; r < cT.rows(); ++r) eT.row(r) = cT.row(r) / diagT(r);
+  score = meanLength(eT);
+  return std::isfinite(score);
+}
 }  // namespace
 
 TunedKFold tunedKFold(const FitProblem& problem, const std::vector<FitOptions>& grid, const Folds& folds,
@@ -129,40 +167,9 @@ TunedKFold tunedKFold(const FitProblem& problem, const std::vector<FitOptions>& 
     std::vector<char> inFold(n);
     for (std::size_t f = 0; f < K; ++f) {
       const std::vector<std::size_t>& S = folds[f];
-      std::fill(inFold.begin(), inFold.end(), 0);
-      for (std::size_t i : S) inFold[i] = 1;
-      std::vector<long> Sidx(S.begin(), S.end()), Tidx;
-      for (std::size_t i = 0; i < n; ++i)
-        if (!inFold[i]) Tidx.push_back(long(i));
-      const Eigen::MatrixXd B = Minv(Sidx, Sidx);
-      const Eigen::MatrixXd CS = C(Sidx, Eigen::all);
-      const Eigen::MatrixXd QST = Minv(Sidx, Tidx);
-      // The training fit's errors at S, e_S = -B^-1 c_S; its coefficients at T,
-      // c' = c_T + Q_ST^T e_S; and the diagonal of its inverse at T (for its own
-      // leave-one-out, to choose the grid value without S), diag(M^-1)_T -
-      // diag(Q_ST^T B^-1 Q_ST). When the kernel block of s M^-1 is semidefinite (a tail
-      // that covers the kernel's order), s B is positive definite: Cholesky, and the
-      // diagonal as column norms of L^-1 Q_ST, a third of the LU solve's work.
       Eigen::MatrixXd eS;
-      Eigen::VectorXd quad;  // diag(Q_ST^T B^-1 Q_ST)
-      const double sign = grid[g].kernel.definitenessSign();
-      const Eigen::LLT<Eigen::MatrixXd> llt(sign * B);
-      if (llt.info() == Eigen::Success && llt.rcond() >= kSelectionMinRcond) {
-        eS = -sign * llt.solve(CS);
-        quad = sign * llt.matrixL().solve(QST).colwise().squaredNorm().transpose();
-      } else {
-        Eigen::FullPivLU<Eigen::MatrixXd> lu(B);
-        if (!lu.isInvertible() || !(lu.rcond() >= kSelectionMinRcond)) continue;
-        eS = -lu.solve(CS);
-        quad = QST.cwiseProduct(lu.solve(QST)).colwise().sum().transpose();
-      }
-      if (!eS.allFinite()) continue;
-      const Eigen::MatrixXd cT = C(Tidx, Eigen::all) + QST.transpose() * eS;
-      const Eigen::VectorXd diagT = Minv.diagonal()(Tidx) - quad;
-      Eigen::MatrixXd eT(cT.rows(), 3);
-      for (long r = 0; r < cT.rows(); ++r) eT.row(r) = cT.row(r) / diagT(r);
-      const double score = meanLength(eT);
-      if (!std::isfinite(score)) continue;
+      double score = 0;
+      if (!scoreFold(Minv, C, S, grid[g].kernel.definitenessSign(), inFold, eS, score)) continue;
       inner[g][f] = score;
       for (std::size_t a = 0; a < S.size(); ++a) held[g][S[a]] = eS.row(long(a)).norm();
     }
