@@ -45,6 +45,7 @@ add_library(fieldcal_objects OBJECT
   src/select/free_parameter.cpp
   src/select/model_select.cpp
   src/select/recommended_fit.cpp
+  src/select/fit_threads.cpp
   src/select/local_recommended.cpp
   src/select/trust_map.cpp
   # capi/: the C API (fieldcal/fieldcal.h)

@@ -5,6 +5,8 @@ find_package(CLI11 CONFIG REQUIRED)
 add_library(fieldcal_cli_lib STATIC
   command_line.cpp
   cmd_fit.cpp
+  fit_interrupt.cpp
+  progress_line.cpp
   cmd_correct.cpp
   correct_stream.cpp
   cmd_evaluate.cpp

@@ -14,8 +14,6 @@
 
 namespace fieldcal::cli {
 
-// Runs `body`, mapping exceptions to messages and exit codes: UsageError -> 2 (with the
-// usage text), any other error -> 1. `name` prefixes messages ("fieldcal-cli fit").
 // The command line's words for what would fix a fit (core says what is wrong, neutrally).
 inline const char* remedyHint(FitRemedy remedy) {
   switch (remedy) {
@@ -54,6 +52,8 @@ inline bool writeStdout(std::string_view data) {
   return true;
 }
 
+// Runs `body`, mapping exceptions to messages and exit codes: UsageError -> 2 (with the
+// usage text), any other error -> 1. `name` prefixes messages ("fieldcal-cli fit").
 template <class Body>
 int guarded(const char* name, const char* usageText, Body&& body) {
   try {

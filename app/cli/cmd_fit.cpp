@@ -1,31 +1,21 @@
 // fieldcal-cli fit: snapshot -> calibration file.
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <csignal>
-#include <cstdint>
 #include <cstdio>
-#include <cstdlib>
-#include <limits>
 #include <optional>
-
-#include <sys/ioctl.h>
-#include <sys/resource.h>
-#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
-#include "blas_threads.h"
 #include "cli_common.h"
 #include "commands.h"
+#include "fit_interrupt.h"
+#include "progress_line.h"
 #include "fieldcal/io/calibration.h"
 #include "fieldcal/model/fit.h"
 #include "fieldcal/model/model_options.h"
-#include "fieldcal/base/io_util.h"
 #include "fieldcal/select/model_select.h"
 #include "fieldcal/select/r2_select.h"
 #include "fieldcal/select/recommended_fit.h"
-#include "fieldcal/select/local_recommended.h"
 #include "fieldcal/io/snapshot.h"
 #include "fieldcal/io/snapshot_problem.h"
 #include "fieldcal/io/tracks.h"
@@ -152,102 +142,6 @@ bool parseFit(int argc, char** argv, FitRequest& req) {
   return true;
 }
 
-// ---- interrupt and progress: Ctrl-C stops the choice, and nothing is written ----
-
-// SIGINT and SIGTERM set the core's cancel flag (recommendFit stops between units of
-// work and throws FitCancelled); the command then exits 128 + the signal and writes
-// nothing. No file exists until the write, so a second signal while the choice still
-// runs ends the process at once; during the write (the temporary file exists) signals
-// are only recorded, and the temporary is removed unless the write is committed.
-std::atomic<bool> gCancel{false};
-volatile std::sig_atomic_t gSignal = 0;
-volatile std::sig_atomic_t gWriting = 0;
-
-extern "C" void onFitSignal(int sig) {
-  if (gSignal != 0 && !gWriting) ::_exit(128 + gSignal);
-  if (gSignal == 0) gSignal = sig;
-  gCancel.store(true);
-}
-
-// Installs the handlers for the command's lifetime.
-class InterruptGuard {
- public:
-  InterruptGuard() {
-    struct sigaction sa {};
-    sa.sa_handler = onFitSignal;
-    sigemptyset(&sa.sa_mask);
-    sa.sa_flags = 0;
-    ::sigaction(SIGINT, &sa, &oldInt_);
-    ::sigaction(SIGTERM, &sa, &oldTerm_);
-  }
-  ~InterruptGuard() {
-    ::sigaction(SIGINT, &oldInt_, nullptr);
-    ::sigaction(SIGTERM, &oldTerm_, nullptr);
-  }
-  InterruptGuard(const InterruptGuard&) = delete;
-  InterruptGuard& operator=(const InterruptGuard&) = delete;
-  static bool interrupted() { return gCancel.load(); }
-  static int exitCode() { return 128 + (gSignal != 0 ? int(gSignal) : SIGINT); }
-
- private:
-  struct sigaction oldInt_ {}, oldTerm_ {};
-};
-
-// The choice's progress on one line of stderr, rewritten with \r and cleared at the end:
-// only when stderr is a terminal (FIELDCAL_PROGRESS=1 forces it, for the tests), so that
-// redirected output never holds it.
-class ProgressLine {
- public:
-  ProgressLine() {
-    const char* force = std::getenv("FIELDCAL_PROGRESS");
-    on_ = force ? std::string(force) == "1" : ::isatty(STDERR_FILENO) == 1;
-    struct winsize ws {};
-    if (on_ && ::ioctl(STDERR_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 10) width_ = ws.ws_col - 1;
-  }
-  ~ProgressLine() { clear(); }
-  ProgressLine(const ProgressLine&) = delete;
-  ProgressLine& operator=(const ProgressLine&) = delete;
-  bool on() const { return on_; }
-  void show(const Progress& p) {
-    char head[64];
-    std::snprintf(head, sizeof head, "fieldcal-cli fit: choosing %zu/%zu ", p.done, p.total);
-    std::string line = head + p.what;
-    if (line.size() > width_) line.resize(width_);  // a wrapped line could not be rewritten
-    std::fprintf(stderr, "\r%s\033[K", line.c_str());
-    std::fflush(stderr);
-    shown_ = true;
-  }
-  void clear() {
-    if (!shown_) return;
-    std::fprintf(stderr, "\r\033[K");
-    std::fflush(stderr);
-    shown_ = false;
-  }
-
- private:
-  bool on_ = false, shown_ = false;
-  std::size_t width_ = 79;
-};
-
-// The calibration written atomically (io_util.h AtomicFile): false, with nothing left
-// behind, when a signal came before the commit.
-bool writeUnlessInterrupted(const Calibration& cal, const std::string& path) {
-  if (InterruptGuard::interrupted()) return false;
-  const std::string text = calibrationToJson(cal);
-  gWriting = 1;
-  AtomicFile file(path);  // an uncommitted one removes its temporary when destroyed
-  file.write(text);
-  // The tests' stand-in for a Ctrl-C that lands during the write (tests/cli/interrupt.sh).
-  if (std::getenv("FIELDCAL_TEST_SIGNAL_IN_WRITE")) std::raise(SIGINT);
-  if (InterruptGuard::interrupted()) {
-    gWriting = 0;
-    return false;
-  }
-  file.commit();  // the rename: from here on the job is done, and a late signal too late
-  gWriting = 0;
-  return true;
-}
-
 // ---- choose: the recommended fit of the core (recommended_fit.h) ----
 
 struct FitRun {
@@ -259,13 +153,6 @@ struct FitRun {
 };
 
 FitRun chooseFitOf(const FitRequest& req, ProgressLine& progress, Snapshot snap);
-
-// The process's address-space limit (`ulimit -v`) in bytes, or 0 when there is none.
-std::uint64_t addressSpaceLimit() {
-  struct rlimit limit {};
-  if (::getrlimit(RLIMIT_AS, &limit) != 0 || limit.rlim_cur == RLIM_INFINITY) return 0;
-  return std::uint64_t(limit.rlim_cur);
-}
 
 // Reads the snapshot and fits it. Every error of the fit names the snapshot (core's
 // FitError says what is wrong with the nodes, not which file they came from), and running
@@ -279,20 +166,7 @@ FitRun chooseFit(const FitRequest& req, ProgressLine& progress) {
     throw FitError(req.snapshotPath + ": " + e.what(), e.remedy());
   } catch (const std::bad_alloc&) {
     progress.clear();
-    // A dense fit holds the (N+4)^2 system and its factor, a choice also blocks of the
-    // inverse: 16 to 32 N^2 bytes (docs/PERFORMANCE.md "Fitting end to end").
-    const double mib = 16.0 * double(n + 4) * double(n + 4) / double(1u << 20);
-    char text[240];
-    const int used = std::snprintf(text, sizeof text,
-                                   "out of memory fitting %zu nodes (a dense fit needs at least %.0f MiB, "
-                                   "a choice of the model about twice that",
-                                   n, mib);
-    if (const std::uint64_t limit = addressSpaceLimit(); limit && used > 0 && std::size_t(used) < sizeof text)
-      std::snprintf(text + used, sizeof text - std::size_t(used), "; the address-space limit (ulimit -v) is %.0f MiB)",
-                    double(limit) / double(1u << 20));
-    else if (used > 0 && std::size_t(used) < sizeof text)
-      std::snprintf(text + used, sizeof text - std::size_t(used), ")");
-    throw Error(req.snapshotPath + ": " + text);
+    throw Error(req.snapshotPath + ": " + outOfMemoryMessage(n));
   }
 }
 
@@ -312,27 +186,13 @@ FitRun chooseFitOf(const FitRequest& req, ProgressLine& progress, Snapshot snap)
   // A fixed model's leave-one-out figure is an O(N^3) extra that nothing needs to fit it:
   // only on --loocv (the desktop app exports a fixed model without it too).
   options.computeLoocv = req.spec.method != R2Method::Fixed || req.loocv;
-  options.cancel = &gCancel;
+  options.cancel = InterruptGuard::cancelFlag();
   if (progress.on()) options.progress = [&progress](const Progress& p) { progress.show(p); };
-  // FIELDCAL_THREADS=N sets the threads of the choice (1: serial), for measurements.
-  const bool local = req.local || fitsLocally(snap.nodes.size());
-  std::optional<ScopedSingleThreadedBlas> singleBlas;
-  if (const char* t = std::getenv("FIELDCAL_THREADS")) {
-    options.threads = std::max(0, std::atoi(t));
-  } else if (addressSpaceLimit() != 0) {
-    // Under `ulimit -v` every thread reserves its stack and a malloc arena (64 MiB of
-    // address space each): at 200 MB a choice on two threads ran out where one fits.
-    options.threads = 1;
-  } else if (!local && req.spec.method != R2Method::Fixed && snap.nodes.size() + 4 >= 400 &&
-             ScopedSingleThreadedBlas::available()) {
-    singleBlas.emplace();  // candidates on every core, BLAS on one each (blas_threads.h)
-    options.threads = ScopedSingleThreadedBlas::candidateThreads();
-  }
-  // Past the dense limit (or on --local) the local fit, from the snapshot's nodes with
-  // their orientations (local_recommended.h).
-  RecommendedFit result = local
-                              ? recommendLocalFit(localNodesOf(snap), req.spec, options)
-                              : recommendFit(problem, req.spec, options);
+  // Dense or local (past the dense limit, or --local), and the threads: core's choice
+  // (recommended_fit.h). This command runs one fit and nothing else, so it owns BLAS.
+  options.local = req.local;
+  options.ownsBlas = true;
+  RecommendedFit result = recommendFit(problem, req.spec, options);
   progress.clear();
   double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return FitRun{std::move(snap), std::move(tracks), std::move(problem), std::move(result), seconds};
@@ -444,7 +304,7 @@ int cmdFit(int argc, char** argv) {
     FitRequest req;
     if (!parseFit(argc, argv, req)) return 0;
     const InterruptGuard interrupt;
-    ProgressLine progress;
+    ProgressLine progress("fieldcal-cli fit");
     std::optional<FitRun> chosen;
     try {
       chosen.emplace(chooseFit(req, progress));

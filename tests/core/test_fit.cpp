@@ -128,42 +128,6 @@ TEST(Fit, RippaLeaveOneOutEqualsBruteForce) {
   }
 }
 
-TEST(Fit, BlockRippaLeaveAGroupOutEqualsBruteForceRefits) {
-  // Leaving out a whole lattice plane (and an arbitrary scattered group) at once: the
-  // block formula against one refit without the group, for every kernel/target/tail.
-  Snapshot s = latticeSnapshot(4, 4, 4, 0.5, 12);
-  auto P = s.measuredPoints();
-  auto Q = s.truePoints();
-  FitProblem problem(P, Q);
-  std::vector<std::array<int, 3>> ijk;
-  for (const auto& n : s.nodes) ijk.push_back(*n.ijk);
-  problem.setLatticeIndices(ijk);
-  // 4 planes per axis, the inner 2 of each: 6 planes of 16 nodes.
-  ASSERT_EQ(problem.latticePlanes().size(), 6u);
-  for (const auto& g : problem.latticePlanes()) ASSERT_EQ(g.size(), 16u);
-  std::vector<std::vector<std::size_t>> groups = problem.latticePlanes();
-  groups.push_back({0, 7, 21, 42, 63});
-  for (const Combo& c : allCombos()) {
-    SCOPED_TRACE(c.kernel.name() + " " + targetName(c.target) + " " + polyName(c.poly));
-    const FitOptions o = crossValidationOptions(c);
-    const GroupsOut go = problem.leaveGroupsOut(o, groups);
-    std::size_t e = 0, interior = 0;
-    double sq = 0;
-    for (const auto& g : groups) {
-      const auto brute = fieldcal::testing::bruteForceGroupErrors(P, Q, g, o);
-      for (std::size_t a = 0; a < g.size(); ++a, ++e) {
-        ASSERT_EQ(go.nodes[e], g[a]);
-        EXPECT_LT((go.errors[e] - brute[a]).norm(), 1e-7 * std::max(1.0, brute[a].norm()));
-        if (problem.interior()[g[a]]) sq += brute[a].squaredNorm(), ++interior;
-      }
-    }
-    EXPECT_EQ(go.interiorCount, interior);
-    EXPECT_NEAR(go.interiorRms, std::sqrt(sq / double(interior)), 1e-7 * go.interiorRms);
-  }
-  EXPECT_THROW(problem.leaveGroupsOut(FitOptions{}, {{}}), FitError);
-  EXPECT_THROW(problem.setLatticeIndices({{0, 0, 0}}), FitError);
-}
-
 TEST(Fit, SmoothingTradesNodeExactnessForStability) {
   Snapshot s = latticeSnapshot(5, 5, 3, 1.0, 5);
   FitProblem problem(s.measuredPoints(), s.truePoints());

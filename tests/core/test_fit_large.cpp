@@ -81,32 +81,22 @@ TEST(FitLarge, MatchesDenseLongDoubleReferenceAt448Nodes) {
   }
 }
 
-TEST(FitLarge, ClosedFormLeaveOneOutAndPlaneOutMatchBruteForceAt448Nodes) {
+TEST(FitLarge, ClosedFormLeaveOneOutMatchesBruteForceAt448Nodes) {
   Snapshot s = latticeSnapshot(8, 8, 7, 0.05);
   const auto P = s.measuredPoints(), Q = s.truePoints();
   FitProblem problem(P, Q);
-  std::vector<std::array<int, 3>> ijk;
-  for (const auto& n : s.nodes) ijk.push_back(*n.ijk);
-  problem.setLatticeIndices(ijk);
   const double h = problem.meanNearestNeighbour();
   for (const LargeCase& c : kCases) {
     SCOPED_TRACE(c.what);
     const FitOptions o = optionsOf(c, h);
-    const auto planes = problem.latticePlanes();
-    ASSERT_FALSE(planes.empty());
-    const CrossValidation cv = problem.crossValidate(o, {planes[2]});
+    const LeaveOneOut loo = problem.leaveOneOut(o);
     // Leave-one-out at nodes spread over the lattice (interior, faces, a corner).
     for (std::size_t k : {std::size_t(0), std::size_t(100), std::size_t(230), std::size_t(447)}) {
       const Eigen::Vector3d brute = fieldcal::testing::bruteForceLooError(P, Q, k, o);
       // The closed form and a refit differ by rounding: measured worst 2.7e-11 cm on
       // errors of 0.1-5 cm; 1e-9 cm absolute plus 1e-9 relative.
-      EXPECT_LT((cv.leaveOneOut.errors[k] - brute).norm(), 1e-9 + 1e-9 * brute.norm()) << "node " << k;
+      EXPECT_LT((loo.errors[k] - brute).norm(), 1e-9 + 1e-9 * brute.norm()) << "node " << k;
     }
-    // The block form: a whole lattice plane left out at once.
-    const auto brute = fieldcal::testing::bruteForceGroupErrors(P, Q, planes[2], o);
-    ASSERT_EQ(cv.groups.errors.size(), brute.size());
-    for (std::size_t a = 0; a < brute.size(); a += 5)
-      EXPECT_LT((cv.groups.errors[a] - brute[a]).norm(), 1e-9 + 1e-9 * brute[a].norm()) << "member " << a;
   }
 }
 

@@ -59,7 +59,7 @@ double rmsError(const Model& m, const Probe& h) {
   return std::sqrt(s / double(h.truth.size()));
 }
 
-LocalNodes nodesOf(const Snapshot& s) { return localNodesOf(s); }
+LocalNodes nodesOf(const Snapshot& s) { return localNodesOf(makeFitProblem(s)); }
 
 // A field of orientation errors: a smooth rotation vector of a few degrees.
 Eigen::Quaterniond errorAt(const Eigen::Vector3d& p) {
@@ -338,7 +338,7 @@ TEST(LocalFit, RecommendFitRoutesPastTheDenseLimit) {
   for (const auto& n : s.nodes) worst = std::max(worst, (c.correct(n.measPos) - n.truePos).norm());
   EXPECT_LT(worst, 1e-6);
   // From the snapshot (the command line's path) the orientations are fitted too.
-  const RecommendedFit full = recommendLocalFit(localNodesOf(s), spec);
+  const RecommendedFit full = recommendLocalFit(nodesOf(s), spec);
   ASSERT_TRUE(full.fit.model.orientation.has_value());
   EXPECT_LT(angleBetween(full.fit.model.evaluateRotation(s.nodes[100].measPos),
                          (*s.nodes[100].trueQuat * s.nodes[100].measQuat->conjugate()).normalized()),

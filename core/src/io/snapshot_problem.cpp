@@ -12,11 +12,6 @@ FitProblem makeFitProblem(const Snapshot& snapshot) {
     }
     problem.setOrientations(measured, truth);
   }
-  if (snapshot.hasLattice()) {
-    std::vector<std::array<int, 3>> ijk;
-    for (const auto& node : snapshot.nodes) ijk.push_back(*node.ijk);
-    problem.setLatticeIndices(ijk);
-  }
   return problem;
 }
 

@@ -335,21 +335,6 @@ void FitProblem::setOrientations(const std::vector<Eigen::Quaterniond>& measured
   for (const auto& g : errors) rotationTargets_.push_back(rotationLog(rotationReference_.conjugate() * g));
 }
 
-void FitProblem::setLatticeIndices(const std::vector<std::array<int, 3>>& ijk) {
-  if (ijk.size() != size()) throw FitError("lattice indices must be given for every node");
-  planes_.clear();
-  for (int axis = 0; axis < 3; ++axis) {
-    int lo = std::numeric_limits<int>::max(), hi = std::numeric_limits<int>::min();
-    for (const auto& v : ijk) lo = std::min(lo, v[size_t(axis)]), hi = std::max(hi, v[size_t(axis)]);
-    for (int plane = lo + 1; plane < hi; ++plane) {  // the outer planes would extrapolate
-      std::vector<std::size_t> group;
-      for (std::size_t i = 0; i < ijk.size(); ++i)
-        if (ijk[i][size_t(axis)] == plane) group.push_back(i);
-      if (!group.empty() && group.size() < size()) planes_.push_back(std::move(group));
-    }
-  }
-}
-
 FitProblem::~FitProblem() = default;
 FitProblem::FitProblem(FitProblem&&) noexcept = default;
 FitProblem& FitProblem::operator=(FitProblem&&) noexcept = default;
@@ -372,7 +357,7 @@ FitResult FitProblem::fit(const FitOptions& o) const {
     Y.rightCols<3>().setZero();
     for (long i = 0; i < n; ++i) Y.block<1, 3>(i, 3) = rotationTargets_[size_t(i)].transpose();
   }
-  // In place: one N x N matrix besides dist2.
+  // The solver factorises the assembled matrix in place: no second N x N copy.
   detail::SaddleSolver solver(std::move(sys.matrix), n, o.kernel.definitenessSign(),
                               detail::conditionalOrder(o.kernel), refill);
   Eigen::MatrixXd Z = solver.solve(Y);  // one factorisation, all right-hand sides
@@ -413,7 +398,7 @@ FitResult FitProblem::fit(const FitOptions& o) const {
   r.diagnostics.maxNodeResidual = maxRes;
   r.diagnostics.rmsNodeResidual = std::sqrt(sumSq / double(n));
   double scale = std::max(1.0, Y.leftCols<3>().cwiseAbs().maxCoeff());
-  if (!(maxRes <= 1e-6 * scale))
+  if (!(maxRes <= detail::kMaxRelativeNodeResidual * scale))
     throw FitError("the interpolation system could not be solved accurately (node residual " +
                    formatDouble(maxRes) + "); try a smaller R^2 or smoothing");
 
@@ -478,40 +463,6 @@ LeaveOneOut leaveOneOutFrom(const Eigen::MatrixXd& X, const Eigen::VectorXd& min
   if (out.interiorCount > 0) out.interiorRms = std::sqrt(interiorSq / double(out.interiorCount));
   out.effectiveDof = double(n) - o.kernel.definitenessSign() * o.smoothing * minvDiagonal.head(n).sum();
   if (!std::isfinite(out.rms)) throw FitError("leave-one-out errors are not finite");
-  return out;
-}
-
-// The block form: e_S = -[(M^-1)_SS]^-1 c_S.
-GroupsOut leaveGroupsOutFrom(const InvertedSystem& inv, const std::vector<std::vector<std::size_t>>& groups,
-                             const std::vector<bool>& interior) {
-  const std::size_t n = interior.size();
-  GroupsOut out;
-  double interiorSq = 0;
-  for (const auto& g : groups) {
-    if (g.empty() || g.size() >= n) throw FitError("a left-out group must be non-empty and not all nodes");
-    const long k = long(g.size());
-    Eigen::MatrixXd B(k, k), C(k, 3);
-    for (long a = 0; a < k; ++a) {
-      if (g[size_t(a)] >= n) throw FitError("a left-out group names a node that does not exist");
-      C.row(a) = inv.coefficients.row(long(g[size_t(a)]));
-      for (long b = 0; b < k; ++b) B(a, b) = inv.inverse(long(g[size_t(a)]), long(g[size_t(b)]));
-    }
-    Eigen::FullPivLU<Eigen::MatrixXd> blu(B);
-    if (!blu.isInvertible() || !(blu.rcond() >= detail::kMinRcond))
-      throw FitError("leaving out a group of " + std::to_string(k) + " nodes leaves a singular system");
-    const Eigen::MatrixXd E = -blu.solve(C);
-    for (long a = 0; a < k; ++a) {
-      const std::size_t node = g[size_t(a)];
-      out.errors.push_back(E.row(a).transpose());
-      out.nodes.push_back(node);
-      if (interior[node]) {
-        interiorSq += E.row(a).squaredNorm();
-        ++out.interiorCount;
-      }
-    }
-  }
-  if (out.interiorCount > 0) out.interiorRms = std::sqrt(interiorSq / double(out.interiorCount));
-  if (!std::isfinite(out.interiorRms)) throw FitError("leave-a-group-out errors are not finite");
   return out;
 }
 
@@ -600,20 +551,6 @@ std::vector<std::optional<LeaveOneOut>> FitProblem::leaveOneOutOverSmoothing(
     }
   }
   return out;
-}
-
-GroupsOut FitProblem::leaveGroupsOut(const FitOptions& o,
-                                     const std::vector<std::vector<std::size_t>>& groups) const {
-  return leaveGroupsOutFrom(invert(o), groups, interior_);
-}
-
-CrossValidation FitProblem::crossValidate(const FitOptions& o,
-                                          const std::vector<std::vector<std::size_t>>& groups) const {
-  const SystemInverse inv = invert(o);
-  CrossValidation cv;
-  cv.leaveOneOut = leaveOneOutFrom(inv, o, interior_);
-  if (!groups.empty()) cv.groups = leaveGroupsOutFrom(inv, groups, interior_);
-  return cv;
 }
 
 }  // namespace fieldcal

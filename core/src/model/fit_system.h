@@ -51,5 +51,8 @@ Eigen::MatrixXd assembleTargets(const std::vector<Eigen::Vector3d>& measured,
 
 // Minimum acceptable reciprocal condition number before a fit is refused.
 constexpr double kMinRcond = 1e-17;
+// A fit whose largest residual at its own nodes is above this fraction of its targets'
+// scale (their largest coordinate, at least 1) was not solved accurately and is refused.
+constexpr double kMaxRelativeNodeResidual = 1e-6;
 
 }  // namespace fieldcal::detail

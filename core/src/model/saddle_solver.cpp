@@ -1,3 +1,4 @@
+// The symmetric saddle-point solver of the fit (saddle_solver.h).
 #include "model/saddle_solver.h"
 
 #include <Eigen/Eigenvalues>
@@ -8,9 +9,8 @@
 #include <cstdlib>
 #include <limits>
 
-#include <sys/resource.h>
-
 #include "fieldcal/base/errors.h"
+#include "fieldcal/base/memory_policy.h"
 #include "model/lapack_api.h"
 
 namespace fieldcal::detail {
@@ -140,18 +140,13 @@ bool compactWY(const Eigen::MatrixXd& P, Eigen::MatrixXd& V, Eigen::MatrixXd& T,
 // Whether OpenBLAS can be trusted with memory here. Under an address-space limit
 // (`ulimit -v`, RLIMIT_AS) OpenBLAS's blas_memory_alloc retries a failed malloc of its
 // 128 MiB per-thread buffer for ever: a fit spun at 100 % CPU for more than 10 minutes
-// (issue 16). A failed allocation on the Eigen path is a std::bad_alloc that the front
+// (docs/RELIABILITY.md, "fit"). A failed allocation on the Eigen path is a std::bad_alloc that the front
 // ends report. So with any finite limit the fit uses Eigen (slower past 400 unknowns, the
 // same results to rounding); without one, LAPACK as before.
-bool addressSpaceUnlimited() {
-  struct rlimit limit {};
-  if (::getrlimit(RLIMIT_AS, &limit) != 0) return true;
-  return limit.rlim_cur == RLIM_INFINITY;
-}
-
+// FIELDCAL_NO_LAPACK is read at every solver (a getenv beside an O(N^3) factorisation), so
+// a host or a test may switch paths within one process.
 bool lapackAvailable() {
-  static const bool off = std::getenv("FIELDCAL_NO_LAPACK") != nullptr;
-  return kBuiltWithLapack && !off && addressSpaceUnlimited();
+  return kBuiltWithLapack && std::getenv("FIELDCAL_NO_LAPACK") == nullptr && addressSpaceLimit() == 0;
 }
 
 SaddleSolver::SaddleSolver(Eigen::MatrixXd matrix, Eigen::Index n, int sign, int kernelOrder,

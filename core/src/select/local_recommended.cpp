@@ -8,8 +8,8 @@
 #include <string>
 
 #include "fieldcal/base/errors.h"
-#include "fieldcal/io/snapshot_problem.h"
 #include "fieldcal/model/simple_models.h"
+#include "select/dense_recommended.h"
 
 namespace fieldcal {
 
@@ -41,29 +41,10 @@ FitProblem subsetProblem(const LocalNodes& nodes, const std::vector<std::uint32_
     for (std::uint32_t i : use) mq.push_back(nodes.measuredOrientations[i]), tq.push_back(nodes.trueOrientations[i]);
     problem.setOrientations(mq, tq);
   }
-  if (nodes.ijk.size() == nodes.measured.size()) {
-    std::vector<std::array<int, 3>> ijk;
-    for (std::uint32_t i : use) ijk.push_back(nodes.ijk[i]);
-    problem.setLatticeIndices(ijk);
-  }
   return problem;
 }
 
 }  // namespace
-
-LocalNodes localNodesOf(const Snapshot& snapshot) {
-  LocalNodes n;
-  n.measured = snapshot.measuredPoints();
-  n.truth = snapshot.truePoints();
-  if (snapshot.hasOrientation())
-    for (const auto& node : snapshot.nodes) {
-      n.measuredOrientations.push_back(*node.measQuat);
-      n.trueOrientations.push_back(*node.trueQuat);
-    }
-  if (snapshot.hasLattice())
-    for (const auto& node : snapshot.nodes) n.ijk.push_back(*node.ijk);
-  return n;
-}
 
 LocalNodes localNodesOf(const FitProblem& problem) {
   LocalNodes n;
@@ -90,7 +71,7 @@ RecommendedFit recommendLocalFit(const LocalNodes& nodes, const ModelSpec& reque
   sub.tracks = nullptr;
   sub.computeLoocv = false;
   const FitProblem subset = subsetProblem(nodes, use);
-  RecommendedFit out = recommendFit(subset, request, sub);
+  RecommendedFit out = detail::recommendDenseFit(subset, request, sub);
   const ModelSpec& s = out.spec;
   const std::string how =
       request.method == R2Method::Fixed
@@ -126,10 +107,6 @@ RecommendedFit recommendLocalFit(const LocalNodes& nodes, const ModelSpec& reque
   out.notes.push_back(note);
   out.record.note = out.record.note.empty() ? note : out.record.note + "; " + note;
   return out;
-}
-
-RecommendedFit recommendLocalFit(const FitProblem& problem, const ModelSpec& request, const RecommendOptions& opts) {
-  return recommendLocalFit(localNodesOf(problem), request, opts);
 }
 
 }  // namespace fieldcal

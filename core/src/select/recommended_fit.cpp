@@ -4,15 +4,20 @@
 #include "fieldcal/select/recommended_fit.h"
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
+#include <optional>
 
 #include "fieldcal/base/errors.h"
 #include "fieldcal/base/io_util.h"
+#include "fieldcal/base/memory_policy.h"
 #include "fieldcal/io/calibration.h"
 #include "fieldcal/select/r2_select.h"
 #include "fieldcal/select/local_recommended.h"
 #include "fieldcal/model/simple_models.h"
+#include "select/dense_recommended.h"
+#include "select/fit_threads.h"
 
 namespace fieldcal {
 
@@ -279,10 +284,41 @@ void checkFitSize(std::size_t nodes) {
                  " GiB of memory); thin the snapshot, or split the site into parts");
 }
 
+std::string outOfMemoryMessage(std::size_t nodes) {
+  // A dense fit holds the (N+4)^2 system and its factor, a choice also blocks of the
+  // inverse: 16 to 32 N^2 bytes (docs/PERFORMANCE.md "Fitting end to end").
+  const double mib = 16.0 * double(nodes + 4) * double(nodes + 4) / double(1u << 20);
+  char text[240];
+  const int used = std::snprintf(text, sizeof text,
+                                 "out of memory fitting %zu nodes (a dense fit needs at least %.0f MiB, "
+                                 "a choice of the model about twice that",
+                                 nodes, mib);
+  if (const std::uint64_t limit = addressSpaceLimit(); limit && used > 0 && std::size_t(used) < sizeof text)
+    std::snprintf(text + used, sizeof text - std::size_t(used), "; the address-space limit (ulimit -v) is %.0f MiB)",
+                  double(limit) / double(1u << 20));
+  else if (used > 0 && std::size_t(used) < sizeof text)
+    std::snprintf(text + used, sizeof text - std::size_t(used), ")");
+  return text;
+}
+
 RecommendedFit recommendFit(const FitProblem& problem, const ModelSpec& request, const RecommendOptions& opts) {
   checkFitSize(problem.size());
-  // Past the dense limit: the local fit, its parts chosen on a subset (local_recommended.h).
-  if (fitsLocally(problem.size())) return recommendLocalFit(problem, request, opts);
+  const bool local = opts.local || fitsLocally(problem.size());
+  const detail::FitThreads plan =
+      detail::planFitThreads(problem.size() + 4, request.method, local, opts.ownsBlas, opts.threads);
+  RecommendOptions planned = opts;
+  planned.threads = plan.candidates;
+  // Past the dense limit (or asked): the local fit, its parts chosen on a subset
+  // (local_recommended.h).
+  if (local) return recommendLocalFit(localNodesOf(problem), request, planned);
+  std::optional<detail::ScopedSingleThreadedBlas> singleBlas;
+  if (plan.singleThreadedBlas) singleBlas.emplace();
+  return detail::recommendDenseFit(problem, request, planned);
+}
+
+namespace detail {
+
+RecommendedFit recommendDenseFit(const FitProblem& problem, const ModelSpec& request, const RecommendOptions& opts) {
   RecommendedFit out;
   ModelSpec s = validatedRequest(request);
   const TrackSet* tracks = opts.tracks && !opts.tracks->tracks.empty() ? opts.tracks : nullptr;
@@ -309,6 +345,8 @@ RecommendedFit recommendFit(const FitProblem& problem, const ModelSpec& request,
   out.spec = s;
   return out;
 }
+
+}  // namespace detail
 
 Calibration makeCalibration(const RecommendedFit& fit, Unit unit, Provenance provenance) {
   Calibration c = makeCalibration(fit.fit, unit, fit.record, std::move(provenance));

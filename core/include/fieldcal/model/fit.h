@@ -32,30 +32,13 @@ struct LeaveOneOut {
   double effectiveDof = 0.0;
 };
 
-// Errors of fits that leave out a whole group of nodes at a time, at the left-out nodes:
-// the block form of Rippa's formula, e_S = -[(M^-1)_SS]^-1 c_S for the full system
-// M c = y (one inverse, then one |S| x |S| solve per group instead of a refit).
-struct GroupsOut {
-  std::vector<Eigen::Vector3d> errors;  // predicted minus target, per (group, member)
-  std::vector<std::size_t> nodes;       // the node of each entry
-  // RMS over the entries whose node is interior (FitProblem::interior); 0 if none.
-  double interiorRms = 0.0;
-  std::size_t interiorCount = 0;
-};
-
 // The solved collocation system M c = y and its inverse, from one factorisation: all that
-// Rippa's closed forms need (leave-one-out, left-out groups, K-fold with tuning inside
+// Rippa's closed forms need (leave-one-out, K-fold with tuning inside
 // the training folds: see kfold.h). Rows 0..n-1 are the kernel rows, the rest the tail's.
 struct SystemInverse {
   Eigen::MatrixXd coefficients;  // (n + m) x 3: c (kernel rows unscaled)
   Eigen::MatrixXd inverse;       // (n + m)^2; its kernel block is that of M^-1
   double rcond = 0.0;
-};
-
-// Both kinds from one factorisation of the full system.
-struct CrossValidation {
-  LeaveOneOut leaveOneOut;
-  GroupsOut groups;  // empty without groups
 };
 
 // The nodes of a fit, validated once. It holds no N x N matrix: each fit assembles its
@@ -103,13 +86,6 @@ class FitProblem {
   // axes (3 x 2).
   const Eigen::Matrix3Xd& tailAxes(bool inPlane) const { return inPlane ? planeAxes_ : spaceAxes_; }
 
-  // Lattice indices i, j, k of the nodes (a snapshot's i,j,k columns). They define the
-  // lattice planes: every plane i = const (j, k) strictly between the first and the last.
-  // Throws FitError on a size mismatch.
-  void setLatticeIndices(const std::vector<std::array<int, 3>>& ijk);
-  // The interior lattice planes, as groups of node indices (empty without indices).
-  const std::vector<std::vector<std::size_t>>& latticePlanes() const { return planes_; }
-
   // Throws FitError when the options are invalid or the system is singular.
   FitResult fit(const FitOptions& options) const;
   LeaveOneOut leaveOneOut(const FitOptions& options) const;
@@ -119,13 +95,6 @@ class FitProblem {
   // SmoothingLadder); otherwise one factorisation per lambda.
   std::vector<std::optional<LeaveOneOut>> leaveOneOutOverSmoothing(const FitOptions& base,
                                                                    const std::vector<double>& lambdas) const;
-  // Leave-a-group-out errors for each group of node indices (each group non-empty, fewer
-  // than all nodes). Throws FitError when a reduced system is singular.
-  GroupsOut leaveGroupsOut(const FitOptions& options,
-                           const std::vector<std::vector<std::size_t>>& groups) const;
-  // leaveOneOut and leaveGroupsOut (when `groups` is not empty) from one factorisation.
-  CrossValidation crossValidate(const FitOptions& options,
-                                const std::vector<std::vector<std::size_t>>& groups) const;
   // The system of `options` solved and inverted (throws FitError when it is singular).
   SystemInverse invert(const FitOptions& options) const;
 
@@ -137,7 +106,6 @@ class FitProblem {
   double meanNN_ = 0.0;
   double diameter_ = 0.0;
   std::vector<bool> interior_;
-  std::vector<std::vector<std::size_t>> planes_;
   bool planar_ = false;
   bool measuredCoplanar_ = false;
   Eigen::Vector3d planeNormal_ = Eigen::Vector3d::UnitZ();

@@ -19,8 +19,8 @@
 namespace fieldcal {
 
 // The largest snapshot fitted by one dense global interpolant. The dense fit holds the
-// (N + 4)^2 system and the cached N^2 squared distances, about 2 N^2 doubles: 400 MB at
-// N = 5000, 6.4 GB at the file cap of 20 000 nodes. Past this the fit is local (the
+// (N + 4)^2 system and its factor, about 2 N^2 doubles: 400 MB at N = 5000, 6.4 GB at the
+// file cap of 20 000 nodes (a choice of the model also blocks of the inverse). Past this the fit is local (the
 // command line's --local asks for it below), whose boxes hold a few hundred nodes each.
 inline constexpr std::size_t kDenseFitLimit = 5000;
 
@@ -37,7 +37,6 @@ struct LocalNodes {
   std::vector<Eigen::Vector3d> measured, truth;
   // Orientations (both or neither, one per node): the orientation error is fitted too.
   std::vector<Eigen::Quaterniond> measuredOrientations, trueOrientations;
-  std::vector<std::array<int, 3>> ijk;  // lattice indices (optional), for the choice of parts
   bool hasOrientations() const { return !measuredOrientations.empty(); }
 };
 

@@ -1,19 +1,18 @@
 // The recommended fit past the dense limit (docs/METHOD.md "Past the dense limit"): the
-// model's parts are chosen by recommendFit on a representative subset (the nodes of the
-// central box), then every box of a partition-of-unity fit (model/local_fit.h) uses them.
+// model's parts are chosen by the dense recommended fit on a representative subset (the
+// nodes of the central box), then every box of a partition-of-unity fit
+// (model/local_fit.h) uses them. Front ends call recommendFit, which routes here; the
+// tests call recommendLocalFit directly to lay out the boxes their own way.
 #pragma once
 
-#include "fieldcal/io/snapshot.h"
 #include "fieldcal/model/fit.h"
 #include "fieldcal/model/local_fit.h"
 #include "fieldcal/select/recommended_fit.h"
 
 namespace fieldcal {
 
-// The nodes of a snapshot, with its orientations (when every node has both) and lattice
-// indices (when every node has them).
-LocalNodes localNodesOf(const Snapshot& snapshot);
-// The nodes of a fit problem: its points and, when it has them, its orientations.
+// The nodes of a fit problem: its points and, when it has them, its orientations (the one
+// rule for what a local fit is given, whoever calls recommendFit).
 LocalNodes localNodesOf(const FitProblem& problem);
 
 // Whether a snapshot of `nodes` nodes is fitted locally when nothing forces a method.
@@ -26,10 +25,5 @@ inline bool fitsLocally(std::size_t nodes) { return nodes > kDenseFitLimit; }
 // subset does not). The notes and the selection record say what was done.
 RecommendedFit recommendLocalFit(const LocalNodes& nodes, const ModelSpec& request,
                                  const RecommendOptions& options = {}, const LocalFitOptions& local = {});
-
-// The same from a fit problem (recommendFit past the dense limit: the desktop app's path),
-// with its orientations when it has them.
-RecommendedFit recommendLocalFit(const FitProblem& problem, const ModelSpec& request,
-                                 const RecommendOptions& options = {});
 
 }  // namespace fieldcal

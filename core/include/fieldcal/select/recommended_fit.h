@@ -1,6 +1,8 @@
 // The one entry point for "the recommended fit of this snapshot under these fixed parts":
 // what `fieldcal-cli fit` runs and what the desktop app runs, so that both produce the
-// same model, the same record of how it was chosen, and the same calibration file.
+// same model, the same record of how it was chosen, and the same calibration file. It
+// also decides, for every caller, dense or local (by size, or when asked) and the threads
+// (select/fit_threads.h).
 #pragma once
 
 #include <atomic>
@@ -47,8 +49,16 @@ struct RecommendOptions {
   // returns nothing.
   const std::atomic<bool>* cancel = nullptr;
   // Threads for independent candidates: 0 chooses by the problem's size
-  // (selectionThreads), 1 is serial. The result does not depend on it.
+  // (selectionThreads), 1 is serial. The result does not depend on it. FIELDCAL_THREADS
+  // in the environment and an address-space limit override it (fit_threads.h).
   int threads = 0;
+  // Fit the local model (local_recommended.h) below the dense limit too (`fit --local`);
+  // past kDenseFitLimit nodes it is always local.
+  bool local = false;
+  // The caller runs this one fit and nothing else on BLAS (fieldcal-cli), so the fit may
+  // set BLAS's global thread count to one while candidates run on every core. The
+  // desktop app leaves it false: its pool may be running another fit.
+  bool ownsBlas = false;
 };
 
 // Fits `problem` as `request` asks. Parts with origin User are kept. With method Auto
@@ -62,6 +72,8 @@ struct RecommendOptions {
 // is not to be chosen again, is fitted as it is. Throws FitError when nothing can be
 // fitted or the request is inconsistent (R^2 by tracks without tracks, a fixed R^2
 // without a value, a kernel without the tail it needs), FitCancelled when `cancel` is set.
+// Past kDenseFitLimit nodes, or with `options.local`, the parts are chosen on the central
+// box's nodes and the local model is fitted (recommendLocalFit).
 RecommendedFit recommendFit(const FitProblem& problem, const ModelSpec& request,
                             const RecommendOptions& options = {});
 
@@ -70,6 +82,11 @@ RecommendedFit recommendFit(const FitProblem& problem, const ModelSpec& request,
 // with the memory a dense fit of that size would need. recommendFit and recommendLocalFit
 // call it first.
 void checkFitSize(std::size_t nodes);
+
+// Why a fit of `nodes` nodes ran out of memory, for the front ends' messages: "out of
+// memory fitting N nodes (a dense fit needs at least X MiB, a choice of the model about
+// twice that; the address-space limit (ulimit -v) is Y MiB)".
+std::string outOfMemoryMessage(std::size_t nodes);
 
 // The calibration of a recommended fit (with its spec).
 Calibration makeCalibration(const RecommendedFit& fit, Unit unit, Provenance provenance);
