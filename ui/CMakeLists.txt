@@ -15,10 +15,12 @@ find_package(VTK 9.1 REQUIRED COMPONENTS ${FIELDCAL_VTK_COMPONENTS})
 
 add_library(fieldcal_ui_model STATIC
   document.cpp
+  document_open.cpp
   document_spec.cpp
   document_export.cpp
   document_text.h
   document.h
+  latest_job.h
   file_peek.cpp
   file_peek.h
   fit_state.h

@@ -1,27 +1,21 @@
+// The Document's state and its background jobs (document.h): the fit, the objective
+// curves and the trust map, each a LatestJob, and the queries the views make.
 #include "document.h"
-#include "file_peek.h"
 #include "document_text.h"
 
 #include <QCoreApplication>
 #include <QElapsedTimer>
-#include <QDir>
 #include <QFile>
-#include <QFileInfo>
-#include <QStringList>
 #include <QThread>
-#include <QtConcurrent/QtConcurrentRun>
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
 
-#include "exports.h"
 #include "fieldcal/runtime/corrector.h"
 #include "fieldcal/base/errors.h"
 #include "fieldcal/quality/evaluate.h"
-#include "fieldcal/io/snapshot_problem.h"
-#include "fieldcal/import/import.h"
 
 namespace fieldcal::ui {
 
@@ -57,6 +51,26 @@ double bestOf(const R2Curve& c) {
   for (std::size_t k = 0; k < c.r2.size() && k < c.objective.size(); ++k)
     if (c.objective[k] < low) { low = c.objective[k]; best = c.r2[k]; }
   return best;
+}
+
+// How many values of the free parameter the objective curves are scanned at (both the
+// leave-one-out and the tracks curve).
+constexpr int kScanPoints = 40;
+
+// The objective curves over `job`'s free parameter; runs on a pool thread.
+CurvesOutcome scanCurves(const CurvesOutcome& job, const FitProblem& problem, const TrackSet* tracks) {
+  CurvesOutcome out = job;
+  // A simple model has no free parameter: nothing to scan.
+  if (job.form != ModelForm::Interpolant) return out;
+  try {
+    out.loocv = scanLoocv(problem, job.base, job.parameter, kScanPoints);
+    out.usable = usableRange(out.loocv);
+    out.loocvBest = bestOf(out.loocv);
+    if (tracks) out.tracks = scanTracks(problem, job.base, job.parameter, *tracks, kScanPoints);
+  } catch (const std::exception&) {
+    // A scan that fails leaves its curve empty; the plot says "no data".
+  }
+  return out;
 }
 
 // Everything one fit needs, copied to the pool thread.
@@ -168,23 +182,9 @@ std::shared_ptr<const TrustMapOutcome> runTrustMap(quint64 request,
   return out;
 }
 
-// A tracks file (track, axis, ... columns) read as a snapshot would fail on a missing
-// column or match no node; say what it is instead. True (with *error) when it is one.
-bool isTracksFile(const QString& path, QString* error) {
-  const QStringList columns = csvColumns(path);
-  if (!columns.contains(QStringLiteral("track")) || columns.contains(QStringLiteral("i"))) return false;
-  if (error)
-    *error = Document::tr("%1 is a tracks file (columns %2), not a snapshot: open it with File > Open Tracks.")
-                 .arg(QDir::toNativeSeparators(path), columns.mid(0, 4).join(QLatin1Char(',')) + QStringLiteral("..."));
-  return true;
-}
-
 }  // namespace
 
 Document::Document(QObject* parent) : QObject(parent) {
-  connect(&fitWatcher_, &QFutureWatcherBase::finished, this, &Document::onFitDone);
-  connect(&curvesWatcher_, &QFutureWatcherBase::finished, this, &Document::onCurvesDone);
-  connect(&trustWatcher_, &QFutureWatcherBase::finished, this, &Document::onTrustMapDone);
   connect(&exportWatcher_, &QFutureWatcherBase::finished, this, &Document::onExportDone);
 }
 
@@ -193,9 +193,9 @@ Document::~Document() {
   // choice still running stops at its next unit of work rather than run to its end.
   if (fitProgress_) fitProgress_->cancel = true;
   if (exportProgress_) exportProgress_->cancel = true;
-  fitWatcher_.waitForFinished();
-  curvesWatcher_.waitForFinished();
-  trustWatcher_.waitForFinished();
+  fitJob_.waitForFinished();
+  curvesJob_.waitForFinished();
+  trustJob_.waitForFinished();
   exportWatcher_.waitForFinished();
 }
 
@@ -221,146 +221,6 @@ std::pair<double, double> Document::parameterRange() const {
   return fieldcal::parameterRange(*problem_, resolvedSpec().kernel.value, freeParameter());
 }
 
-namespace {
-
-// A peer's measured table (VR Juggler XML, COVISE calib.asc) opened as a snapshot is
-// imported as `fieldcal-cli import` does; a snapshot CSV is read as it is. nullopt: CSV.
-std::optional<import::Format> peerTableFormat(const std::string& path) {
-  // Not a regular file, or unreadable: core's reader refuses it and names the error.
-  const QByteArray head = fileHead(QString::fromLocal8Bit(path.c_str()), 64 * 1024);
-  if (head.isEmpty()) return std::nullopt;
-  return import::detectFormat(std::string_view(head.constData(), std::size_t(head.size())));
-}
-
-Snapshot readSnapshotOrPeerTable(const std::string& path, QString* importedAs) {
-  const auto format = peerTableFormat(path);
-  if (!format) return readSnapshotFile(path);
-  if (*format == import::Format::Fcsv)
-    throw InputError(path, 0, 0,
-                     "a 3D Slicer markups file: a snapshot needs two of them (true points and "
-                     "readings); make it with fieldcal-cli import TRUE.fcsv READINGS.fcsv -o snapshot.csv");
-  import::Result imported = import::importFiles(format, {path}, import::Options{});
-  Snapshot snap = std::move(imported.snapshot);
-  // The calibration's provenance names the file the user opened, with its bytes' hash.
-  for (const auto& [key, value] : snap.metadata)
-    if (key == "import_sha256") snap.sha256 = value;
-  if (importedAs) *importedAs = QString::fromUtf8(import::formatName(*format));
-  return snap;
-}
-
-}  // namespace
-
-bool Document::openSnapshot(const QString& path, QString* error) {
-  if (isTracksFile(path, error)) return false;
-  try {
-    QString importedAs;
-    auto snap = std::make_shared<Snapshot>(readSnapshotOrPeerTable(toLocal(path), &importedAs));
-    importedFormat_ = importedAs;
-    // As the CLI builds it: orientations and lattice planes when the snapshot has them.
-    auto problem = std::make_shared<FitProblem>(makeFitProblem(*snap));
-    // Swap in only now that everything validated.
-    snapshot_ = std::move(snap);
-    problem_ = std::move(problem);
-  } catch (const FitError& e) {
-    // The file parsed but its nodes cannot be fitted (duplicates, too few): name the file.
-    if (error) *error = QStringLiteral("%1: %2").arg(path, QString::fromUtf8(e.what()));
-    return false;
-  } catch (const std::exception& e) {
-    if (error) *error = QString::fromUtf8(e.what());
-    return false;
-  }
-  snapshotPath_ = QFileInfo(path).absoluteFilePath();
-  resetForNewSnapshot();
-  return true;
-}
-
-void Document::resetForNewSnapshot() {
-  ++snapshotRevision_;
-  ++tracksRevision_;
-  tracks_.reset();
-  tracksPath_.clear();
-  comparison_.reset();
-  comparisonSnapshot_.reset();
-  comparisonPath_.clear();
-  fitState_.reset();
-  carryOver_.reset();
-  curves_ = CurvesOutcome{};
-  lastSelection_.reset();
-  lastSelectionStale_ = false;
-  trustMap_.reset();
-  emit snapshotChanged();
-  emit tracksChanged();
-  emit comparisonChanged();
-  emit specChanged();
-  emit modelSelectionChanged();
-  emit trustMapChanged();
-  emit curvesChanged();
-  setModified(false);
-  // The current specification as it is: with nothing changed, recommendedSpec(), the
-  // same fit as `fieldcal-cli fit SNAPSHOT` with no options.
-  requestFit();
-}
-
-bool Document::openTracks(const QString& path, QString* error) {
-  if (!snapshot_) {
-    if (error) *error = tr("Open a snapshot before its tracks.");
-    return false;
-  }
-  try {
-    // Tracks in another unit than the snapshot are converted once (as the CLI does), so
-    // the fit (in the snapshot's units) is evaluated on them directly.
-    TrackSet read = readTracksFile(toLocal(path));
-    convertUnits(read, snapshot_->unit);
-    if (read.tracks.empty()) throw InputError(toLocal(path), 0, 0, "no tracks in file");
-    tracks_ = std::make_shared<const TrackSet>(std::move(read));
-  } catch (const std::exception& e) {
-    if (error) *error = QString::fromUtf8(e.what());
-    return false;
-  }
-  tracksPath_ = QFileInfo(path).absoluteFilePath();
-  ++tracksRevision_;
-  emit tracksChanged();
-  // Evaluates the shown fit on them; only R^2 by tracks fits again.
-  requestFit();
-  return true;
-}
-
-void Document::closeTracks() {
-  if (!tracks_) return;
-  tracks_.reset();
-  tracksPath_.clear();
-  ++tracksRevision_;
-  emit tracksChanged();
-  requestFit();
-}
-
-bool Document::openComparison(const QString& path, QString* error) {
-  if (!snapshot_) {
-    if (error) *error = tr("Open a snapshot before a comparison snapshot.");
-    return false;
-  }
-  if (isTracksFile(path, error)) return false;
-  try {
-    auto other = std::make_shared<Snapshot>(readSnapshotFile(toLocal(path)));
-    auto cmp = std::make_shared<SnapshotComparison>(compareSnapshots(*snapshot_, *other));
-    comparisonSnapshot_ = std::move(other);
-    comparison_ = std::move(cmp);
-  } catch (const std::exception& e) {
-    if (error) *error = QString::fromUtf8(e.what());
-    return false;
-  }
-  comparisonPath_ = QFileInfo(path).absoluteFilePath();
-  emit comparisonChanged();
-  return true;
-}
-
-void Document::closeComparison() {
-  if (!comparison_) return;
-  comparison_.reset();
-  comparisonSnapshot_.reset();
-  comparisonPath_.clear();
-  emit comparisonChanged();
-}
 
 bool Document::modelSelectionStale() const {
   return lastSelection_ && (!fitState_ || fitState_->recommended != lastSelection_);
@@ -408,15 +268,14 @@ void Document::requestFit() {
   // A running fit of another request or snapshot would only be dropped when it ends:
   // stop it now (core stops at its next unit of work). One of the same request (only the
   // tracks changed) runs on, its fit is reused.
-  if (fitRunning_ && fitProgress_ &&
+  if (fitJob_.running() && fitProgress_ &&
       (runningRequest_ != spec_ || runningSnapshotRevision_ != snapshotRevision_))
     fitProgress_->cancel = true;
-  if (!fitRunning_) startFit();
+  fitJob_.request();
   updateBusy();
 }
 
-void Document::startFit() {
-  fitRunning_ = true;
+LatestJob<std::shared_ptr<const FitState>>::Work Document::nextFit() {
   FitJob job;
   job.generation = generation_;
   job.snapshotRevision = snapshotRevision_;
@@ -434,12 +293,10 @@ void Document::startFit() {
   runningRequest_ = spec_;
   runningSnapshotRevision_ = snapshotRevision_;
   emit fitStarted(generation_);
-  fitWatcher_.setFuture(QtConcurrent::run([job]() { return runFit(job); }));
+  return [job]() { return runFit(job); };
 }
 
-void Document::onFitDone() {
-  fitRunning_ = false;
-  std::shared_ptr<const FitState> state = fitWatcher_.result();
+void Document::onFitDone(std::shared_ptr<const FitState> state) {
   if (state->generation == generation_) {
     fitState_ = std::move(state);
     updateSelection();
@@ -451,22 +308,28 @@ void Document::onFitDone() {
     // only the tracks changed meanwhile, its fit is the latest request's too.
     ++dropped_;
     carryOver_ = reusable(state);
-    startFit();
+    fitJob_.start();
   }
   updateBusy();
 }
 
 void Document::requestCurves() {
-  if (curvesRunning_ || !problem_) return;  // onCurvesDone asks again
+  if (curvesJob_.running()) return;  // onCurvesDone asks again
+  curvesJob_.start();
+  if (curvesJob_.running()) updateBusy();
+}
+
+// The scan of the shown model's shape, unless the curves are of it already (empty then).
+LatestJob<CurvesOutcome>::Work Document::nextCurves() {
+  if (!problem_) return {};
   const ModelSpec* shown = fitState_ && fitState_->snapshotRevision == snapshotRevision_ ? fitState_->spec() : nullptr;
-  if (!shown) return;
+  if (!shown) return {};
   const FitOptions base = fitState_->options;
   const FreeParameter parameter = freeParameterOf(base.kernel);
   const bool current = curves_.snapshotRevision == snapshotRevision_ && curves_.tracksRevision == tracksRevision_ &&
                        curves_.form == shown->form.value && curves_.parameter == parameter &&
                        sameShape(curves_.base, base, parameter);
-  if (current) return;
-  curvesRunning_ = true;
+  if (current) return {};
   CurvesOutcome job;
   job.form = shown->form.value;
   job.base = base;
@@ -475,26 +338,10 @@ void Document::requestCurves() {
   job.tracksRevision = tracksRevision_;
   auto problem = problem_;
   auto tracks = tracks_;
-  curvesWatcher_.setFuture(QtConcurrent::run([job, problem, tracks]() {
-    CurvesOutcome out = job;
-    // A simple model has no free parameter: nothing to scan.
-    if (job.form != ModelForm::Interpolant) return out;
-    try {
-      out.loocv = scanLoocv(*problem, job.base, job.parameter, 40);
-      out.usable = usableRange(out.loocv);
-      out.loocvBest = bestOf(out.loocv);
-      if (tracks) out.tracks = scanTracks(*problem, job.base, job.parameter, *tracks, 40);
-    } catch (const std::exception&) {
-      // A scan that fails leaves its curve empty; the plot says "no data".
-    }
-    return out;
-  }));
-  updateBusy();
+  return [job, problem, tracks]() { return scanCurves(job, *problem, tracks.get()); };
 }
 
-void Document::onCurvesDone() {
-  curvesRunning_ = false;
-  CurvesOutcome out = curvesWatcher_.result();
+void Document::onCurvesDone(CurvesOutcome out) {
   if (out.snapshotRevision == snapshotRevision_) {
     curves_ = std::move(out);
     emit curvesChanged();
@@ -525,12 +372,11 @@ void Document::setTrustSlice(int axis, double fraction) {
 void Document::requestTrustMap() {
   if (!trustEnabled_ || !problem_ || !fitState_) return;
   ++trustRequest_;
-  if (!trustRunning_) startTrustMap();
+  trustJob_.request();
   updateBusy();
 }
 
-void Document::startTrustMap() {
-  trustRunning_ = true;
+LatestJob<std::shared_ptr<const TrustMapOutcome>>::Work Document::nextTrustMap() {
   // Same fit as the last map: only the slice moved, keep its leave-one-out errors.
   std::shared_ptr<const ErrorEstimate> cached;
   if (trustMap_ && trustMap_->errors && fitState_ && trustMap_->fitGeneration == fitState_->generation)
@@ -540,14 +386,10 @@ void Document::startTrustMap() {
   const double fraction = trustFraction_;
   auto problem = problem_;
   auto state = fitState_;
-  trustWatcher_.setFuture(QtConcurrent::run([=]() {
-    return runTrustMap(request, problem, state, cached, axis, fraction, kTrustCells);
-  }));
+  return [=]() { return runTrustMap(request, problem, state, cached, axis, fraction, kTrustCells); };
 }
 
-void Document::onTrustMapDone() {
-  trustRunning_ = false;
-  std::shared_ptr<const TrustMapOutcome> out = trustWatcher_.result();
+void Document::onTrustMapDone(std::shared_ptr<const TrustMapOutcome> out) {
   const bool sameFit = fitState_ && out->fitGeneration == fitState_->generation;
   // A map of the current fit is shown even when the slice has moved on meanwhile (an
   // older slice is better than none while the latest is computed); a map of an older fit
@@ -558,11 +400,13 @@ void Document::onTrustMapDone() {
   } else {
     ++dropped_;
   }
-  if (trustEnabled_ && fitState_ && (!trustMap_ || trustMap_->request != trustRequest_)) startTrustMap();
+  if (trustEnabled_ && fitState_ && (!trustMap_ || trustMap_->request != trustRequest_)) trustJob_.start();
   updateBusy();
 }
 
-bool Document::busy() const { return fitRunning_ || curvesRunning_ || trustRunning_ || exportRunning_; }
+bool Document::busy() const {
+  return fitJob_.running() || curvesJob_.running() || trustJob_.running() || exportRunning_;
+}
 
 void Document::updateBusy() {
   const bool b = busy();
@@ -590,32 +434,5 @@ void Document::setModified(bool modified) {
   emit modifiedChanged(modified_);
 }
 
-bool Document::exportCorrectedTracks(const QString& path, QString* error) const {
-  if (!tracks_ || !fitState_ || !fitState_->ok()) {
-    if (error) *error = tr("Open a tracks file and fit first.");
-    return false;
-  }
-  try {
-    writeCorrectedTracksFile(*tracks_, *fitState_, toLocal(path));
-  } catch (const std::exception& e) {
-    if (error) *error = QString::fromUtf8(e.what());
-    return false;
-  }
-  return true;
-}
-
-bool Document::exportPolyData(const QString& path, QString* error) const {
-  if (!snapshot_) {
-    if (error) *error = tr("There is no snapshot to export.");
-    return false;
-  }
-  try {
-    writeDistortionVtp(*snapshot_, fitState_.get(), toLocal(path));
-  } catch (const std::exception& e) {
-    if (error) *error = QString::fromUtf8(e.what());
-    return false;
-  }
-  return true;
-}
 
 }  // namespace fieldcal::ui

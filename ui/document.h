@@ -29,6 +29,7 @@
 #include "fieldcal/io/tracks.h"
 #include "fieldcal/select/trust_map.h"
 #include "fit_state.h"
+#include "latest_job.h"
 
 namespace fieldcal::ui {
 
@@ -262,10 +263,8 @@ class Document : public QObject {
   JobProgress::State exportProgress() const {
     return exportProgress_ ? exportProgress_->state() : JobProgress::State{};
   }
-  // The latest fit's own record, which stays that job's after another starts (tests).
-  std::shared_ptr<const JobProgress> fitJob() const { return fitProgress_; }
   // Whether the running fit chooses something (method not fixed): the long ones.
-  bool choosing() const { return fitRunning_ && spec_.method != R2Method::Fixed; }
+  bool choosing() const { return fitJob_.running() && spec_.method != R2Method::Fixed; }
   bool exportCorrectedTracks(const QString& path, QString* error) const;
   bool exportPolyData(const QString& path, QString* error) const;
   // The calibration that exportCalibration writes: core makeCalibration of exactly what
@@ -291,18 +290,20 @@ class Document : public QObject {
   void exportFinished(bool ok, const QString& path, const QString& error);
 
  private:
+  // The three background jobs: request* asks for the latest state's result, next* builds
+  // the work that answers it (on the GUI thread), on*Done takes its result (latest_job.h).
   void requestFit();
-  void startFit();
-  void onFitDone();
+  LatestJob<std::shared_ptr<const FitState>>::Work nextFit();
+  void onFitDone(std::shared_ptr<const FitState> state);
   void requestCurves();
-  void startCurves();
-  void onCurvesDone();
+  LatestJob<CurvesOutcome>::Work nextCurves();
+  void onCurvesDone(CurvesOutcome out);
   void resetForNewSnapshot();
   void updateBusy();
   void updateSelection();
   void requestTrustMap();
-  void startTrustMap();
-  void onTrustMapDone();
+  LatestJob<std::shared_ptr<const TrustMapOutcome>>::Work nextTrustMap();
+  void onTrustMapDone(std::shared_ptr<const TrustMapOutcome> out);
   bool prepareExport(ExportRequest& out, QString* error) const;
   bool writeExport(const Calibration& cal, const ModelSpec& spec, const QString& path, QString* error);
   void onExportDone();
@@ -327,7 +328,6 @@ class Document : public QObject {
   quint64 generation_ = 0;         // latest requested fit
   quint64 snapshotRevision_ = 0;   // bumps when a snapshot is opened
   quint64 tracksRevision_ = 0;     // bumps when tracks are opened or closed
-  bool fitRunning_ = false;
   int dropped_ = 0;
   bool modified_ = false;
   bool lastBusy_ = false;
@@ -335,13 +335,14 @@ class Document : public QObject {
   // reuse (only the tracks changed meanwhile).
   std::shared_ptr<const FitState> carryOver_;
 
-  QFutureWatcher<std::shared_ptr<const FitState>> fitWatcher_;
+  LatestJob<std::shared_ptr<const FitState>> fitJob_{
+      this, [this] { return nextFit(); }, [this](std::shared_ptr<const FitState> s) { onFitDone(std::move(s)); }};
   // The running (or last) fit's progress and cancel flag, and what it was started for.
   std::shared_ptr<JobProgress> fitProgress_;
   ModelSpec runningRequest_;
   quint64 runningSnapshotRevision_ = 0;
-  QFutureWatcher<CurvesOutcome> curvesWatcher_;
-  bool curvesRunning_ = false;
+  LatestJob<CurvesOutcome> curvesJob_{
+      this, [this] { return nextCurves(); }, [this](CurvesOutcome out) { onCurvesDone(std::move(out)); }};
 
   std::shared_ptr<const RecommendedFit> lastSelection_;
   bool lastSelectionStale_ = false;
@@ -350,9 +351,10 @@ class Document : public QObject {
   int trustAxis_ = 2;
   double trustFraction_ = 0.5;
   quint64 trustRequest_ = 0;
-  bool trustRunning_ = false;
   std::shared_ptr<const TrustMapOutcome> trustMap_;
-  QFutureWatcher<std::shared_ptr<const TrustMapOutcome>> trustWatcher_;
+  LatestJob<std::shared_ptr<const TrustMapOutcome>> trustJob_{
+      this, [this] { return nextTrustMap(); },
+      [this](std::shared_ptr<const TrustMapOutcome> out) { onTrustMapDone(std::move(out)); }};
 
   bool exportRunning_ = false, exportCancelled_ = false;
   QString exportPath_;

@@ -1,5 +1,6 @@
-// The Document's calibration export (document.h): what File > Export Calibration writes,
-// exactly what `fieldcal-cli fit` writes for the same specification. The interactive
+// The Document's exports (document.h): the calibration, what File > Export Calibration
+// writes, exactly what `fieldcal-cli fit` writes for the same specification; the
+// corrected tracks and the lattice as VTK PolyData (exports.h). The interactive
 // export runs in the background, because when the shown fit does not answer the
 // specification yet (a fit still runs) it is fitted again, which is O(N^3) with the
 // leave-one-out figure of a choice; the synchronous one serves --export-calibration and
@@ -8,6 +9,7 @@
 
 #include "document.h"
 #include "document_text.h"
+#include "exports.h"
 #include "fieldcal/io/calibration.h"
 
 namespace fieldcal::ui {
@@ -130,6 +132,34 @@ void Document::onExportDone() {
   if (exportCancelled_) error = tr("Export cancelled; %1 was not written.").arg(exportPath_);
   updateBusy();
   emit exportFinished(ok, exportPath_, error);
+}
+
+bool Document::exportCorrectedTracks(const QString& path, QString* error) const {
+  if (!tracks_ || !fitState_ || !fitState_->ok()) {
+    if (error) *error = tr("Open a tracks file and fit first.");
+    return false;
+  }
+  try {
+    writeCorrectedTracksFile(*tracks_, *fitState_, toLocal(path));
+  } catch (const std::exception& e) {
+    if (error) *error = QString::fromUtf8(e.what());
+    return false;
+  }
+  return true;
+}
+
+bool Document::exportPolyData(const QString& path, QString* error) const {
+  if (!snapshot_) {
+    if (error) *error = tr("There is no snapshot to export.");
+    return false;
+  }
+  try {
+    writeDistortionVtp(*snapshot_, fitState_.get(), toLocal(path));
+  } catch (const std::exception& e) {
+    if (error) *error = QString::fromUtf8(e.what());
+    return false;
+  }
+  return true;
 }
 
 }  // namespace fieldcal::ui

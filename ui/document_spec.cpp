@@ -49,7 +49,7 @@ void Document::setSpec(const ModelSpec& spec, bool userChoice) {
 }
 
 bool Document::cancelFit() {
-  if (!fitRunning_ || !fitState_ || fitState_->snapshotRevision != snapshotRevision_) return false;
+  if (!fitJob_.running() || !fitState_ || fitState_->snapshotRevision != snapshotRevision_) return false;
   const ModelSpec back = fitState_->request;
   if (back == spec_) return false;
   spec_ = back;

@@ -11,6 +11,7 @@
 #include <QProgressBar>
 #include <QTemporaryDir>
 #include <QThread>
+#include <QThreadPool>
 #include <QToolButton>
 
 #include "busy_indicator.h"
@@ -22,15 +23,24 @@ using namespace fieldcal;
 using namespace fieldcal::ui;
 
 namespace {
-// Waits (without the event loop: the result cannot be taken in meanwhile) for a job's
-// first progress report; false after a minute without one.
-bool firstReport(const JobProgress& job) {
+// Waits (without the event loop: the result cannot be taken in meanwhile, so the document's
+// fitProgress() stays the running fit's) for its first progress report; false after a
+// minute without one.
+bool firstReport(const Document& doc) {
   QElapsedTimer clock;
   clock.start();
-  while (job.state().reports == 0) {
+  while (doc.fitProgress().reports == 0) {
     if (clock.elapsed() > 60000) return false;
     QThread::usleep(500);
   }
+  return true;
+}
+
+// The running fit's progress once it has ended: waits for the pool without the event loop,
+// so that its result is not taken in (and the next fit not started) before it is read.
+bool endState(const Document& doc, JobProgress::State* end) {
+  if (!QThreadPool::globalInstance()->waitForDone(120000)) return false;
+  *end = doc.fitProgress();
   return true;
 }
 }  // namespace
@@ -74,14 +84,12 @@ class TestFitProgress : public QObject {
     QCOMPARE(busy.bar()->maximum(), 0);  // nothing runs: busy, no fraction
     doc.selectModel();
     QVERIFY(doc.choosing());
-    const auto job = doc.fitJob();
-    QVERIFY(job);
     // Determinate once core has said how much there is (the indicator polls the job).
     QTRY_VERIFY_WITH_TIMEOUT(busy.bar()->maximum() > 0, 60000);
     QVERIFY(doc.choosing());
     QVERIFY(!busy.bar()->toolTip().isEmpty());
     QVERIFY(doc.waitForIdle(120000));
-    const JobProgress::State end = job->state();
+    const JobProgress::State end = doc.fitProgress();  // the choice's: no fit came after it
     // Every candidate's grid value, every simple model, and the final fit: one report each.
     ModelSpec request = recommendedSpec();
     request.rule = doc.spec().rule;
@@ -101,20 +109,18 @@ class TestFitProgress : public QObject {
     const ModelSpec before = doc.spec();
     doc.selectModel();
     QVERIFY(doc.choosing());
-    const auto job = doc.fitJob();
-    QVERIFY(job);
     // The choice's first report, then Cancel as a user would.
-    QVERIFY(firstReport(*job));
-    const std::size_t atCancel = job->state().reports;
+    QVERIFY(firstReport(doc));
+    const std::size_t atCancel = doc.fitProgress().reports;
     busy.cancelButton()->click();
     QCOMPARE(doc.spec(), before);
+    JobProgress::State end;
+    QVERIFY(endState(doc, &end));
     QVERIFY(doc.waitForIdle(120000));
-    const JobProgress::State end = job->state();
     // At most the units already started on the worker threads finish after the cancel;
     // the uncancelled choice reports `total` times.
     QVERIFY2(end.reports <= atCancel + 2, qPrintable(QStringLiteral("%1 then %2").arg(atCancel).arg(end.reports)));
     QVERIFY2(end.reports < end.total / 2, qPrintable(QStringLiteral("%1 of %2").arg(end.reports).arg(end.total)));
-    QVERIFY(job->cancel.load());
     // The shown model is the one from before.
     QCOMPARE(doc.fitState()->request, before);
     QVERIFY(doc.fitState()->ok());
@@ -124,13 +130,12 @@ class TestFitProgress : public QObject {
     Document doc;
     QVERIFY(open(doc));
     doc.selectModel();
-    const auto job = doc.fitJob();
-    QVERIFY(job);
-    QVERIFY(firstReport(*job));
+    QVERIFY(firstReport(doc));
     doc.setR2(doc.nodeSpacing() * doc.nodeSpacing());  // the slider moved meanwhile
-    QVERIFY(job->cancel.load());
+    JobProgress::State end;
+    QVERIFY(endState(doc, &end));
+    QVERIFY(end.reports < end.total / 2);
     QVERIFY(doc.waitForIdle(120000));
-    QVERIFY(job->state().reports < job->state().total / 2);
     QVERIFY(doc.fitState()->ok());
     QCOMPARE(doc.fitState()->request, doc.spec());
   }
