@@ -52,6 +52,8 @@ add_library(fieldcal_ui STATIC
   busy_indicator.cpp
   busy_indicator.h
   main_window.cpp
+  main_window_open.cpp
+  main_window_export.cpp
   main_window_menus.cpp
   main_window_settings.cpp
   layer_keys.h

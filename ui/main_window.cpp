@@ -1,22 +1,16 @@
+// The main window itself (main_window.h): its docks, the document's signals, the title,
+// status bar and actions' states, the prompt before unsaved choices are lost.
 #include "main_window.h"
 
 #include "busy_indicator.h"
 
 #include <QAction>
-#include <QApplication>
 #include <QCloseEvent>
 #include <QDockWidget>
-#include <QDragEnterEvent>
-#include <QDropEvent>
-#include <QFile>
-#include <QFileDialog>
-#include <QFileInfo>
 #include <QLabel>
 #include <QMenu>
 #include <QMessageBox>
-#include <QMimeData>
 #include <QScrollArea>
-#include <QSettings>
 #include <QStatusBar>
 
 #include <algorithm>
@@ -29,10 +23,6 @@
 #include "layer_keys.h"
 #include "node_table.h"
 #include "plot_panel.h"
-#include "recent_files.h"
-#include "sample_data.h"
-#include "window_grab.h"
-#include "file_peek.h"
 
 // Resources of a static library must be registered explicitly (outside any namespace).
 static void initFieldcalResources() { Q_INIT_RESOURCE(fieldcal); }
@@ -40,14 +30,6 @@ static void initFieldcalResources() { Q_INIT_RESOURCE(fieldcal); }
 namespace fieldcal::ui {
 
 namespace {
-
-constexpr int kMaxRecent = 8;
-
-// "site/snapshot.csv": sample sites and repeat measurements share file names.
-QString displayName(const QString& path) {
-  const QFileInfo fi(path);
-  return fi.absoluteDir().dirName() + QLatin1Char('/') + fi.fileName();
-}
 
 // The fit summary in the status bar has a fixed size, changed only when its text no longer
 // fits or leaves much room: a label that may resize asks its parents for a new layout at
@@ -212,92 +194,6 @@ void MainWindow::report(const QString& title, const QString& message) {
 
 void MainWindow::info(const QString& message) { statusBar()->showMessage(message, 6000); }
 
-QString MainWindow::startDirectory() const {
-  if (!lastDir_.isEmpty()) return lastDir_;
-  if (!doc_->snapshotPath().isEmpty()) return QFileInfo(doc_->snapshotPath()).absolutePath();
-  return QString();
-}
-
-QString MainWindow::askOpenPath(const QString& title, bool peerTables) {
-  if (!interactive_) return {};
-  const QString filter = peerTables
-      ? tr("Snapshots and peers' tables (*.csv *.xml *.asc);;Snapshot CSV (*.csv);;"
-           "VR Juggler CalibrationTable (*.xml);;COVISE calib.asc (*.asc);;All files (*)")
-      : tr("CSV files (*.csv);;All files (*)");
-  return QFileDialog::getOpenFileName(this, title, startDirectory(), filter);
-}
-
-QString MainWindow::askSavePath(const QString& title, const QString& suggestedName, const QString& filter) {
-  if (!interactive_) return {};
-  QString dir = startDirectory();
-  // Name exports after the site ("ac-calibration.json"): snapshots are often all called
-  // snapshot.csv, one directory per site.
-  QString name = suggestedName;
-  if (doc_->hasSnapshot()) {
-    const QFileInfo fi(doc_->snapshotPath());
-    const QString site = fi.baseName() == QLatin1String("snapshot") ? fi.absoluteDir().dirName() : fi.baseName();
-    if (!site.isEmpty()) name = site + QLatin1Char('-') + suggestedName;
-  }
-  return QFileDialog::getSaveFileName(this, title, dir.isEmpty() ? name : dir + QLatin1Char('/') + name, filter);
-}
-
-bool MainWindow::openSnapshotFile(const QString& path, bool siblingTracks) {
-  QString error;
-  if (!doc_->openSnapshot(path, &error)) {
-    report(tr("Cannot open snapshot"), error);
-    return false;
-  }
-  lastDir_ = QFileInfo(path).absolutePath();
-  addRecent(doc_->snapshotPath());
-  if (doc_->importedFormat().isEmpty())
-    info(tr("Opened %1: %2 nodes").arg(displayName(path)).arg(doc_->snapshot()->nodes.size()));
-  else
-    info(tr("Imported %1 (%2 table): %3 nodes, %4")
-             .arg(displayName(path), doc_->importedFormat())
-             .arg(doc_->snapshot()->nodes.size())
-             .arg(QString::fromUtf8(unitName(doc_->snapshot()->unit))));
-  if (siblingTracks) {
-    const QString tracks = QFileInfo(path).absoluteDir().absoluteFilePath(QStringLiteral("tracks.csv"));
-    if (QFileInfo::exists(tracks) && QFileInfo(tracks) != QFileInfo(path)) openTracksFile(tracks);
-  }
-  return true;
-}
-
-bool MainWindow::openTracksFile(const QString& path) {
-  QString error;
-  if (!doc_->openTracks(path, &error)) {
-    report(tr("Cannot open tracks"), error);
-    return false;
-  }
-  info(tr("Opened tracks %1: %2 lines").arg(displayName(path)).arg(doc_->tracks()->tracks.size()));
-  return true;
-}
-
-bool MainWindow::openComparisonFile(const QString& path) {
-  QString error;
-  if (!doc_->openComparison(path, &error)) {
-    report(tr("Cannot compare snapshots"), error);
-    return false;
-  }
-  addRecent(QFileInfo(path).absoluteFilePath());
-  const SnapshotComparison* c = doc_->comparison();
-  info(tr("Comparing with %1: %2 nodes matched by %3, median difference %4 %5")
-           .arg(displayName(path)).arg(c->pairs.size())
-           .arg(QString::fromStdString(c->matchedBy)).arg(c->stats.median, 0, 'f', 2).arg(doc_->unitName()));
-  return true;
-}
-
-bool MainWindow::openSample(const QString& site) {
-  const QString dir = findSampleSite(site);
-  if (dir.isEmpty()) {
-    report(tr("No sample data"), tr("The bundled sample site '%1' was not found (looked in %2).")
-                                     .arg(site, sampleSearchPaths().join(QStringLiteral(", "))));
-    return false;
-  }
-  // The simulated sites have their tracks beside the snapshot; the measured sets have none.
-  return openSnapshotFile(dir + QStringLiteral("/snapshot.csv"), true);
-}
-
 bool MainWindow::pickNode(int index) {
   const Snapshot* snap = doc_->snapshot();
   if (!snap || index < 0 || static_cast<std::size_t>(index) >= snap->nodes.size()) return false;
@@ -322,113 +218,6 @@ bool MainWindow::showBottomTab(const QString& name) {
   dock->show();
   dock->raise();
   return true;
-}
-
-bool MainWindow::exportCalibration(const QString& path) {
-  QString error;
-  if (!doc_->exportCalibration(path, &error)) {
-    report(tr("Cannot export calibration"), error);
-    return false;
-  }
-  info(tr("Calibration written to %1").arg(path));
-  return true;
-}
-
-bool MainWindow::exportCalibrationInBackground(const QString& path, std::function<void()> then) {
-  if (doc_->exportRunning()) {
-    info(tr("An export is already running."));
-    return false;
-  }
-  afterExport_ = std::move(then);
-  if (!doc_->startExport(path)) return false;
-  if (doc_->exportRunning()) info(tr("Exporting the calibration to %1…").arg(path));
-  return true;
-}
-
-void MainWindow::onExportFinished(bool ok, const QString& path, const QString& error) {
-  std::function<void()> then = std::move(afterExport_);
-  afterExport_ = nullptr;
-  if (doc_->lastExportCancelled()) {
-    info(error);
-    return;
-  }
-  if (!ok) {
-    report(tr("Cannot export calibration"), error);
-    return;
-  }
-  info(tr("Calibration written to %1").arg(path));
-  if (then) then();
-}
-
-bool MainWindow::exportViewScreenshot(const QString& path) {
-  QString error;
-  if (!saveImageAtomically(view_->renderImage(), path, &error)) {
-    report(tr("Cannot save screenshot"), error);
-    return false;
-  }
-  info(tr("Screenshot written to %1").arg(path));
-  return true;
-}
-
-bool MainWindow::exportWindowScreenshot(const QString& path) {
-  QString error;
-  if (!saveImageAtomically(grabWindowWithViews(this), path, &error)) {
-    report(tr("Cannot save screenshot"), error);
-    return false;
-  }
-  info(tr("Screenshot written to %1").arg(path));
-  return true;
-}
-
-bool MainWindow::exportCorrectedTracks(const QString& path) {
-  QString error;
-  if (!doc_->exportCorrectedTracks(path, &error)) {
-    report(tr("Cannot export corrected tracks"), error);
-    return false;
-  }
-  info(tr("Corrected tracks written to %1").arg(path));
-  return true;
-}
-
-bool MainWindow::exportPolyData(const QString& path) {
-  QString error;
-  if (!doc_->exportPolyData(path, &error)) {
-    report(tr("Cannot export VTK PolyData"), error);
-    return false;
-  }
-  info(tr("Lattice written to %1").arg(path));
-  return true;
-}
-
-void MainWindow::addRecent(const QString& path) {
-  recent_.removeAll(path);
-  recent_.prepend(path);
-  while (recent_.size() > kMaxRecent) recent_.removeLast();
-  rebuildRecentMenu();
-}
-
-void MainWindow::rebuildRecentMenu() {
-  if (!recentMenu_) return;
-  recentMenu_->clear();
-  const QStringList labels = recentFileLabels(recent_);
-  for (int i = 0; i < recent_.size(); ++i) {
-    const QString path = recent_[i];
-    QAction* a = recentMenu_->addAction(QStringLiteral("&%1 %2").arg(i + 1).arg(labels[i]));
-    a->setToolTip(path);
-    a->setStatusTip(path);
-    connect(a, &QAction::triggered, this, [this, path] {
-      if (looksLikeTracks(path)) { openTracksFile(path); return; }
-      if (maybeSave([this, path] { openSnapshotFile(path); })) openSnapshotFile(path);
-    });
-  }
-  if (!recent_.isEmpty()) {
-    recentMenu_->addSeparator();
-    recentMenu_->addAction(tr("Clear List"), this, [this] {
-      recent_.clear();
-      rebuildRecentMenu();
-    });
-  }
-  recentMenu_->setEnabled(!recent_.isEmpty());
 }
 
 void MainWindow::updateTitle() {
@@ -529,35 +318,5 @@ void MainWindow::closeEvent(QCloseEvent* event) {
   event->accept();
 }
 
-void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
-  if (!event->mimeData()->hasUrls()) return;
-  for (const QUrl& url : event->mimeData()->urls()) {
-    if (url.isLocalFile()) {
-      event->acceptProposedAction();
-      return;
-    }
-  }
-}
-
-void MainWindow::dropEvent(QDropEvent* event) {
-  // One snapshot opens it (a snapshot already open: with Ctrl held, or as the second of
-  // two dropped, it becomes the comparison); a tracks file opens as tracks.
-  QStringList snapshots, tracks;
-  for (const QUrl& url : event->mimeData()->urls()) {
-    if (!url.isLocalFile()) continue;
-    (looksLikeTracks(url.toLocalFile()) ? tracks : snapshots) << url.toLocalFile();
-  }
-  event->acceptProposedAction();
-  const bool compare = event->keyboardModifiers().testFlag(Qt::ControlModifier) && doc_->hasSnapshot();
-  if (!snapshots.isEmpty()) {
-    if (compare) {
-      openComparisonFile(snapshots.first());
-    } else if (maybeSave([this, snapshots] { openSnapshotFile(snapshots.first()); }) &&
-               openSnapshotFile(snapshots.first(), tracks.isEmpty()) && snapshots.size() > 1) {
-      openComparisonFile(snapshots[1]);
-    }
-  }
-  if (!tracks.isEmpty() && doc_->hasSnapshot()) openTracksFile(tracks.first());
-}
 
 }  // namespace fieldcal::ui

@@ -102,9 +102,17 @@ class MainWindow : public QMainWindow {
   QDockWidget* createPlotDock();
   QDockWidget* createNodeDock(QDockWidget* plotDock);
   void connectDocument();
+  // "site/snapshot.csv", for the title and the status bar (main_window_open.cpp).
+  static QString displayName(const QString& path);
   void setUpSessionSaving();
   void showPickedNode(int index);  // in the status bar
   void onExportFinished(bool ok, const QString& path, const QString& error);
+  // Every synchronous export (main_window_export.cpp): `write` it, then report its error
+  // under `failureTitle` or say `written` in the status bar.
+  bool runExport(const QString& failureTitle, const QString& written, const std::function<bool(QString*)>& write);
+  // An export action: the save dialog (title, suggested name, filter), then `exportTo`.
+  void connectExport(QAction* action, const QString& title, const QString& suggestedName, const QString& filter,
+                     bool (MainWindow::*exportTo)(const QString&));
   // Actions, menus and toolbar (main_window_menus.cpp).
   void createActions();
   void createFileActions();

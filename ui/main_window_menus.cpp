@@ -132,25 +132,17 @@ void MainWindow::createExportActions() {
   });
   exportShotAct_ = new QAction(tr("Export Screens&hot…"), this);
   exportShotAct_->setShortcut(QKeySequence(tr("Ctrl+Shift+S")));
-  connect(exportShotAct_, &QAction::triggered, this, [this] {
-    const QString path = askSavePath(tr("Export Screenshot of the 3D View"), QStringLiteral("distortion.png"), tr("PNG image (*.png)"));
-    if (!path.isEmpty()) exportViewScreenshot(path);
-  });
+  connectExport(exportShotAct_, tr("Export Screenshot of the 3D View"), QStringLiteral("distortion.png"),
+                tr("PNG image (*.png)"), &MainWindow::exportViewScreenshot);
   exportWindowShotAct_ = new QAction(tr("Export &Window Screenshot…"), this);
-  connect(exportWindowShotAct_, &QAction::triggered, this, [this] {
-    const QString path = askSavePath(tr("Export Screenshot of the Window"), QStringLiteral("fieldcal.png"), tr("PNG image (*.png)"));
-    if (!path.isEmpty()) exportWindowScreenshot(path);
-  });
+  connectExport(exportWindowShotAct_, tr("Export Screenshot of the Window"), QStringLiteral("fieldcal.png"),
+                tr("PNG image (*.png)"), &MainWindow::exportWindowScreenshot);
   exportTracksAct_ = new QAction(tr("Export Corrected T&racks…"), this);
-  connect(exportTracksAct_, &QAction::triggered, this, [this] {
-    const QString path = askSavePath(tr("Export Corrected Tracks"), QStringLiteral("tracks-corrected.csv"), tr("CSV (*.csv)"));
-    if (!path.isEmpty()) exportCorrectedTracks(path);
-  });
+  connectExport(exportTracksAct_, tr("Export Corrected Tracks"), QStringLiteral("tracks-corrected.csv"),
+                tr("CSV (*.csv)"), &MainWindow::exportCorrectedTracks);
   exportVtpAct_ = new QAction(tr("Export Lattice as &VTP…"), this);
-  connect(exportVtpAct_, &QAction::triggered, this, [this] {
-    const QString path = askSavePath(tr("Export VTK PolyData"), QStringLiteral("lattice.vtp"), tr("VTK PolyData (*.vtp)"));
-    if (!path.isEmpty()) exportPolyData(path);
-  });
+  connectExport(exportVtpAct_, tr("Export VTK PolyData"), QStringLiteral("lattice.vtp"), tr("VTK PolyData (*.vtp)"),
+                &MainWindow::exportPolyData);
 }
 
 // The camera and one checkable toggle per layer (Ctrl+1 ...), in DistortionView::Layer order.
