@@ -379,7 +379,7 @@ void DistortionView::fillFitTracks() {
   std::vector<Eigen::Vector3d> flagged;
   for (std::size_t t = 0; t < state->trackQuality.size() && t < state->correctedTracks.size(); ++t)
     for (std::size_t i = 0; i < state->trackQuality[t].size() && i < state->correctedTracks[t].size(); ++i)
-      if (state->trackQuality[t][i].outsideDistance > 0.0 || state->trackQuality[t][i].fold)
+      if (!state->trackQuality[t][i].trusted())
         flagged.push_back(state->correctedTracks[t][i]);
   fillPointSet(untrustedData_, flagged);
 }

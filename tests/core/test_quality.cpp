@@ -107,3 +107,15 @@ TEST(Quality, AFoldedMeasuredLatticeIsFlagged) {
   EXPECT_NE(fieldcal_quality(nullptr, in, &outside, &det, &fold), 0);
   fieldcal_close(h);
 }
+
+TEST(Quality, TrustedMeansInsideTheHullAndNotInAFold) {
+  ReadingQuality q;
+  EXPECT_TRUE(q.trusted());
+  q.outsideDistance = 1e-9;
+  EXPECT_FALSE(q.trusted());
+  q.outsideDistance = 0.0;
+  q.fold = true;
+  EXPECT_FALSE(q.trusted());
+  q.outsideDistance = 2.0;
+  EXPECT_FALSE(q.trusted());
+}

@@ -70,7 +70,7 @@ std::string MessageCorrector::correctMatrix(unsigned char* m, const ActiveCalibr
     for (int r = 0; r < 3; ++r) putFloat(m + 4 * (3 * c + r), float(Rc(r, c)));
   for (int k = 0; k < 3; ++k) putFloat(m + 4 * (9 + k), float(out[k] / toCal));
   const ReadingQuality q = cal.trust.assess(p);
-  flag.untrusted = q.outsideDistance > 0 || q.fold;
+  flag.untrusted = !q.trusted();
   flag.outside = q.outsideDistance / toCal;
   flag.fold = q.fold;
   return {};
@@ -112,7 +112,7 @@ std::string MessageCorrector::correctPosition(unsigned char* body, std::size_t s
   }
   for (int k = 0; k < 3; ++k) putFloat(body + 4 * k, float(out[k] / toCal));
   const ReadingQuality rq = cal.trust.assess(p);
-  flag.untrusted = rq.outsideDistance > 0 || rq.fold;
+  flag.untrusted = !rq.trusted();
   flag.outside = rq.outsideDistance / toCal;
   flag.fold = rq.fold;
   return {};

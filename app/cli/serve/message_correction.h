@@ -35,7 +35,7 @@ bool isPoseType(const std::string& type);
 // element's name).
 struct ReadingFlag {
   std::string device;
-  bool untrusted = false;  // outsideDistance > 0 or fold, as `correct --quality`
+  bool untrusted = false;  // !ReadingQuality::trusted(): outside the hull or in a fold
   double outside = 0.0;    // wire units
   bool fold = false;
 };

@@ -25,6 +25,11 @@ struct ReadingQuality {
   /// The correction is not locally one-to-one: det <= kFoldMinDet (near singular or
   /// flipped) or det >= kFoldMaxDet (the measured lattice is squeezed to a fold).
   bool fold = false;
+
+  /// Whether the correction at the reading can be trusted: not outside the nodes' hull
+  /// (outsideDistance > 0) and not in a fold. The one rule behind serve's flags and the
+  /// app's red readings.
+  bool trusted() const noexcept { return !(outsideDistance > 0.0 || fold); }
 };
 
 /// Jacobian determinants at or below this flag a fold (near singular or flipped).
