@@ -88,10 +88,7 @@ bool parseBakeArgs(int argc, char** argv, BakeArgs& a) {
   if (!(a.step > 0)) throw UsageError("--step must be positive (got '" + *step + "')");
   if (!output || output->empty()) throw UsageError("missing -o OUT");
   a.output = *output;
-  if (units) {
-    a.units = parseUnit(*units);
-    if (!a.units) throw UsageError("--units must be mm, cm, m, in or ft (got '" + *units + "')");
-  }
+  a.units = unitOption("units", units);
   a.margin = numberOption("margin", margin).value_or(0.0);
   if (!(a.margin >= 0)) throw UsageError("--margin must be 0 or more");
   if (space) {

@@ -61,10 +61,7 @@ int cmdImport(int argc, char** argv) {
         throw UsageError("two input files are for fcsv only (TRUE.fcsv READINGS.fcsv)");
     }
     import::Options options;
-    if (unitsText) {
-      options.units = parseUnit(*unitsText);
-      if (!options.units) throw UsageError("--units must be mm, cm, m, in or ft (got '" + *unitsText + "')");
-    }
+    options.units = unitOption("units", unitsText);
     for (const std::string& in : inputs)
       if (in == *out) throw UsageError("-o must not be an input file ('" + in + "')");
 

@@ -98,4 +98,11 @@ std::optional<long> integerOption(const std::string& name, const OptionText& val
   return d;
 }
 
+std::optional<Unit> unitOption(const std::string& name, const OptionText& value) {
+  if (!value) return std::nullopt;
+  const std::optional<Unit> u = parseUnit(*value);
+  if (!u) throw UsageError("--" + name + " must be mm, cm, m, in or ft (got '" + *value + "')");
+  return u;
+}
+
 }  // namespace fieldcal::cli

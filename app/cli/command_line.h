@@ -14,6 +14,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "fieldcal/base/units.h"
+
 namespace fieldcal::cli {
 
 // Thrown for a usage mistake; guarded() (cli_common.h) prints it with the subcommand's
@@ -60,5 +62,8 @@ class CommandLine {
 std::optional<double> numberOption(const std::string& name, const OptionText& value);
 // The value as an integer, or UsageError "--name needs an integer, got 'v'".
 std::optional<long> integerOption(const std::string& name, const OptionText& value);
+// The value as a length unit (core's parseUnit: mm, cm, m, in, ft), or UsageError
+// "--name must be mm, cm, m, in or ft (got 'v')" (the --units of bake, import and serve).
+std::optional<Unit> unitOption(const std::string& name, const OptionText& value);
 
 }  // namespace fieldcal::cli

@@ -112,12 +112,7 @@ int cmdServe(int argc, char** argv) {
     if (!listen) throw UsageError("--listen PORT is required");
     const serve::HostPort upstreamAddr = serve::parseHostPort("--connect", *connect);
     const int listenPort = serve::parsePort("--listen", *listen);
-    Unit wireUnit = Unit::Millimetre;
-    if (units) {
-      auto u = parseUnit(*units);
-      if (!u) throw UsageError("--units must be mm, cm, m, in or ft, got '" + *units + "'");
-      wireUnit = *u;
-    }
+    const Unit wireUnit = unitOption("units", units).value_or(Unit::Millimetre);
     if (flagSuffix && (flagSuffix->empty() || flagSuffix->size() >= serve::kDeviceNameSize))
       throw UsageError("--flag-device needs a suffix of 1-19 bytes");
     std::size_t queueLimit = 1000;
