@@ -11,14 +11,17 @@
 
 #include <atomic>
 #include <cerrno>
+#include <chrono>
 #include <condition_variable>
 #include <csignal>
+#include <cstdint>
 #include <cstdio>
-#include <chrono>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <thread>
+
+#include <igtlStatusMessage.h>
 
 #include "calibration_holder.h"
 #include "cli_common.h"
@@ -166,20 +169,20 @@ int cmdServe(int argc, char** argv) {
     };
     std::map<std::string, TrustState> trustOf;
     serve::Upstream upstream(upstreamAddr, kMaxBody, [&](serve::Message&& m) {
-      const serve::Header h = serve::parseHeader(reinterpret_cast<const unsigned char*>(m.bytes.data()));
-      if (!serve::isPoseType(h.type)) {
+      if (!serve::isPoseType(m.header.type)) {
         ++n.passed;
         clients.broadcast(std::make_shared<const serve::Message>(std::move(m)));
         return;
       }
       const std::shared_ptr<const serve::ActiveCalibration> cal = holder.current();  // one for the whole message
-      serve::CorrectionResult r = corrector.correct(m.bytes, *cal);
+      serve::CorrectionResult r = corrector.correct(m.bytes, m.header, *cal);
       if (!r.ok) {
         ++n.dropped;
-        dropLog.note(h.type, h.device, r.reason);
+        dropLog.note(m.header.type, m.header.device, r.reason);
         return;
       }
       ++n.corrected;
+      const std::uint64_t timestamp = m.header.timestamp;  // m goes to the viewers now
       clients.broadcast(std::make_shared<const serve::Message>(std::move(m)));
       for (const serve::ReadingFlag& f : r.flags) {
         TrustState& state = trustOf[f.device];
@@ -187,8 +190,8 @@ int cmdServe(int argc, char** argv) {
         state.untrusted = f.untrusted;
         char text[200];
         if (f.untrusted)
-          std::snprintf(text, sizeof text, "outside the trusted region: %s%.4g %s beyond the snapshot's hull%s",
-                        "", f.outside, unitName(wireUnit), f.fold ? ", the correction folds here" : "");
+          std::snprintf(text, sizeof text, "outside the trusted region: %.4g %s beyond the snapshot's hull%s",
+                        f.outside, unitName(wireUnit), f.fold ? ", the correction folds here" : "");
         else
           std::snprintf(text, sizeof text, "back in the trusted region");
         const auto now = std::chrono::steady_clock::now();
@@ -204,7 +207,9 @@ int cmdServe(int argc, char** argv) {
           ++state.unlogged;
         }
         auto s = std::make_shared<serve::Message>();
-        s->bytes = serve::statusMessage(f.device, h.timestamp, f.untrusted ? 13 : 1,
+        s->bytes = serve::statusMessage(f.device, timestamp,
+                                        f.untrusted ? igtl::StatusMessage::STATUS_NOT_READY
+                                                    : igtl::StatusMessage::STATUS_OK,
                                         f.untrusted ? "fieldcal:untrusted" : "fieldcal:trusted", text);
         s->timed = false;
         ++n.statuses;

@@ -12,11 +12,6 @@
 
 namespace fieldcal::serve {
 
-namespace {
-constexpr std::size_t kTransformSize = 48;  // 12 float32: R column-major, then t
-constexpr std::size_t kElementSize = 70;    // TDATA: name 20, type 1, reserved 1, 48
-}  // namespace
-
 ActiveCalibration::ActiveCalibration(const Calibration& cal, std::string path)
     : unit(cal.unit), corrector(cal.model), trust(corrector), file(std::move(path)) {}
 
@@ -105,10 +100,8 @@ std::string MessageCorrector::correctPosition(unsigned char* body, std::size_t s
     if (!fitsFloat(out[k] / toCal)) return "the corrected position does not fit in float32";
   // The quaternion is unit length (the corrector normalises it): it always fits.
   if (n >= 6) {
-    putFloat(body + 12, float(qo[1]));
-    putFloat(body + 16, float(qo[2]));
-    putFloat(body + 20, float(qo[3]));
-    if (n == 7) putFloat(body + 24, float(qo[0]));
+    for (int k = 1; k <= 3; ++k) putFloat(body + 4 * (2 + k), float(qo[k]));  // f[3..5]
+    if (n == 7) putFloat(body + 4 * 6, float(qo[0]));                         // f[6]
   }
   for (int k = 0; k < 3; ++k) putFloat(body + 4 * k, float(out[k] / toCal));
   const ReadingQuality rq = cal.trust.assess(p);
@@ -118,10 +111,9 @@ std::string MessageCorrector::correctPosition(unsigned char* body, std::size_t s
   return {};
 }
 
-CorrectionResult MessageCorrector::correct(std::string& message, const ActiveCalibration& cal) const {
+CorrectionResult MessageCorrector::correct(std::string& message, const Header& h, const ActiveCalibration& cal) const {
   CorrectionResult res;
   auto* raw = reinterpret_cast<unsigned char*>(message.data());
-  const Header h = parseHeader(raw);
   if (h.version != 1 && h.version != 2) {
     res.reason = "header version " + std::to_string(h.version) + " (versions 1 and 2 are corrected)";
     return res;
@@ -133,7 +125,7 @@ CorrectionResult MessageCorrector::correct(std::string& message, const ActiveCal
     return res;
   }
   // Version 2 (OpenIGTLink 3): extended header (its size first, then the metadata
-  // header's size and the metadata's size), content, metadata header, metadata.
+  // header's size and the metadata's size), content, metadata header, metadata (wire.h).
   unsigned char* body = whole;
   std::size_t size = wholeSize;
   if (h.version == 2) {
@@ -142,12 +134,12 @@ CorrectionResult MessageCorrector::correct(std::string& message, const ActiveCal
       for (int i = 0; i < bytes; ++i) v = (v << 8) | whole[at + std::size_t(i)];
       return v;
     };
-    if (wholeSize < 12) {
+    if (wholeSize < kExtendedHeaderMinSize) {
       res.reason = "version 2 body shorter than its extended header";
       return res;
     }
     const std::uint64_t ext = be(0, 2), metaHeader = be(2, 2), meta = be(4, 4);
-    if (ext < 12 || ext + metaHeader + meta > wholeSize) {
+    if (ext < kExtendedHeaderMinSize || ext + metaHeader + meta > wholeSize) {
       res.reason = "version 2 extended header does not fit the body";
       return res;
     }
@@ -156,7 +148,8 @@ CorrectionResult MessageCorrector::correct(std::string& message, const ActiveCal
   }
   if (h.type == "TRANSFORM") {
     if (size != kTransformSize) {
-      res.reason = "TRANSFORM body of " + std::to_string(size) + " bytes (expected 48)";
+      res.reason = "TRANSFORM body of " + std::to_string(size) + " bytes (expected " +
+                   std::to_string(kTransformSize) + ")";
       return res;
     }
     ReadingFlag flag;
@@ -165,11 +158,13 @@ CorrectionResult MessageCorrector::correct(std::string& message, const ActiveCal
       res.reason = why;
       return res;
     }
-    if (flag.untrusted && !suffix_.empty()) putName(raw + 14, kDeviceNameSize, flaggedName(h.device));
+    if (flag.untrusted && !suffix_.empty()) putName(raw + kDeviceNameOffset, kDeviceNameSize, flaggedName(h.device));
     res.flags.push_back(flag);
   } else if (h.type == "POSITION") {
-    if (size != 12 && size != 24 && size != 28) {
-      res.reason = "POSITION body of " + std::to_string(size) + " bytes (expected 12, 24 or 28)";
+    if (size != kPositionOnlySize && size != kPositionQuat3Size && size != kPositionSize) {
+      res.reason = "POSITION body of " + std::to_string(size) + " bytes (expected " +
+                   std::to_string(kPositionOnlySize) + ", " + std::to_string(kPositionQuat3Size) + " or " +
+                   std::to_string(kPositionSize) + ")";
       return res;
     }
     ReadingFlag flag;
@@ -178,18 +173,19 @@ CorrectionResult MessageCorrector::correct(std::string& message, const ActiveCal
       res.reason = why;
       return res;
     }
-    if (flag.untrusted && !suffix_.empty()) putName(raw + 14, kDeviceNameSize, flaggedName(h.device));
+    if (flag.untrusted && !suffix_.empty()) putName(raw + kDeviceNameOffset, kDeviceNameSize, flaggedName(h.device));
     res.flags.push_back(flag);
   } else if (h.type == "TDATA") {
-    if (size % kElementSize != 0) {
-      res.reason = "TDATA body of " + std::to_string(size) + " bytes (not a multiple of 70)";
+    if (size % kTdataElementSize != 0) {
+      res.reason = "TDATA body of " + std::to_string(size) + " bytes (not a multiple of " +
+                   std::to_string(kTdataElementSize) + ")";
       return res;
     }
-    for (std::size_t e = 0; e < size / kElementSize; ++e) {
-      unsigned char* el = body + e * kElementSize;
+    for (std::size_t e = 0; e < size / kTdataElementSize; ++e) {
+      unsigned char* el = body + e * kTdataElementSize;
       ReadingFlag flag;
       flag.device = getName(el, kDeviceNameSize);
-      if (const std::string why = correctMatrix(el + 22, cal, flag); !why.empty()) {
+      if (const std::string why = correctMatrix(el + kTdataMatrixOffset, cal, flag); !why.empty()) {
         res.reason = why + " in element '" + flag.device + "'";
         res.flags.clear();
         return res;  // the message is refused whole (the caller drops it)

@@ -15,6 +15,7 @@
 #include "fieldcal/io/calibration.h"
 #include "fieldcal/quality/reading_quality.h"
 #include "fieldcal/runtime/corrector.h"
+#include "wire.h"
 
 namespace fieldcal::serve {
 
@@ -52,8 +53,9 @@ class MessageCorrector {
   // `flagSuffix`: when not empty, appended to the device (or element) name of every
   // reading outside the trusted region.
   MessageCorrector(Unit wireUnit, std::string flagSuffix);
-  // Corrects `message` (header + body) of a pose type in place.
-  CorrectionResult correct(std::string& message, const ActiveCalibration& cal) const;
+  // Corrects `message` (header + body) of a pose type in place; `header` is its header,
+  // decoded (Message::header).
+  CorrectionResult correct(std::string& message, const Header& header, const ActiveCalibration& cal) const;
 
  private:
   // Each corrects one reading in place and returns "", or leaves it and returns why not.

@@ -165,11 +165,12 @@ bool recvAll(int fd, void* data, std::size_t size) {
 ReadStatus readMessage(int fd, Message& out, std::size_t maxBody) {
   unsigned char header[kHeaderSize];
   if (!recvAll(fd, header, kHeaderSize)) return ReadStatus::Closed;
-  const Header h = parseHeader(header);
-  if (h.bodySize > maxBody) return ReadStatus::TooLarge;
-  out.bytes.resize(kHeaderSize + h.bodySize);
+  out.header = parseHeader(header);
+  const std::uint64_t bodySize = out.header.bodySize;
+  if (bodySize > maxBody) return ReadStatus::TooLarge;
+  out.bytes.resize(kHeaderSize + bodySize);
   std::memcpy(out.bytes.data(), header, kHeaderSize);
-  if (h.bodySize > 0 && !recvAll(fd, out.bytes.data() + kHeaderSize, h.bodySize)) return ReadStatus::Closed;
+  if (bodySize > 0 && !recvAll(fd, out.bytes.data() + kHeaderSize, bodySize)) return ReadStatus::Closed;
   out.readAt = Clock::now();
   return ReadStatus::Ok;
 }

@@ -31,7 +31,8 @@ bool sendAll(int fd, const void* data, std::size_t size);
 bool recvAll(int fd, void* data, std::size_t size);
 
 enum class ReadStatus { Ok, Closed, TooLarge };
-// Reads one message (header, then body of the header's size). Closed: EOF or an error
+// Reads one message (header, then body of the header's size), with its header decoded
+// into out.header: the one parse of a message's header in serve. Closed: EOF or an error
 // (shutdown() from another thread ends it too); TooLarge: the header claims a body over
 // `maxBody` (the stream cannot be trusted after it).
 ReadStatus readMessage(int fd, Message& out, std::size_t maxBody);

@@ -1,16 +1,40 @@
 #include "wire.h"
 
+#include <cstddef>
 #include <cstring>
 
 #include <igtlStatusMessage.h>
 #include <igtl_header.h>
+#include <igtl_position.h>
+#include <igtl_tdata.h>
+#include <igtl_transform.h>
 #include <igtl_util.h>
 
 namespace fieldcal::serve {
 
+// wire.h's layout is the library's.
+static_assert(sizeof(igtl_header) == kHeaderSize, "packed OpenIGTLink header");
+static_assert(offsetof(igtl_header, name) == kTypeNameOffset && sizeof(igtl_header::name) == kTypeNameSize);
+static_assert(offsetof(igtl_header, device_name) == kDeviceNameOffset &&
+              sizeof(igtl_header::device_name) == kDeviceNameSize);
+static_assert(offsetof(igtl_header, timestamp) == kTimestampOffset);
+static_assert(offsetof(igtl_header, crc) == kCrcOffset);
+static_assert(IGTL_TRANSFORM_SIZE == kTransformSize);
+static_assert(IGTL_POSITION_MESSAGE_POSITON_ONLY_SIZE == kPositionOnlySize &&
+              IGTL_POSITION_MESSAGE_WITH_QUATERNION3_SIZE == kPositionQuat3Size &&
+              IGTL_POSITION_MESSAGE_DEFAULT_SIZE == kPositionSize);
+static_assert(sizeof(igtl_tdata_element) == kTdataElementSize && IGTL_TDATA_ELEMENT_SIZE == kTdataElementSize);
+static_assert(offsetof(igtl_tdata_element, transform) == kTdataMatrixOffset && IGTL_TDATA_LEN_NAME == kDeviceNameSize);
+
+namespace {
+// Writes v big-endian into the 8 bytes at p.
+void putUint64(unsigned char* p, std::uint64_t v) {
+  for (int i = 0; i < 8; ++i) p[i] = static_cast<unsigned char>(v >> (56 - 8 * i));
+}
+}  // namespace
+
 Header parseHeader(const unsigned char* raw) {
   igtl_header h;
-  static_assert(sizeof(igtl_header) == kHeaderSize, "packed OpenIGTLink header");
   std::memcpy(&h, raw, kHeaderSize);
   igtl_header_convert_byte_order(&h);
   Header out;
@@ -30,8 +54,7 @@ std::uint64_t bodyCrc(const unsigned char* body, std::size_t size) {
 
 void refreshCrc(std::string& message) {
   auto* raw = reinterpret_cast<unsigned char*>(message.data());
-  std::uint64_t crc = bodyCrc(raw + kHeaderSize, message.size() - kHeaderSize);
-  for (int i = 0; i < 8; ++i) raw[kCrcOffset + std::size_t(i)] = static_cast<unsigned char>(crc >> (56 - 8 * i));
+  putUint64(raw + kCrcOffset, bodyCrc(raw + kHeaderSize, message.size() - kHeaderSize));
 }
 
 void putName(unsigned char* field, std::size_t size, const std::string& name) {
@@ -74,7 +97,7 @@ std::string statusMessage(const std::string& device, std::uint64_t timestamp, in
   // The same timestamp as the pose that caused it (set in the header, then the CRC is
   // unchanged: it covers the body only).
   auto* raw = reinterpret_cast<unsigned char*>(bytes.data());
-  for (int i = 0; i < 8; ++i) raw[34 + std::size_t(i)] = static_cast<unsigned char>(timestamp >> (56 - 8 * i));
+  putUint64(raw + kTimestampOffset, timestamp);
   return bytes;
 }
 

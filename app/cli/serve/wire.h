@@ -13,18 +13,34 @@ namespace fieldcal::serve {
 
 using Clock = std::chrono::steady_clock;
 
-inline constexpr std::size_t kHeaderSize = 58;   // IGTL_HEADER_SIZE
-inline constexpr std::size_t kDeviceNameSize = 20;
+// The 58-byte header: version (2 bytes), type name, device name, timestamp (8), body size
+// (8), CRC-64 of the body (8), big-endian (igtl_header; wire.cpp checks the offsets).
+inline constexpr std::size_t kHeaderSize = 58;  // IGTL_HEADER_SIZE
 inline constexpr std::size_t kTypeNameSize = 12;
-inline constexpr std::size_t kCrcOffset = 50;    // version 2 + type 12 + name 20 + time 8 + size 8
+inline constexpr std::size_t kDeviceNameSize = 20;
+inline constexpr std::size_t kTypeNameOffset = 2;
+inline constexpr std::size_t kDeviceNameOffset = kTypeNameOffset + kTypeNameSize;     // 14
+inline constexpr std::size_t kTimestampOffset = kDeviceNameOffset + kDeviceNameSize;  // 34
+inline constexpr std::size_t kCrcOffset = kTimestampOffset + 8 + 8;                   // 50
 
-// A message as read from a socket: header + body bytes, and when its last byte was read.
-struct Message {
-  std::string bytes;
-  Clock::time_point readAt{};
-  bool timed = true;  // false for messages serve makes itself (STATUS flags)
-};
+// Version 2 of the header (OpenIGTLink 3): the body starts with an extended header of at
+// least 12 bytes (its size (2), the metadata header's size (2), the metadata's size (4),
+// a message id (4)); the metadata header and the metadata follow the content.
+inline constexpr std::size_t kExtendedHeaderMinSize = 12;
 
+// The bodies serve corrects (content part, big-endian float32).
+// TRANSFORM: 12 float32, the rotation column-major, then the translation.
+inline constexpr std::size_t kTransformSize = 48;  // IGTL_TRANSFORM_SIZE
+// POSITION: x, y, z; then the quaternion's ox, oy, oz; then its w (IGTL_POSITION_MESSAGE_*).
+inline constexpr std::size_t kPositionOnlySize = 12;   // the position alone
+inline constexpr std::size_t kPositionQuat3Size = 24;  // w implied (>= 0)
+inline constexpr std::size_t kPositionSize = 28;       // the default: all seven
+// TDATA: elements of a name (kDeviceNameSize bytes), a type byte, a reserved byte, then a
+// TRANSFORM's 12 float32 (igtl_tdata_element).
+inline constexpr std::size_t kTdataElementSize = 70;  // IGTL_TDATA_ELEMENT_SIZE
+inline constexpr std::size_t kTdataMatrixOffset = kDeviceNameSize + 2;  // 22
+
+// The header of a message, decoded.
 struct Header {
   std::uint16_t version = 0;
   std::string type;    // "TRANSFORM", ... (without trailing NULs)
@@ -32,6 +48,16 @@ struct Header {
   std::uint64_t timestamp = 0;
   std::uint64_t bodySize = 0;
   std::uint64_t crc = 0;
+};
+
+// A message as read from a socket: header + body bytes, its header decoded once
+// (readMessage; as it arrived: correcting may rename the device in `bytes`), and when its
+// last byte was read.
+struct Message {
+  std::string bytes;
+  Header header;  // default for messages serve makes itself
+  Clock::time_point readAt{};
+  bool timed = true;  // false for messages serve makes itself (STATUS flags)
 };
 
 // Decodes the first kHeaderSize bytes (igtl_header_convert_byte_order).
