@@ -31,6 +31,13 @@ namespace {
 bool fitsFloat(double v) { return std::isfinite(v) && std::abs(v) <= double(std::numeric_limits<float>::max()); }
 
 std::string refusal(const ReadingCheck& c) { return readingProblemText(c.problem); }
+
+// The trust of a corrected reading; the outside distance back in wire units.
+void setFlag(const ReadingQuality& q, double toCal, ReadingFlag& flag) {
+  flag.untrusted = !q.trusted();
+  flag.outside = q.outsideDistance / toCal;
+  flag.fold = q.fold;
+}
 }  // namespace
 
 // TRANSFORM matrix (also a TDATA element's): the position as Corrector::correctPose, the
@@ -64,10 +71,7 @@ std::string MessageCorrector::correctMatrix(unsigned char* m, const ActiveCalibr
   for (int c = 0; c < 3; ++c)
     for (int r = 0; r < 3; ++r) putFloat(m + 4 * (3 * c + r), float(Rc(r, c)));
   for (int k = 0; k < 3; ++k) putFloat(m + 4 * (9 + k), float(out[k] / toCal));
-  const ReadingQuality q = cal.trust.assess(p);
-  flag.untrusted = !q.trusted();
-  flag.outside = q.outsideDistance / toCal;
-  flag.fold = q.fold;
+  setFlag(cal.trust.assess(p), toCal, flag);
   return {};
 }
 
@@ -104,10 +108,7 @@ std::string MessageCorrector::correctPosition(unsigned char* body, std::size_t s
     if (n == 7) putFloat(body + 4 * 6, float(qo[0]));                         // f[6]
   }
   for (int k = 0; k < 3; ++k) putFloat(body + 4 * k, float(out[k] / toCal));
-  const ReadingQuality rq = cal.trust.assess(p);
-  flag.untrusted = !rq.trusted();
-  flag.outside = rq.outsideDistance / toCal;
-  flag.fold = rq.fold;
+  setFlag(cal.trust.assess(p), toCal, flag);
   return {};
 }
 
@@ -146,22 +147,14 @@ CorrectionResult MessageCorrector::correct(std::string& message, const Header& h
     body = whole + ext;
     size = wholeSize - std::size_t(ext + metaHeader + meta);
   }
-  if (h.type == "TRANSFORM") {
-    if (size != kTransformSize) {
+  if (h.type == "TRANSFORM" || h.type == "POSITION") {  // one reading, named in the header
+    const bool matrix = h.type == "TRANSFORM";
+    if (matrix && size != kTransformSize) {
       res.reason = "TRANSFORM body of " + std::to_string(size) + " bytes (expected " +
                    std::to_string(kTransformSize) + ")";
       return res;
     }
-    ReadingFlag flag;
-    flag.device = h.device;
-    if (const std::string why = correctMatrix(body, cal, flag); !why.empty()) {
-      res.reason = why;
-      return res;
-    }
-    if (flag.untrusted && !suffix_.empty()) putName(raw + kDeviceNameOffset, kDeviceNameSize, flaggedName(h.device));
-    res.flags.push_back(flag);
-  } else if (h.type == "POSITION") {
-    if (size != kPositionOnlySize && size != kPositionQuat3Size && size != kPositionSize) {
+    if (!matrix && size != kPositionOnlySize && size != kPositionQuat3Size && size != kPositionSize) {
       res.reason = "POSITION body of " + std::to_string(size) + " bytes (expected " +
                    std::to_string(kPositionOnlySize) + ", " + std::to_string(kPositionQuat3Size) + " or " +
                    std::to_string(kPositionSize) + ")";
@@ -169,7 +162,8 @@ CorrectionResult MessageCorrector::correct(std::string& message, const Header& h
     }
     ReadingFlag flag;
     flag.device = h.device;
-    if (const std::string why = correctPosition(body, size, cal, flag); !why.empty()) {
+    if (const std::string why = matrix ? correctMatrix(body, cal, flag) : correctPosition(body, size, cal, flag);
+        !why.empty()) {
       res.reason = why;
       return res;
     }
