@@ -34,7 +34,9 @@ add_library(fieldcal_objects OBJECT
   src/io/snapshot_problem.cpp
   src/io/tracks.cpp
   src/io/calibration.cpp
+  src/io/calibration_json_guard.cpp
   src/io/calibration_reader.cpp
+  src/io/calibration_checks.cpp
   # quality/: where to trust a correction, how straight tracks come out, two snapshots
   src/quality/reading_quality.cpp
   src/quality/evaluate.cpp
