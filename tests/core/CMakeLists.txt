@@ -7,6 +7,7 @@ add_executable(fieldcal_core_tests
   test_corrector.cpp
   test_calibration.cpp
   test_calibration_keys.cpp
+  test_enum_names.cpp
   test_r2_select.cpp
   test_free_parameter.cpp
   test_model_select.cpp

@@ -14,20 +14,8 @@
 
 namespace fieldcal::bake {
 
-const char* formatName(Format format) {
-  switch (format) {
-    case Format::Covise: return "covise";
-    case Format::VrJuggler: return "vrjuggler";
-    case Format::Mha: return "mha";
-  }
-  return "?";
-}
-
-std::optional<Format> parseFormat(std::string_view text) {
-  for (Format f : {Format::Covise, Format::VrJuggler, Format::Mha})
-    if (text == formatName(f)) return f;
-  return std::nullopt;
-}
+const char* formatName(Format format) { return nameOf(kFormatNames, format, "?"); }
+std::optional<Format> parseFormat(std::string_view text) { return parseName(kFormatNames, text); }
 
 namespace {
 Box boundsOf(const std::vector<Eigen::Vector3d>& points, const Frame& frame) {

@@ -3,6 +3,8 @@
 #include <cctype>
 #include <string>
 
+#include "fieldcal/base/unit_names.h"
+
 namespace fieldcal {
 
 std::optional<Unit> parseUnit(std::string_view text) {
@@ -10,24 +12,10 @@ std::optional<Unit> parseUnit(std::string_view text) {
   for (char c : text)
     if (!std::isspace(static_cast<unsigned char>(c)))
       s += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (s == "mm") return Unit::Millimetre;
-  if (s == "cm") return Unit::Centimetre;
-  if (s == "m") return Unit::Metre;
-  if (s == "in" || s == "inch") return Unit::Inch;
-  if (s == "ft" || s == "foot" || s == "feet") return Unit::Foot;
-  return std::nullopt;
+  return parseName(kUnitNames, s);
 }
 
-const char* unitName(Unit unit) {
-  switch (unit) {
-    case Unit::Millimetre: return "mm";
-    case Unit::Centimetre: return "cm";
-    case Unit::Metre: return "m";
-    case Unit::Inch: return "in";
-    case Unit::Foot: return "ft";
-  }
-  return "cm";
-}
+const char* unitName(Unit unit) { return nameOf(kUnitNames, unit, "cm"); }
 
 double unitInMetres(Unit unit) {
   switch (unit) {

@@ -24,6 +24,7 @@
 
 #include "fieldcal/base/errors.h"
 #include "fieldcal/base/io_util.h"
+#include "fieldcal/base/unit_names.h"
 #include "fieldcal/import/import.h"
 #include "fieldcal/import/text_util.h"
 
@@ -98,7 +99,7 @@ Result importCovise(std::string_view text, const std::string& source, const Opti
         fileUnit = parseUnit(value);
         if (!fileUnit)
           throw InputError(source, line.number, 0,
-                           "unknown units '" + std::string(value) + "' (mm, cm, m, in, ft)");
+                           "unknown units '" + std::string(value) + "' (" + namesList(kUnitNames, ", ") + ")");
         unitLine = line.number;
       } else {
         ++comments;

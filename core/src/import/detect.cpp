@@ -9,20 +9,8 @@
 
 namespace fieldcal::import {
 
-const char* formatName(Format format) {
-  switch (format) {
-    case Format::VrJuggler: return "vrjuggler";
-    case Format::Covise: return "covise";
-    case Format::Fcsv: return "fcsv";
-  }
-  return "?";
-}
-
-std::optional<Format> parseFormat(std::string_view text) {
-  for (Format f : {Format::VrJuggler, Format::Covise, Format::Fcsv})
-    if (text == formatName(f)) return f;
-  return std::nullopt;
-}
+const char* formatName(Format format) { return nameOf(kFormatNames, format, "?"); }
+std::optional<Format> parseFormat(std::string_view text) { return parseName(kFormatNames, text); }
 
 std::optional<Format> detectFormat(std::string_view text) {
   for (const TextLine& line : splitLines(text)) {

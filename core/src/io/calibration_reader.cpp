@@ -17,6 +17,7 @@
 #include "fieldcal/base/io_util.h"
 #include "fieldcal/base/rotation.h"
 #include "fieldcal/model/local_fit.h"
+#include "fieldcal/model/model_names.h"
 #include "io/calibration_reader.h"
 #include "io/local_calibration.h"
 #include "model/model_spec_json.h"
@@ -63,7 +64,7 @@ void readModelParts(const Reader& rd, const json& j, Calibration& c) {
   const json& poly = rd.member(j, "polynomial");
   if (!poly.is_object()) rd.fail("'polynomial' must be an object");
   auto degree = parsePoly(rd.string(rd.member(poly, "degree", "polynomial."), "polynomial.degree"));
-  if (!degree) rd.fail("'polynomial.degree' must be none, constant or linear");
+  if (!degree) rd.fail("'polynomial.degree' must be " + namesList(kPolyTailNames, ", ", " or "));
   m.poly = *degree;
   const json& pc = rd.member(poly, "coefficients", "polynomial.");
   if (!pc.is_array() || pc.size() != 4) rd.fail("'polynomial.coefficients' must be 4 arrays of 3 numbers");
@@ -210,7 +211,7 @@ void readModelForm(const Reader& rd, const json& j, Model& m) {
   // displacement alone; anything else in it was not written by fieldcal.
   if (auto f = j.find("model_form"); f != j.end()) {
     auto form = parseModelForm(rd.string(*f, "model_form"));
-    if (!form) rd.fail("'model_form' must be interpolant, none, rigid or affine");
+    if (!form) rd.fail("'model_form' must be " + namesList(kModelFormNames, ", ", " or "));
     m.form = *form;
   }
   if (m.form != ModelForm::Interpolant) {

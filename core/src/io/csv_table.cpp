@@ -12,6 +12,7 @@
 
 #include "fieldcal/base/errors.h"
 #include "fieldcal/base/io_util.h"
+#include "fieldcal/base/unit_names.h"
 
 namespace fieldcal {
 namespace {
@@ -147,7 +148,7 @@ std::optional<Unit> csvUnitsComment(const CsvComment& c, const std::string& sour
   auto u = parseUnit(c.value);
   if (!u)
     throw InputError(source, c.line, c.valueColumn,
-                     "unknown units '" + c.value + "' (expected mm, cm, m, in or ft)");
+                     "unknown units '" + c.value + "' (expected " + namesList(kUnitNames, ", ", " or ") + ")");
   return u;
 }
 

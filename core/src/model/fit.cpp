@@ -21,46 +21,6 @@
 
 namespace fieldcal {
 
-const char* targetName(Target t) { return t == Target::Position ? "position" : "displacement"; }
-
-std::optional<Target> parseTarget(std::string_view s) {
-  if (s == "position") return Target::Position;
-  if (s == "displacement") return Target::Displacement;
-  return std::nullopt;
-}
-
-const char* polyName(PolyTail p) {
-  switch (p) {
-    case PolyTail::None: return "none";
-    case PolyTail::Constant: return "constant";
-    case PolyTail::Linear: return "linear";
-  }
-  return "none";
-}
-
-std::optional<PolyTail> parsePoly(std::string_view s) {
-  if (s == "none") return PolyTail::None;
-  if (s == "constant") return PolyTail::Constant;
-  if (s == "linear") return PolyTail::Linear;
-  return std::nullopt;
-}
-
-const char* modelFormName(ModelForm f) {
-  switch (f) {
-    case ModelForm::Interpolant: return "interpolant";
-    case ModelForm::None: return "none";
-    case ModelForm::Rigid: return "rigid";
-    case ModelForm::Affine: return "affine";
-  }
-  return "interpolant";
-}
-
-std::optional<ModelForm> parseModelForm(std::string_view s) {
-  for (ModelForm f : {ModelForm::Interpolant, ModelForm::None, ModelForm::Rigid, ModelForm::Affine})
-    if (s == modelFormName(f)) return f;
-  return std::nullopt;
-}
-
 int polyTermCount(PolyTail p) { return p == PolyTail::None ? 0 : p == PolyTail::Constant ? 1 : 4; }
 
 std::optional<std::pair<std::size_t, std::size_t>> findCoincidentPoints(

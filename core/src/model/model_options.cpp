@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "fieldcal/base/io_util.h"
+#include "fieldcal/model/model_names.h"
 
 namespace fieldcal {
 
@@ -66,7 +67,7 @@ void applyForm(const ModelOptions& o, ModelSpec& s) {
     return;
   }
   const std::optional<ModelForm> form = parseModelForm(*o.model);
-  if (!form) throw Refusal("invalid --model '" + *o.model + "' (expected auto, interpolant, none, rigid or affine)");
+  if (!form) throw Refusal("invalid --model '" + *o.model + "' (expected auto, " + namesList(kModelFormNames, ", ", " or ") + ")");
   s.form.fix(*form);
   if (!isSimple(*form)) return;
   s.kernel = d.kernel;
@@ -79,7 +80,7 @@ void applyForm(const ModelOptions& o, ModelSpec& s) {
 void applyTarget(const ModelOptions& o, ModelSpec& s) {
   if (!o.target) return;
   const std::optional<Target> t = parseTarget(*o.target);
-  if (!t) throw Refusal("invalid --target '" + *o.target + "' (expected position or displacement)");
+  if (!t) throw Refusal("invalid --target '" + *o.target + "' (expected " + namesList(kTargetNames, ", ", " or ") + ")");
   s.target.fix(*t);
 }
 
@@ -88,7 +89,7 @@ void applyTail(const ModelOptions& o, ModelSpec& s) {
   if (!o.poly) return;
   const bool plane = *o.poly == "plane";
   const std::optional<PolyTail> p = plane ? std::optional<PolyTail>(PolyTail::Linear) : parsePoly(*o.poly);
-  if (!p) throw Refusal("invalid --poly '" + *o.poly + "' (expected none, constant, linear or plane)");
+  if (!p) throw Refusal("invalid --poly '" + *o.poly + "' (expected " + namesList(kPolyTailNames, ", ") + " or plane)");
   s.tail.fix(*p);
   s.tailInPlane = plane;
 }

@@ -5,54 +5,10 @@
 
 #include "fieldcal/base/errors.h"
 #include "fieldcal/base/io_util.h"
+#include "fieldcal/model/model_names.h"
 #include "model/model_spec_json.h"
 
 namespace fieldcal {
-
-const char* r2MethodName(R2Method m) {
-  switch (m) {
-    case R2Method::Fixed: return "fixed";
-    case R2Method::Franke: return "franke";
-    case R2Method::Loocv: return "loocv";
-    case R2Method::Tracks: return "tracks";
-    case R2Method::Auto: return "auto";
-  }
-  return "fixed";
-}
-
-std::optional<R2Method> parseR2Method(std::string_view s) {
-  if (s == "franke") return R2Method::Franke;
-  if (s == "loocv") return R2Method::Loocv;
-  if (s == "tracks") return R2Method::Tracks;
-  if (s == "auto") return R2Method::Auto;
-  return std::nullopt;
-}
-
-
-const char* partOriginName(PartOrigin o) {
-  switch (o) {
-    case PartOrigin::User: return "user";
-    case PartOrigin::Default: return "default";
-    case PartOrigin::Chosen: return "chosen";
-  }
-  return "default";
-}
-
-std::optional<PartOrigin> parsePartOrigin(std::string_view s) {
-  for (PartOrigin o : {PartOrigin::User, PartOrigin::Default, PartOrigin::Chosen})
-    if (s == partOriginName(o)) return o;
-  return std::nullopt;
-}
-
-const char* selectionRuleName(SelectionRule rule) {
-  return rule == SelectionRule::Minimum ? "minimum" : "one_standard_error";
-}
-
-std::optional<SelectionRule> parseSelectionRule(std::string_view text) {
-  if (text == "minimum" || text == "min") return SelectionRule::Minimum;
-  if (text == "one_standard_error" || text == "1se") return SelectionRule::OneStandardError;
-  return std::nullopt;
-}
 
 FitOptions ModelSpec::fitOptions() const {
   FitOptions o;
@@ -200,7 +156,7 @@ class SpecReader {
   template <class T>
   void origin(const json& obj, const std::string& field, SpecPart<T>& p) const {
     auto o = parsePartOrigin(text(obj, "origin", field));
-    if (!o) fail(field + ".origin", "must be user, default or chosen");
+    if (!o) fail(field + ".origin", "must be " + namesList(kPartOriginNames, ", ", " or "));
     p.origin = *o;
     p.criterion = text(obj, "criterion", field);
     if (p.criterion.size() > 64) fail(field + ".criterion", "is too long");
@@ -208,11 +164,11 @@ class SpecReader {
   const json& root() const { return root_; }
   // A part whose value is a name: `parse` turns it into the value, or nullopt.
   template <class T, class Parse>
-  const json& namedPart(const json& root, const std::string& field, Parse&& parse, const char* expected,
+  const json& namedPart(const json& root, const std::string& field, Parse&& parse, const std::string& expected,
                         SpecPart<T>& part) const {
     const json& p = member(root, field, "");
     auto v = parse(text(p, "value", field));
-    if (!v) fail(field + ".value", std::string("must be ") + expected);
+    if (!v) fail(field + ".value", "must be " + expected);
     part.value = *v;
     origin(p, field, part);
     return p;
@@ -228,7 +184,7 @@ ModelSpec modelSpecFromJson(const json& j, const std::string& source) {
   SpecReader rd(j, source);
   if (!j.is_object()) rd.fail("", "must be an object");
   ModelSpec s;
-  rd.namedPart(j, "form", parseModelForm, "interpolant, none, rigid or affine", s.form);
+  rd.namedPart(j, "form", parseModelForm, namesList(kModelFormNames, ", ", " or "), s.form);
   {
     const json& p = rd.member(j, "kernel", "");
     const std::string name = rd.text(p, "value", "kernel");
@@ -238,9 +194,9 @@ ModelSpec modelSpecFromJson(const json& j, const std::string& source) {
     s.kernel.value = *k;
     rd.origin(p, "kernel", s.kernel);
   }
-  rd.namedPart(j, "target", parseTarget, "position or displacement", s.target);
+  rd.namedPart(j, "target", parseTarget, namesList(kTargetNames, ", ", " or "), s.target);
   {
-    const json& p = rd.namedPart(j, "tail", parsePoly, "none, constant or linear", s.tail);
+    const json& p = rd.namedPart(j, "tail", parsePoly, namesList(kPolyTailNames, ", ", " or "), s.tail);
     const json& inPlane = rd.member(p, "in_plane", "tail");
     if (!inPlane.is_boolean()) rd.fail("tail.in_plane", "must be true or false");
     s.tailInPlane = inPlane.get<bool>();
@@ -269,7 +225,7 @@ ModelSpec modelSpecFromJson(const json& j, const std::string& source) {
   else if (auto m = parseR2Method(method)) s.method = *m;
   else rd.fail("method", "must be auto, franke, loocv, tracks or fixed");
   auto rule = parseSelectionRule(rd.text(j, "rule", ""));
-  if (!rule) rd.fail("rule", "must be minimum or one_standard_error");
+  if (!rule) rd.fail("rule", "must be " + namesList(kSelectionRuleNames, ", ", " or "));
   s.rule = *rule;
   const json& folds = rd.member(j, "folds", "");
   if (!folds.is_number_integer() || folds.get<long long>() < 0 || folds.get<long long>() > 1000000)

@@ -18,12 +18,16 @@
 
 #include "fieldcal/bake/field.h"
 #include "fieldcal/bake/grid.h"
+#include "fieldcal/base/enum_names.h"
 #include "fieldcal/io/calibration.h"
 
 namespace fieldcal::bake {
 
 /// The table formats.
 enum class Format { Covise, VrJuggler, Mha };
+/// The formats' names, in the order the messages list them.
+inline constexpr NameTable<Format> kFormatNames[] = {
+    {Format::Covise, "covise"}, {Format::VrJuggler, "vrjuggler"}, {Format::Mha, "mha"}};
 /// "covise", "vrjuggler", "mha".
 const char* formatName(Format format);
 /// The format of a name written by formatName; nullopt for anything else.

@@ -12,12 +12,16 @@
 #include <string_view>
 #include <vector>
 
+#include "fieldcal/base/enum_names.h"
 #include "fieldcal/base/units.h"
 #include "fieldcal/io/snapshot.h"
 
 namespace fieldcal::import {
 
 enum class Format { VrJuggler, Covise, Fcsv };
+// The formats' names, in the order the messages list them.
+inline constexpr NameTable<Format> kFormatNames[] = {
+    {Format::VrJuggler, "vrjuggler"}, {Format::Covise, "covise"}, {Format::Fcsv, "fcsv"}};
 
 // "vrjuggler", "covise", "fcsv".
 const char* formatName(Format format);
