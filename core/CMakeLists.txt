@@ -19,6 +19,7 @@ add_library(fieldcal_objects OBJECT
   # model/: kernels, the model and its specification, the fit and its solver
   src/model/kernel.cpp
   src/model/fit.cpp
+  src/model/model_names.cpp
   src/model/model_eval.cpp
   src/model/local_fit.cpp
   src/model/saddle_solver.cpp
@@ -34,7 +35,9 @@ add_library(fieldcal_objects OBJECT
   src/io/snapshot_problem.cpp
   src/io/tracks.cpp
   src/io/calibration.cpp
+  src/io/calibration_json_guard.cpp
   src/io/calibration_reader.cpp
+  src/io/calibration_checks.cpp
   # quality/: where to trust a correction, how straight tracks come out, two snapshots
   src/quality/reading_quality.cpp
   src/quality/evaluate.cpp

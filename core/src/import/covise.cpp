@@ -28,6 +28,7 @@
 
 #include "fieldcal/base/errors.h"
 #include "fieldcal/base/io_util.h"
+#include "fieldcal/base/unit_names.h"
 #include "fieldcal/import/import.h"
 #include "fieldcal/import/text_util.h"
 
@@ -109,7 +110,8 @@ void CoviseParse::unitComment(const TextLine& line) {
   const std::string_view value = trimBlanks(body.substr(6));
   fileUnit = parseUnit(value);
   if (!fileUnit)
-    throw InputError(source, line.number, 0, "unknown units '" + std::string(value) + "' (mm, cm, m, in, ft)");
+    throw InputError(source, line.number, 0,
+                     "unknown units '" + std::string(value) + "' (" + namesList(kUnitNames, ", ") + ")");
   unitLine = line.number;
 }
 
