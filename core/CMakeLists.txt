@@ -19,6 +19,9 @@ add_library(fieldcal_objects OBJECT
   # model/: kernels, the model and its specification, the fit and its solver
   src/model/kernel.cpp
   src/model/fit.cpp
+  src/model/fit_problem.cpp
+  src/model/fit_system.cpp
+  src/model/leave_one_out.cpp
   src/model/model_names.cpp
   src/model/model_eval.cpp
   src/model/local_fit.cpp

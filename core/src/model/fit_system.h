@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "fieldcal/model/fit.h"
+#include "model/saddle_solver.h"
 
 namespace fieldcal::detail {
 
@@ -38,6 +39,14 @@ void assembleSystem(const std::vector<Eigen::Vector3d>& measured, const FitOptio
 // assembleSystem into `matrix` alone (the scale is the same): the solver's refill.
 void refillSystem(const std::vector<Eigen::Vector3d>& measured, const FitOptions& options,
                   const Eigen::Matrix3Xd& tailAxes, Eigen::MatrixXd& matrix);
+
+// The set-up every solve shares: the system of `options` assembled on `measured` (into
+// `storage`'s memory when its size matches: the fit's per-thread workspace) and factorised
+// in place, the refill at hand for the indefinite fallback. `scale`, when given, receives
+// the equilibration D. Throws FitError when the system is not square (never, as built).
+SaddleSolver factoriseSystem(const std::vector<Eigen::Vector3d>& measured, const FitOptions& options,
+                             const Eigen::Matrix3Xd& tailAxes, Eigen::VectorXd* scale,
+                             Eigen::MatrixXd storage = Eigen::MatrixXd());
 
 // The kernel's order of conditional positive definiteness: s * A is positive definite on
 // the vectors orthogonal to the polynomials of degree < order (0: positive definite). It
