@@ -74,7 +74,8 @@ TEST(CalibrationKeys, EveryWrittenKeyIsKnownOrListedAsUnread) {
   LocalFitOptions lo;
   lo.targetBoxNodes = 120;
   const RecommendedFit local =
-      recommendLocalFit(localNodesOf(withOrientations(latticeSnapshot(8, 8, 6, 0.1, 4))), specWith(fixedR2), {}, lo);
+      recommendLocalFit(localNodesOf(makeFitProblem(withOrientations(latticeSnapshot(8, 8, 6, 0.1, 4)))),
+                        specWith(fixedR2), {}, lo);
   ASSERT_TRUE(local.fit.model.local.has_value());
   ASSERT_TRUE(local.fit.model.orientation.has_value());
   calibrations.emplace_back("local model", makeCalibration(local, Unit::Centimetre, provenance));
