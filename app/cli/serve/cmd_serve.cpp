@@ -94,81 +94,195 @@ class DropLog {
  private:
   std::map<std::string, unsigned long long> count_;
 };
+// What the command line asks for.
+struct ServeOptions {
+  std::string calibration;
+  serve::HostPort upstream;
+  int listenPort = 0;
+  Unit wireUnit = Unit::Millimetre;
+  std::string flagSuffix;
+  std::size_t queueLimit = 1000;
+  bool reload = false;
+};
+
+// Returns false for --help (printed).
+bool parseServe(int argc, char** argv, ServeOptions& o) {
+  std::vector<std::string> pos;
+  OptionText connect, listen, units, flagSuffix, queue;
+  CommandLine cl(kUsage);
+  cl.positionals(pos);
+  cl.option("--connect", connect);
+  cl.option("--listen", listen);
+  cl.option("--units", units);
+  cl.option("--flag-device", flagSuffix);
+  cl.option("--queue", queue);
+  cl.flag("--reload", o.reload);
+  if (!cl.parse(argc, argv, kFirstOption)) return false;
+  if (pos.size() != 1) throw UsageError("expected one CAL.json");
+  if (!connect) throw UsageError("--connect HOST:PORT is required");
+  if (!listen) throw UsageError("--listen PORT is required");
+  o.calibration = pos[0];
+  o.upstream = serve::parseHostPort("--connect", *connect);
+  o.listenPort = serve::parsePort("--listen", *listen);
+  o.wireUnit = unitOption("units", units).value_or(Unit::Millimetre);
+  if (flagSuffix && (flagSuffix->empty() || flagSuffix->size() >= serve::kDeviceNameSize))
+    throw UsageError("--flag-device needs a suffix of 1-19 bytes");
+  o.flagSuffix = flagSuffix.value_or("");
+  if (auto q = integerOption("queue", queue)) {
+    if (*q < 1 || *q > 1000000) throw UsageError("--queue must be between 1 and 1000000");
+    o.queueLimit = std::size_t(*q);
+  }
+  return true;
+}
+
+// Per device (upstream thread only): in or out of the trusted region, announced to the
+// viewers by a STATUS message on every change, and logged at most one line per device a
+// second, with the count of the changes it left out (a tool moving along the hull's edge
+// at 100 Hz can change state on every reading).
+class TrustAnnouncer {
+ public:
+  TrustAnnouncer(Unit wireUnit, serve::ClientSet& clients, std::atomic<unsigned long long>& statuses)
+      : wireUnit_(wireUnit), clients_(clients), statuses_(statuses) {}
+
+  void note(const serve::ReadingFlag& f, std::uint64_t timestamp) {
+    TrustState& state = trustOf_[f.device];
+    if (f.untrusted == state.untrusted) return;
+    state.untrusted = f.untrusted;
+    char text[200];
+    if (f.untrusted)
+      std::snprintf(text, sizeof text, "outside the trusted region: %.4g %s beyond the snapshot's hull%s", f.outside,
+                    unitName(wireUnit_), f.fold ? ", the correction folds here" : "");
+    else
+      std::snprintf(text, sizeof text, "back in the trusted region");
+    log(state, f.device, text);
+    auto s = std::make_shared<serve::Message>();
+    s->bytes = serve::statusMessage(f.device, timestamp,
+                                    f.untrusted ? igtl::StatusMessage::STATUS_NOT_READY : igtl::StatusMessage::STATUS_OK,
+                                    f.untrusted ? "fieldcal:untrusted" : "fieldcal:trusted", text);
+    s->timed = false;
+    ++statuses_;
+    clients_.broadcast(s);
+  }
+
+ private:
+  struct TrustState {
+    bool untrusted = false;
+    std::chrono::steady_clock::time_point lastLogged{};
+    unsigned long unlogged = 0;
+  };
+
+  static void log(TrustState& state, const std::string& device, const char* text) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - state.lastLogged < std::chrono::seconds(1)) {
+      ++state.unlogged;
+      return;
+    }
+    if (state.unlogged > 0)
+      serve::logLine("device '%s': %s (%lu more changes of trust in the last second not logged)", device.c_str(), text,
+                     state.unlogged);
+    else
+      serve::logLine("device '%s': %s", device.c_str(), text);
+    state.lastLogged = now;
+    state.unlogged = 0;
+  }
+
+  const Unit wireUnit_;
+  serve::ClientSet& clients_;
+  std::atomic<unsigned long long>& statuses_;
+  std::map<std::string, TrustState> trustOf_;
+};
+
+void printSummary(const Counters& n, const serve::LatencySummary& l, const serve::ClientSet& clients,
+                  const serve::Upstream& upstream, const serve::CalibrationHolder& holder) {
+  std::fprintf(stderr,
+               "fieldcal-cli serve: summary: %llu messages corrected, %llu passed through, %llu dropped "
+               "(uncorrectable poses), %llu trust STATUS sent\n"
+               "fieldcal-cli serve: summary: %llu viewer messages forwarded upstream, %llu not (no upstream); "
+               "%llu viewers dropped as too slow; %llu upstream connections; %u reloads\n"
+               "fieldcal-cli serve: summary: latency (last byte read upstream -> last byte written to a viewer) "
+               "over %zu deliveries: median %.1f us, p99 %.1f us, max %.1f us\n",
+               n.corrected.load(), n.passed.load(), n.dropped.load(), n.statuses.load(), n.up.load(), n.upLost.load(),
+               clients.dropped(), upstream.connections(), holder.reloads(), l.count, l.medianUs, l.p99Us, l.maxUs);
+}
+
+// SIGPIPE ignored (writes use MSG_NOSIGNAL anyway); SIGINT/SIGTERM blocked in every thread
+// (the threads started later inherit the mask) and taken by sigwait in cmdServe.
+sigset_t blockStopSignals() {
+  std::signal(SIGPIPE, SIG_IGN);
+  sigset_t stopSignals;
+  sigemptyset(&stopSignals);
+  sigaddset(&stopSignals, SIGINT);
+  sigaddset(&stopSignals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stopSignals, nullptr);
+  return stopSignals;
+}
+
+// Every reload period, until `stop` is set: the calibration file re-verified if changed.
+class ReloadWatcher {
+ public:
+  ReloadWatcher(serve::CalibrationHolder& holder, bool on) {
+    if (on) thread_ = std::thread([this, &holder] { run(holder); });
+  }
+  ~ReloadWatcher() { stop(); }
+  ReloadWatcher(const ReloadWatcher&) = delete;
+  ReloadWatcher& operator=(const ReloadWatcher&) = delete;
+  void stop() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stopping_ = true;
+    }
+    wake_.notify_all();
+    if (thread_.joinable()) thread_.join();
+  }
+
+ private:
+  void run(serve::CalibrationHolder& holder) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (!wake_.wait_for(lock, std::chrono::milliseconds(500), [&] { return stopping_; })) {
+      lock.unlock();
+      holder.poll();
+      lock.lock();
+    }
+  }
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool stopping_ = false;
+  std::thread thread_;
+};
 }  // namespace
 
 int cmdServe(int argc, char** argv) {
   return guarded("fieldcal-cli serve", kUsage, [&]() -> int {
-    std::vector<std::string> pos;
-    OptionText connect, listen, units, flagSuffix, queue;
-    bool reload = false;
-    CommandLine cl(kUsage);
-    cl.positionals(pos);
-    cl.option("--connect", connect);
-    cl.option("--listen", listen);
-    cl.option("--units", units);
-    cl.option("--flag-device", flagSuffix);
-    cl.option("--queue", queue);
-    cl.flag("--reload", reload);
-    if (!cl.parse(argc, argv, kFirstOption)) return 0;
-    if (pos.size() != 1) throw UsageError("expected one CAL.json");
-    if (!connect) throw UsageError("--connect HOST:PORT is required");
-    if (!listen) throw UsageError("--listen PORT is required");
-    const serve::HostPort upstreamAddr = serve::parseHostPort("--connect", *connect);
-    const int listenPort = serve::parsePort("--listen", *listen);
-    const Unit wireUnit = unitOption("units", units).value_or(Unit::Millimetre);
-    if (flagSuffix && (flagSuffix->empty() || flagSuffix->size() >= serve::kDeviceNameSize))
-      throw UsageError("--flag-device needs a suffix of 1-19 bytes");
-    std::size_t queueLimit = 1000;
-    if (auto q = integerOption("queue", queue)) {
-      if (*q < 1 || *q > 1000000) throw UsageError("--queue must be between 1 and 1000000");
-      queueLimit = std::size_t(*q);
-    }
+    ServeOptions opt;
+    if (!parseServe(argc, argv, opt)) return 0;
+    serve::CalibrationHolder holder(opt.calibration);  // the loader's file:line message, exit 1
+    sigset_t stopSignals = blockStopSignals();
 
-    serve::CalibrationHolder holder(pos[0]);  // the loader's file:line message, exit 1
-
-    // Signals: SIGPIPE ignored (writes use MSG_NOSIGNAL anyway); SIGINT/SIGTERM blocked in
-    // every thread and taken by sigwait below.
-    std::signal(SIGPIPE, SIG_IGN);
-    sigset_t stopSignals;
-    sigemptyset(&stopSignals);
-    sigaddset(&stopSignals, SIGINT);
-    sigaddset(&stopSignals, SIGTERM);
-    pthread_sigmask(SIG_BLOCK, &stopSignals, nullptr);
-
-    const int listenFd = serve::listenOn(listenPort);  // "port N is in use": exit 1
+    const int listenFd = serve::listenOn(opt.listenPort);  // "port N is in use": exit 1
     struct FdCloser {
       int fd;
       ~FdCloser() { ::close(fd); }
     } closeListen{listenFd};
     {
       auto cal = holder.current();
-      serve::logLine("calibration %s: %zu centres, unit %s, %s; readings on the wire in %s", pos[0].c_str(),
+      serve::logLine("calibration %s: %zu centres, unit %s, %s; readings on the wire in %s", opt.calibration.c_str(),
                      cal->corrector.centerCount(), unitName(cal->unit),
                      cal->corrector.hasOrientation() ? "corrects orientations" : "positions only (orientations kept)",
-                     unitName(wireUnit));
+                     unitName(opt.wireUnit));
     }
     serve::logLine("listening on port %d", serve::boundPort(listenFd));
 
     Counters n;
     serve::LatencyRecorder latency;
-    const serve::MessageCorrector corrector(wireUnit, flagSuffix.value_or(""));
+    const serve::MessageCorrector corrector(opt.wireUnit, opt.flagSuffix);
     serve::Upstream* upstreamPtr = nullptr;  // set before any thread starts
-    serve::ClientSet clients(listenFd, queueLimit, kMaxBody, latency, [&](const serve::Message& m) {
+    serve::ClientSet clients(listenFd, opt.queueLimit, kMaxBody, latency, [&](const serve::Message& m) {
       if (upstreamPtr->send(m.bytes)) ++n.up;
       else ++n.upLost;
     });
-    DropLog dropLog;                          // upstream thread only
-    // Per device (upstream thread only): in or out of the trusted region, and the log's
-    // rate limit. A tool moving along the hull's edge at 100 Hz can change state on every
-    // reading; the STATUS messages follow every change, the log at most one line per device
-    // a second, with the count of the changes it left out.
-    struct TrustState {
-      bool untrusted = false;
-      std::chrono::steady_clock::time_point lastLogged{};
-      unsigned long unlogged = 0;
-    };
-    std::map<std::string, TrustState> trustOf;
-    serve::Upstream upstream(upstreamAddr, kMaxBody, [&](serve::Message&& m) {
+    DropLog dropLog;                                            // upstream thread only
+    TrustAnnouncer trust(opt.wireUnit, clients, n.statuses);  // upstream thread only
+    serve::Upstream upstream(opt.upstream, kMaxBody, [&](serve::Message&& m) {
       if (!serve::isPoseType(m.header.type)) {
         ++n.passed;
         clients.broadcast(std::make_shared<const serve::Message>(std::move(m)));
@@ -184,55 +298,13 @@ int cmdServe(int argc, char** argv) {
       ++n.corrected;
       const std::uint64_t timestamp = m.header.timestamp;  // m goes to the viewers now
       clients.broadcast(std::make_shared<const serve::Message>(std::move(m)));
-      for (const serve::ReadingFlag& f : r.flags) {
-        TrustState& state = trustOf[f.device];
-        if (f.untrusted == state.untrusted) continue;
-        state.untrusted = f.untrusted;
-        char text[200];
-        if (f.untrusted)
-          std::snprintf(text, sizeof text, "outside the trusted region: %.4g %s beyond the snapshot's hull%s",
-                        f.outside, unitName(wireUnit), f.fold ? ", the correction folds here" : "");
-        else
-          std::snprintf(text, sizeof text, "back in the trusted region");
-        const auto now = std::chrono::steady_clock::now();
-        if (now - state.lastLogged >= std::chrono::seconds(1)) {
-          if (state.unlogged > 0)
-            serve::logLine("device '%s': %s (%lu more changes of trust in the last second not logged)",
-                           f.device.c_str(), text, state.unlogged);
-          else
-            serve::logLine("device '%s': %s", f.device.c_str(), text);
-          state.lastLogged = now;
-          state.unlogged = 0;
-        } else {
-          ++state.unlogged;
-        }
-        auto s = std::make_shared<serve::Message>();
-        s->bytes = serve::statusMessage(f.device, timestamp,
-                                        f.untrusted ? igtl::StatusMessage::STATUS_NOT_READY
-                                                    : igtl::StatusMessage::STATUS_OK,
-                                        f.untrusted ? "fieldcal:untrusted" : "fieldcal:trusted", text);
-        s->timed = false;
-        ++n.statuses;
-        clients.broadcast(s);
-      }
+      for (const serve::ReadingFlag& f : r.flags) trust.note(f, timestamp);
     });
     upstreamPtr = &upstream;
 
-    std::mutex reloadMutex;
-    std::condition_variable reloadWake;
-    bool stopping = false;
     std::thread upstreamThread([&] { upstream.run(); });
     std::thread acceptThread([&] { clients.runAccept(); });
-    std::thread reloadThread;
-    if (reload)
-      reloadThread = std::thread([&] {
-        std::unique_lock<std::mutex> lock(reloadMutex);
-        while (!reloadWake.wait_for(lock, std::chrono::milliseconds(500), [&] { return stopping; })) {
-          lock.unlock();
-          holder.poll();
-          lock.lock();
-        }
-      });
+    ReloadWatcher reloader(holder, opt.reload);
 
     int sig = 0;
     while (sigwait(&stopSignals, &sig) != 0) {
@@ -242,24 +314,8 @@ int cmdServe(int argc, char** argv) {
     upstreamThread.join();
     clients.stop();
     acceptThread.join();
-    {
-      std::lock_guard<std::mutex> lock(reloadMutex);
-      stopping = true;
-    }
-    reloadWake.notify_all();
-    if (reloadThread.joinable()) reloadThread.join();
-
-    const serve::LatencySummary l = latency.summary();
-    std::fprintf(stderr,
-                 "fieldcal-cli serve: summary: %llu messages corrected, %llu passed through, %llu dropped "
-                 "(uncorrectable poses), %llu trust STATUS sent\n"
-                 "fieldcal-cli serve: summary: %llu viewer messages forwarded upstream, %llu not (no upstream); "
-                 "%llu viewers dropped as too slow; %llu upstream connections; %u reloads\n"
-                 "fieldcal-cli serve: summary: latency (last byte read upstream -> last byte written to a viewer) "
-                 "over %zu deliveries: median %.1f us, p99 %.1f us, max %.1f us\n",
-                 n.corrected.load(), n.passed.load(), n.dropped.load(), n.statuses.load(), n.up.load(),
-                 n.upLost.load(), clients.dropped(), upstream.connections(), holder.reloads(), l.count, l.medianUs,
-                 l.p99Us, l.maxUs);
+    reloader.stop();
+    printSummary(n, latency.summary(), clients, upstream, holder);
     return 0;
   });
 }

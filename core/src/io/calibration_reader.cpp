@@ -238,6 +238,107 @@ Eigen::Matrix<double, 4, 3> readTail(const Reader& rd, const json& v, const std:
   return out;
 }
 
+// The local model's grid: origin, cell, overlap and dims (bounded: at most kMaxLocalBoxes).
+LocalModel readLocalGrid(const Reader& rd, const json& o) {
+  LocalModel l;
+  l.origin = rd.vector3(rd.member(o, "origin", "local."), "local.origin");
+  l.cell = rd.vector3(rd.member(o, "cell", "local."), "local.cell");
+  if (!(l.cell.minCoeff() > 0)) rd.fail("'local.cell' must be positive");
+  l.overlap = rd.number(rd.member(o, "overlap", "local."), "local.overlap");
+  if (!(l.overlap > 0 && l.overlap < 0.5)) rd.fail("'local.overlap' must be between 0 and 0.5");
+  const json& dims = rd.member(o, "dims", "local.");
+  if (!dims.is_array() || dims.size() != 3) rd.fail("'local.dims' must be 3 integers");
+  std::size_t boxCount = 1;
+  for (size_t a = 0; a < 3; ++a) {
+    if (!dims[a].is_number_integer() || dims[a].get<long long>() < 1 || dims[a].get<long long>() > 1000)
+      rd.fail("'local.dims' must be integers from 1 to 1000");
+    l.dims[a] = int(dims[a].get<long long>());
+    boxCount *= std::size_t(l.dims[a]);
+  }
+  if (boxCount > kMaxLocalBoxes) rd.fail("'local.dims' give more than " + std::to_string(kMaxLocalBoxes) + " boxes");
+  l.boxes.resize(boxCount);
+  return l;
+}
+
+// Box (i, j, k) of the grid: its bounds (the grid cell widened by the overlap), its
+// ascending node indices (`memberships` counts them over all boxes, bounded by
+// kMaxLocalMembershipsPerNode per node), coefficients, tails and node values.
+void readLocalBox(const Reader& rd, const json& e, const std::string& where, const Model& m, LocalModel& l, int i,
+                  int j, int k, std::size_t n, std::size_t& memberships) {
+  if (!e.is_object()) rd.fail("'" + where + "' must be an object");
+  LocalBox& box = l.boxes[localBoxIndex(l, i, j, k)];
+  box.lower = rd.vector3(rd.member(e, "lower", where + "."), where + ".lower");
+  box.upper = rd.vector3(rd.member(e, "upper", where + "."), where + ".upper");
+  const Eigen::Vector3d ijk(i, j, k);
+  const Eigen::Vector3d lower = l.origin + ((ijk.array() - l.overlap) * l.cell.array()).matrix();
+  const Eigen::Vector3d upper = l.origin + ((ijk.array() + 1.0 + l.overlap) * l.cell.array()).matrix();
+  const double slack = 1e-9 * l.cell.maxCoeff();
+  if (!((box.lower - lower).cwiseAbs().maxCoeff() <= slack) || !((box.upper - upper).cwiseAbs().maxCoeff() <= slack))
+    rd.fail("'" + where + "' bounds are not its grid cell widened by the overlap");
+  const json& nodes = rd.member(e, "nodes", where + ".");
+  if (!nodes.is_array() || nodes.size() < 2 || nodes.size() > n)
+    rd.fail("'" + where + ".nodes' must list 2 to node_count node indices");
+  memberships += nodes.size();
+  if (memberships > kMaxLocalMembershipsPerNode * n) rd.fail("'local.boxes' list too many nodes in all");
+  for (const auto& v : nodes) {
+    if (!v.is_number_unsigned() || v.get<std::uint64_t>() >= n)
+      rd.fail("'" + where + ".nodes' has an entry that is not a node index");
+    const auto idx = std::uint32_t(v.get<std::uint64_t>());
+    if (!box.nodes.empty() && idx <= box.nodes.back()) rd.fail("'" + where + ".nodes' must be ascending");
+    box.nodes.push_back(idx);
+  }
+  const std::size_t nb = box.nodes.size();
+  box.coefficients = rd.vectorList(rd.member(e, "coefficients", where + "."), where + ".coefficients", nb);
+  box.polyCoefficients = readTail(rd, rd.member(e, "polynomial_coefficients", where + "."), where + ".polynomial_coefficients");
+  box.nodeValues = rd.vectorList(rd.member(e, "node_values", where + "."), where + ".node_values", nb);
+  for (long r = polyTermCount(m.poly); r < 4; ++r)
+    if (!box.polyCoefficients.row(r).isZero(0))
+      rd.fail("'" + where + ".polynomial_coefficients' has non-zero terms beyond the declared degree");
+  if (m.orientation) {
+    box.rotationCoefficients = rd.vectorList(rd.member(e, "orientation_coefficients", where + "."),
+                                             where + ".orientation_coefficients", nb);
+    box.rotationPolyCoefficients = readTail(rd, rd.member(e, "orientation_polynomial_coefficients", where + "."),
+                                            where + ".orientation_polynomial_coefficients");
+    box.rotationNodeValues = rd.vectorList(rd.member(e, "orientation_node_values", where + "."),
+                                           where + ".orientation_node_values", nb);
+  }
+}
+
+// The global parts of a local model hold nothing: the boxes do.
+void checkLocalGlobalPartsEmpty(const Reader& rd, const Model& m) {
+  if (m.form != ModelForm::Interpolant) rd.fail("a local model must have model_form interpolant");
+  for (const auto& a : m.coefficients)
+    if (!a.isZero(0)) rd.fail("a local model must have zero global kernel coefficients");
+  if (!m.polyCoefficients.isZero(0)) rd.fail("a local model must have a zero global polynomial");
+  if (m.orientation) {
+    for (const auto& a : m.orientation->coefficients)
+      if (!a.isZero(0)) rd.fail("a local model must have zero global orientation coefficients");
+    if (!m.orientation->polyCoefficients.isZero(0)) rd.fail("a local model must have a zero global orientation polynomial");
+  }
+}
+
+// Every node inside a box's support must be one of its centres (so the blend interpolates).
+void checkNodesAreTheirBoxesCentres(const Reader& rd, const Model& m, const LocalModel& l, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d& p = m.centers[i];
+    int cellOf[3];
+    for (int a = 0; a < 3; ++a)  // clamped before the cast: a centre far off the grid is no UB
+      cellOf[a] = int(std::clamp(std::floor((p[a] - l.origin[a]) / l.cell[a]), -2.0, double(l.dims[size_t(a)]) + 1));
+    for (int dk = -1; dk <= 1; ++dk)
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          const int ci = cellOf[0] + di, cj = cellOf[1] + dj, ck = cellOf[2] + dk;
+          if (ci < 0 || cj < 0 || ck < 0 || ci >= l.dims[0] || cj >= l.dims[1] || ck >= l.dims[2]) continue;
+          const std::size_t b = localBoxIndex(l, ci, cj, ck);
+          const LocalBox& box = l.boxes[b];
+          if (!((p.array() >= box.lower.array()).all() && (p.array() <= box.upper.array()).all())) continue;
+          if (!std::binary_search(box.nodes.begin(), box.nodes.end(), std::uint32_t(i)))
+            rd.fail("node " + std::to_string(i + 1) + " lies in box " + std::to_string(b) +
+                    " but is not one of its centres: the blend would not reproduce it");
+        }
+  }
+}
+
 // The "local" section (a partition-of-unity model, version 2 files): the grid, and each
 // box's bounds, nodes, coefficients, tails and node values. Checks the layout the
 // evaluation relies on: the boxes are the grid's cells widened by the overlap, and every
@@ -258,100 +359,19 @@ void readLocal(const Reader& rd, const json& j, int version, std::size_t n, Cali
   if (!o.is_object()) rd.fail("'local' must be an object");
   if (rd.string(rd.member(o, "method", "local."), "local.method") != "partition-of-unity")
     rd.fail("'local.method' must be \"partition-of-unity\"");
-  LocalModel l;
-  l.origin = rd.vector3(rd.member(o, "origin", "local."), "local.origin");
-  l.cell = rd.vector3(rd.member(o, "cell", "local."), "local.cell");
-  if (!(l.cell.minCoeff() > 0)) rd.fail("'local.cell' must be positive");
-  l.overlap = rd.number(rd.member(o, "overlap", "local."), "local.overlap");
-  if (!(l.overlap > 0 && l.overlap < 0.5)) rd.fail("'local.overlap' must be between 0 and 0.5");
-  const json& dims = rd.member(o, "dims", "local.");
-  if (!dims.is_array() || dims.size() != 3) rd.fail("'local.dims' must be 3 integers");
-  std::size_t boxCount = 1;
-  for (size_t a = 0; a < 3; ++a) {
-    if (!dims[a].is_number_integer() || dims[a].get<long long>() < 1 || dims[a].get<long long>() > 1000)
-      rd.fail("'local.dims' must be integers from 1 to 1000");
-    l.dims[a] = int(dims[a].get<long long>());
-    boxCount *= std::size_t(l.dims[a]);
-  }
-  if (boxCount > kMaxLocalBoxes) rd.fail("'local.dims' give more than " + std::to_string(kMaxLocalBoxes) + " boxes");
+  LocalModel l = readLocalGrid(rd, o);
   const json& boxes = rd.member(o, "boxes", "local.");
-  if (!boxes.is_array() || boxes.size() != boxCount)
+  if (!boxes.is_array() || boxes.size() != l.boxes.size())
     rd.fail("'local.boxes' must have dims[0] * dims[1] * dims[2] entries");
   std::size_t memberships = 0;
-  l.boxes.resize(boxCount);
   for (int k = 0; k < l.dims[2]; ++k)
     for (int jj = 0; jj < l.dims[1]; ++jj)
       for (int i = 0; i < l.dims[0]; ++i) {
         const std::size_t b = localBoxIndex(l, i, jj, k);
-        const std::string where = "local.boxes[" + std::to_string(b) + "]";
-        const json& e = boxes[b];
-        if (!e.is_object()) rd.fail("'" + where + "' must be an object");
-        LocalBox& box = l.boxes[b];
-        box.lower = rd.vector3(rd.member(e, "lower", where + "."), where + ".lower");
-        box.upper = rd.vector3(rd.member(e, "upper", where + "."), where + ".upper");
-        const Eigen::Vector3d ijk(i, jj, k);
-        const Eigen::Vector3d lower = l.origin + ((ijk.array() - l.overlap) * l.cell.array()).matrix();
-        const Eigen::Vector3d upper = l.origin + ((ijk.array() + 1.0 + l.overlap) * l.cell.array()).matrix();
-        const double slack = 1e-9 * l.cell.maxCoeff();
-        if (!((box.lower - lower).cwiseAbs().maxCoeff() <= slack) || !((box.upper - upper).cwiseAbs().maxCoeff() <= slack))
-          rd.fail("'" + where + "' bounds are not its grid cell widened by the overlap");
-        const json& nodes = rd.member(e, "nodes", where + ".");
-        if (!nodes.is_array() || nodes.size() < 2 || nodes.size() > n)
-          rd.fail("'" + where + ".nodes' must list 2 to node_count node indices");
-        memberships += nodes.size();
-        if (memberships > kMaxLocalMembershipsPerNode * n) rd.fail("'local.boxes' list too many nodes in all");
-        for (const auto& v : nodes) {
-          if (!v.is_number_unsigned() || v.get<std::uint64_t>() >= n)
-            rd.fail("'" + where + ".nodes' has an entry that is not a node index");
-          const auto idx = std::uint32_t(v.get<std::uint64_t>());
-          if (!box.nodes.empty() && idx <= box.nodes.back()) rd.fail("'" + where + ".nodes' must be ascending");
-          box.nodes.push_back(idx);
-        }
-        const std::size_t nb = box.nodes.size();
-        box.coefficients = rd.vectorList(rd.member(e, "coefficients", where + "."), where + ".coefficients", nb);
-        box.polyCoefficients = readTail(rd, rd.member(e, "polynomial_coefficients", where + "."), where + ".polynomial_coefficients");
-        box.nodeValues = rd.vectorList(rd.member(e, "node_values", where + "."), where + ".node_values", nb);
-        for (long r = polyTermCount(m.poly); r < 4; ++r)
-          if (!box.polyCoefficients.row(r).isZero(0))
-            rd.fail("'" + where + ".polynomial_coefficients' has non-zero terms beyond the declared degree");
-        if (m.orientation) {
-          box.rotationCoefficients = rd.vectorList(rd.member(e, "orientation_coefficients", where + "."),
-                                                   where + ".orientation_coefficients", nb);
-          box.rotationPolyCoefficients = readTail(rd, rd.member(e, "orientation_polynomial_coefficients", where + "."),
-                                                  where + ".orientation_polynomial_coefficients");
-          box.rotationNodeValues = rd.vectorList(rd.member(e, "orientation_node_values", where + "."),
-                                                 where + ".orientation_node_values", nb);
-        }
+        readLocalBox(rd, boxes[b], "local.boxes[" + std::to_string(b) + "]", m, l, i, jj, k, n, memberships);
       }
-  // The global parts of a local model hold nothing: the boxes do.
-  if (m.form != ModelForm::Interpolant) rd.fail("a local model must have model_form interpolant");
-  for (const auto& a : m.coefficients)
-    if (!a.isZero(0)) rd.fail("a local model must have zero global kernel coefficients");
-  if (!m.polyCoefficients.isZero(0)) rd.fail("a local model must have a zero global polynomial");
-  if (m.orientation) {
-    for (const auto& a : m.orientation->coefficients)
-      if (!a.isZero(0)) rd.fail("a local model must have zero global orientation coefficients");
-    if (!m.orientation->polyCoefficients.isZero(0)) rd.fail("a local model must have a zero global orientation polynomial");
-  }
-  // Every node inside a box's support must be one of its centres.
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d& p = m.centers[i];
-    int cellOf[3];
-    for (int a = 0; a < 3; ++a)  // clamped before the cast: a centre far off the grid is no UB
-      cellOf[a] = int(std::clamp(std::floor((p[a] - l.origin[a]) / l.cell[a]), -2.0, double(l.dims[size_t(a)]) + 1));
-    for (int dk = -1; dk <= 1; ++dk)
-      for (int dj = -1; dj <= 1; ++dj)
-        for (int di = -1; di <= 1; ++di) {
-          const int ci = cellOf[0] + di, cj = cellOf[1] + dj, ck = cellOf[2] + dk;
-          if (ci < 0 || cj < 0 || ck < 0 || ci >= l.dims[0] || cj >= l.dims[1] || ck >= l.dims[2]) continue;
-          const std::size_t b = localBoxIndex(l, ci, cj, ck);
-          const LocalBox& box = l.boxes[b];
-          if (!((p.array() >= box.lower.array()).all() && (p.array() <= box.upper.array()).all())) continue;
-          if (!std::binary_search(box.nodes.begin(), box.nodes.end(), std::uint32_t(i)))
-            rd.fail("node " + std::to_string(i + 1) + " lies in box " + std::to_string(b) +
-                    " but is not one of its centres: the blend would not reproduce it");
-        }
-  }
+  checkLocalGlobalPartsEmpty(rd, m);
+  checkNodesAreTheirBoxesCentres(rd, m, l, n);
   m.local = std::move(l);
 }
 
