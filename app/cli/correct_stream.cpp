@@ -7,11 +7,11 @@
 #include <cstring>
 #include <poll.h>
 #include <unistd.h>
-#include <thread>
 #include <vector>
 
 #include "fieldcal/base/errors.h"
 #include "fieldcal/base/io_util.h"
+#include "fieldcal/base/parallel.h"
 #include "fieldcal/io/csv_reader.h"
 #include "fieldcal/runtime/reading_checks.h"
 
@@ -89,17 +89,13 @@ class Engine {
   void flushPending() {
     if (pending_.empty()) return;
     const std::size_t n = pending_.size();
-    unsigned threads = opt_.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : opt_.threads;
-    threads = unsigned(std::min<std::size_t>(threads, std::max<std::size_t>(1, n / 4096)));
+    const unsigned threads = parallelThreads(n, opt_.threads, 4096);
     parts_.resize(threads);
-    std::size_t per = (n + threads - 1) / threads;
-    std::vector<std::thread> pool;
-    for (unsigned t = 0; t < threads; ++t) {
-      std::size_t b = std::min(n, t * per), e = std::min(n, b + per);
-      if (t + 1 < threads) pool.emplace_back([this, t, b, e] { processRange(b, e, parts_[t]); });
-      else processRange(b, e, parts_[t]);
-    }
-    for (auto& th : pool) th.join();
+    const std::size_t per = (n + threads - 1) / threads;
+    parallelFor(threads, ParallelOptions{threads}, [&](std::size_t t) {
+      const std::size_t b = std::min(n, t * per), e = std::min(n, b + per);
+      processRange(b, e, parts_[t]);
+    });
     for (auto& part : parts_) {
       buf_ += part.out;
       stats.rows += part.rows;

@@ -20,6 +20,7 @@ add_executable(fieldcal_core_tests
   test_c_api.cpp
   test_io_util.cpp
   test_local_fit.cpp
+  test_parallel.cpp
 )
 # core/src: test_saddle_solver.cpp tests the internal dense solver directly.
 target_include_directories(fieldcal_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/common

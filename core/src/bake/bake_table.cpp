@@ -11,6 +11,7 @@
 
 #include "fieldcal/base/errors.h"
 #include "fieldcal/base/io_util.h"
+#include "fieldcal/base/parallel.h"
 
 namespace fieldcal::bake {
 
@@ -125,7 +126,7 @@ Table bakeTable(Format format, const Grid& grid, const FrameField& field, unsign
     t.values = field.correct(points, threads);
     if (format == Format::Mha)
       for (std::size_t i = 0; i < n; ++i) t.values[i] -= points[i];
-    parallelFor(n, threads, [&](std::size_t b, std::size_t e) {
+    parallelForRanges(n, {threads, kBakeGrain}, [&](std::size_t b, std::size_t e) {
       std::size_t count = 0;
       for (std::size_t i = b; i < e; ++i) count += field.trusted(points[i]) ? 0 : 1;
       outside += count;
@@ -139,7 +140,7 @@ Table bakeTable(Format format, const Grid& grid, const FrameField& field, unsign
   t.rotations.assign(n, Eigen::Matrix3d::Identity());
   const double extent = (grid.upper() - grid.origin).cwiseAbs().maxCoeff();
   std::atomic<std::size_t> firstFailure{std::numeric_limits<std::size_t>::max()};
-  parallelFor(n, threads, [&](std::size_t b, std::size_t e) {
+  parallelForRanges(n, {threads, kBakeGrain}, [&](std::size_t b, std::size_t e) {
     std::size_t count = 0;
     for (std::size_t i = b; i < e && firstFailure == std::numeric_limits<std::size_t>::max(); ++i) {
       const double tolerance = 1e-11 * (extent + points[i].cwiseAbs().maxCoeff());

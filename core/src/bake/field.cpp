@@ -1,31 +1,11 @@
 // The correction as the baker samples it (field.h).
 #include "fieldcal/bake/field.h"
 
-#include <algorithm>
-#include <thread>
-
 #include <Eigen/Geometry>
 
 #include "fieldcal/base/convex_hull.h"
 
 namespace fieldcal::bake {
-
-void parallelFor(std::size_t n, unsigned threads, const std::function<void(std::size_t, std::size_t)>& body) {
-  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-  threads = unsigned(std::min<std::size_t>(threads, std::max<std::size_t>(1, n / 64)));
-  if (threads <= 1) {
-    body(0, n);
-    return;
-  }
-  std::vector<std::thread> pool;
-  const std::size_t chunk = (n + threads - 1) / threads;
-  for (unsigned t = 1; t < threads; ++t) {
-    const std::size_t b = t * chunk, e = std::min(n, b + chunk);
-    if (b < e) pool.emplace_back(body, b, e);
-  }
-  body(0, std::min(n, chunk));
-  for (auto& th : pool) th.join();
-}
 
 CorrectorField::CorrectorField(const Corrector& corrector) : corrector_(corrector) {
   convexHullPlanes(corrector.model().centers, normals_, offsets_);

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "fieldcal/base/parallel.h"
+
 namespace fieldcal::bake {
 
 namespace {
@@ -138,7 +140,7 @@ InterpolationError estimateError(const Table& table, const FrameField& field, co
     q.resize(m);
     inside.assign(m, 0);
     for (std::size_t i = 0; i < m; ++i) q[i] = refinedSample(samplesGrid, start + i);
-    parallelFor(m, threads, [&](std::size_t b, std::size_t e) {
+    parallelForRanges(m, {threads, kBakeGrain}, [&](std::size_t b, std::size_t e) {
       for (std::size_t i = b; i < e; ++i) inside[i] = field.trusted(q[i]) ? 1 : 0;
     });
     kept.clear();
@@ -146,7 +148,7 @@ InterpolationError estimateError(const Table& table, const FrameField& field, co
       if (inside[i]) kept.push_back(q[i]);
     const std::vector<Eigen::Vector3d> truth = field.correct(kept, threads);
     err.assign(kept.size(), 0.0);
-    parallelFor(kept.size(), threads, [&](std::size_t b, std::size_t e) {
+    parallelForRanges(kept.size(), {threads, kBakeGrain}, [&](std::size_t b, std::size_t e) {
       for (std::size_t i = b; i < e; ++i) {
         Eigen::Vector3d got;
         switch (table.format) {

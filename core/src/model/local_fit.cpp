@@ -3,17 +3,14 @@
 #include "fieldcal/model/local_fit.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <exception>
 #include <limits>
-#include <mutex>
 #include <numeric>
 #include <string>
-#include <thread>
 #include <unordered_map>
 
 #include "fieldcal/base/errors.h"
+#include "fieldcal/base/parallel.h"
 #include "fieldcal/base/rotation.h"
 #include "fieldcal/model/fit.h"
 
@@ -320,66 +317,50 @@ LocalFitResult fitLocal(const LocalNodes& nodes, const FitOptions& options, cons
 
   // The boxes' fits, in parallel; each box's FitProblem validates its own nodes.
   std::vector<FitDiagnostics> diag(local.boxes.size());
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr failure;
-  std::mutex failureMutex;
-  auto work = [&]() {
-    for (;;) {
-      const std::size_t b = next.fetch_add(1);
-      if (b >= local.boxes.size()) return;
-      try {
-        if (lo.cancel && lo.cancel->load()) throw FitCancelled();
-        LocalBox& box = local.boxes[b];
-        std::vector<Eigen::Vector3d> P, Q;
-        P.reserve(box.nodes.size()), Q.reserve(box.nodes.size());
-        for (std::uint32_t i : box.nodes) P.push_back(nodes.measured[i]), Q.push_back(nodes.truth[i]);
-        FitOptions o = options;
-        FitResult r;
-        {
-          FitProblem problem(P, Q);
-          if (o.tailInPlane && !problem.planar() && !problem.measuredCoplanar()) o.tailInPlane = false;
-          r = problem.fit(o);
-        }
-        box.coefficients = std::move(r.model.coefficients);
-        box.polyCoefficients = r.model.polyCoefficients;
-        diag[b] = r.diagnostics;
-        if (withRot) {
-          // The rotation vectors g_i, fitted as a displacement with the same basis.
-          std::vector<Eigen::Vector3d> G(P);
-          for (std::size_t k = 0; k < P.size(); ++k) G[k] += g[box.nodes[k]];
-          FitOptions og = o;
-          og.target = Target::Displacement;
-          FitResult rg = FitProblem(P, std::move(G)).fit(og);
-          box.rotationCoefficients = std::move(rg.model.coefficients);
-          box.rotationPolyCoefficients = rg.model.polyCoefficients;
-        }
-        box.nodeValues.clear();
-        box.rotationNodeValues.clear();
-        for (std::uint32_t i : box.nodes) {
-          box.nodeValues.push_back(evaluateLocalBox(model, b, nodes.measured[i]));
-          if (withRot) box.rotationNodeValues.push_back(evaluateLocalBoxRotation(model, b, nodes.measured[i]));
-        }
-      } catch (const FitError& e) {
-        std::lock_guard<std::mutex> lock(failureMutex);
-        if (!failure)
-          failure = std::make_exception_ptr(FitError("box " + std::to_string(b) + " of the local fit (" +
-                                                     std::to_string(local.boxes[b].nodes.size()) + " nodes): " +
-                                                     e.what(), e.remedy()));
-        next = local.boxes.size();
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(failureMutex);
-        if (!failure) failure = std::current_exception();
-        next = local.boxes.size();
+  ParallelOptions parallel;
+  parallel.threads = lo.threads;
+  parallel.cancel = lo.cancel;
+  parallel.stopOnError = true;  // one box that cannot be fitted fails the whole fit
+  parallelFor(local.boxes.size(), parallel, [&](std::size_t b) {
+    try {
+      LocalBox& box = local.boxes[b];
+      std::vector<Eigen::Vector3d> P, Q;
+      P.reserve(box.nodes.size()), Q.reserve(box.nodes.size());
+      for (std::uint32_t i : box.nodes) P.push_back(nodes.measured[i]), Q.push_back(nodes.truth[i]);
+      FitOptions o = options;
+      FitResult r;
+      {
+        FitProblem problem(P, Q);
+        if (o.tailInPlane && !problem.planar() && !problem.measuredCoplanar())
+          o.tailInPlane = false;
+        r = problem.fit(o);
       }
+      box.coefficients = std::move(r.model.coefficients);
+      box.polyCoefficients = r.model.polyCoefficients;
+      diag[b] = r.diagnostics;
+      if (withRot) {
+        // The rotation vectors g_i, fitted as a displacement with the same basis.
+        std::vector<Eigen::Vector3d> G(P);
+        for (std::size_t k = 0; k < P.size(); ++k) G[k] += g[box.nodes[k]];
+        FitOptions og = o;
+        og.target = Target::Displacement;
+        FitResult rg = FitProblem(P, std::move(G)).fit(og);
+        box.rotationCoefficients = std::move(rg.model.coefficients);
+        box.rotationPolyCoefficients = rg.model.polyCoefficients;
+      }
+      box.nodeValues.clear();
+      box.rotationNodeValues.clear();
+      for (std::uint32_t i : box.nodes) {
+        box.nodeValues.push_back(evaluateLocalBox(model, b, nodes.measured[i]));
+        if (withRot)
+          box.rotationNodeValues.push_back(evaluateLocalBoxRotation(model, b, nodes.measured[i]));
+      }
+    } catch (const FitError& e) {
+      throw FitError("box " + std::to_string(b) + " of the local fit (" +
+                         std::to_string(local.boxes[b].nodes.size()) + " nodes): " + e.what(),
+                     e.remedy());
     }
-  };
-  unsigned threads = lo.threads ? lo.threads : std::max(1u, std::thread::hardware_concurrency());
-  threads = unsigned(std::min<std::size_t>(threads, local.boxes.size()));
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+  });
 
   FitDiagnostics& d = out.fit.diagnostics;
   d.rcond = std::numeric_limits<double>::infinity();

@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 
+#include "fieldcal/base/parallel.h"
 #include "fieldcal/base/rotation.h"
 #include "fieldcal/model/local_fit.h"
 
@@ -13,7 +14,6 @@
 #include <new>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <vector>
 
 namespace fieldcal {
@@ -354,25 +354,13 @@ Eigen::Vector3d Corrector::correct(const Eigen::Vector3d& in) const noexcept {
 }
 
 void Corrector::correctBatch(const double* in, double* out, std::size_t n, unsigned threads) const {
-  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  ParallelOptions options;
+  options.threads = threads;
   // Below a few thousand readings the thread start-up costs more than it saves.
-  std::size_t useful = std::max<std::size_t>(1, n / 2048);
-  threads = unsigned(std::min<std::size_t>(threads, useful));
-  auto run = [&](std::size_t b, std::size_t e) {
+  options.grain = 2048;
+  parallelForRanges(n, options, [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) impl_->correct(in + 3 * i, out + 3 * i);
-  };
-  if (threads <= 1) {
-    run(0, n);
-    return;
-  }
-  std::vector<std::thread> pool;
-  std::size_t chunk = (n + threads - 1) / threads;
-  for (unsigned t = 1; t < threads; ++t) {
-    std::size_t b = t * chunk, e = std::min(n, b + chunk);
-    if (b < e) pool.emplace_back(run, b, e);
-  }
-  run(0, std::min(n, chunk));
-  for (auto& th : pool) th.join();
+  });
 }
 
 void Corrector::correctPose(const double inPos[3], const double inQuat[4], double outPos[3],

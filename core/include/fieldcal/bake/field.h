@@ -7,7 +7,6 @@
 #include <Eigen/Core>
 
 #include <cstddef>
-#include <functional>
 #include <vector>
 
 #include "fieldcal/runtime/corrector.h"
@@ -77,8 +76,8 @@ class FrameField {
   Frame frame_;
 };
 
-/// Runs body(begin, end) over [0, n) split in contiguous chunks on up to `threads`
-/// threads (0: all cores).
-void parallelFor(std::size_t n, unsigned threads, const std::function<void(std::size_t, std::size_t)>& body);
+/// The points per thread below which the baker's loops use fewer threads
+/// (ParallelOptions::grain, base/parallel.h).
+inline constexpr std::size_t kBakeGrain = 64;
 
 }  // namespace fieldcal::bake

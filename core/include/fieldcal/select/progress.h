@@ -7,15 +7,13 @@
 #include <algorithm>
 #include <atomic>
 #include <cstddef>
-#include <exception>
 #include <functional>
 #include <mutex>
 #include <string>
-#include <thread>
 #include <utility>
-#include <vector>
 
 #include "fieldcal/base/errors.h"
+#include "fieldcal/base/parallel.h"
 
 namespace fieldcal {
 
@@ -72,45 +70,15 @@ class Work {
   std::mutex mutex_;
 };
 
-// Runs task(i) for i in [0, n) on `threads` threads (the calling one among them), taking
-// the tasks in order as threads become free. Each task writes only its own slot, so the
-// result is that of the serial loop. Stops taking tasks once `work` is cancelled; after
-// all threads are joined rethrows the exception of the lowest task that threw (as the
-// serial loop would have), FitCancelled first.
+// The selection's parallelFor (base/parallel.h): task(i) for i in [0, n) on `threads`
+// threads (1 or less: serial), taking no further task once `work` is cancelled; each task
+// writes only its own slot, so the result is that of the serial loop.
 template <class Task>
 void parallelFor(std::size_t n, int threads, const Work* work, Task&& task) {
-  std::vector<std::exception_ptr> errors(n);
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> cancelled{false};
-  auto run = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < n;) {
-      if (work && work->cancelled()) {
-        cancelled = true;
-        return;
-      }
-      try {
-        task(i);
-      } catch (const FitCancelled&) {
-        cancelled = true;
-        return;
-      } catch (...) {
-        errors[i] = std::current_exception();
-      }
-    }
-  };
-  const std::size_t extra = threads > 1 ? std::min<std::size_t>(std::size_t(threads - 1), n > 0 ? n - 1 : 0) : 0;
-  std::vector<std::thread> pool;
-  pool.reserve(extra);
-  try {
-    for (std::size_t t = 0; t < extra; ++t) pool.emplace_back(run);
-  } catch (...) {
-    // no more threads: the ones started and this one do the work
-  }
-  run();
-  for (std::thread& t : pool) t.join();
-  if (cancelled) throw FitCancelled();
-  for (std::exception_ptr& e : errors)
-    if (e) std::rethrow_exception(e);
+  ParallelOptions options;
+  options.threads = threads > 1 ? unsigned(threads) : 1u;
+  options.cancel = work ? work->control().cancel : nullptr;
+  fieldcal::parallelFor(n, options, std::forward<Task>(task));
 }
 
 }  // namespace fieldcal
