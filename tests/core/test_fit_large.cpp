@@ -1,4 +1,4 @@
-// Fits past the solver's LAPACK threshold (detail::kLapackMinSize = 400 unknowns): 448
+// Fits past the solver's LAPACK threshold (kLapackMinUnknowns = 400 unknowns): 448
 // nodes (8 x 8 x 7), so every path of the dense solver that serves real snapshots is
 // checked against the long-double full-pivoting reference (dense_reference.h) and Rippa's
 // closed forms against brute-force refits. ctest runs these tests twice: with LAPACK

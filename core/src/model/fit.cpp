@@ -242,7 +242,7 @@ std::vector<double> nearestNeighbourDistances(const std::vector<Eigen::Vector3d>
 
 // Small systems reuse one matrix per thread: the interactive R^2 slider refits many times
 // a second, and a fresh ~200 KB buffer per fit costs more in page faults than the LU.
-constexpr long kWorkspaceReuseLimit = 400;
+constexpr long kWorkspaceReuseLimit = kLapackMinUnknowns;  // fieldcal/model/lapack_threshold.h
 Eigen::MatrixXd& threadWorkspace() {
   thread_local Eigen::MatrixXd workspace;
   return workspace;

@@ -159,7 +159,7 @@ SaddleSolver::SaddleSolver(Eigen::MatrixXd matrix, Eigen::Index n, int sign, int
     : storage_(std::move(matrix)), n_(n), m_(storage_.rows() - n), sign_(sign < 0 ? -1 : 1) {
   if (storage_.rows() != storage_.cols() || n_ < 0 || m_ < 0)
     throw FitError("SaddleSolver: the system is not square");
-  lapack_ = lapackAvailable() && size() >= kLapackMinSize;
+  lapack_ = lapackAvailable() && size() >= kLapackMinUnknowns;
   const Eigen::Index N = size();
   const double anorm = symmetricNorm1(storage_);
   if (!(anorm > 0) || !std::isfinite(anorm)) {
@@ -388,7 +388,7 @@ SmoothingLadder::SmoothingLadder(Eigen::MatrixXd matrix, Eigen::Index n, int sig
   Eigen::MatrixXd V, T, R;
   if (m > 0 && !compactWY(matrix.bottomLeftCorner(m, n).transpose(), V, T, R))
     throw FitError("the tail's columns are dependent");
-  const bool lapack = lapackAvailable() && matrix.rows() >= kLapackMinSize;
+  const bool lapack = lapackAvailable() && matrix.rows() >= kLapackMinUnknowns;
   if (m > 0) congruence(matrix.topLeftCorner(n, n), V, T, lapack);
   auto G = matrix.block(m, m, k, k);
   if (sign_ < 0) G.triangularView<Eigen::Lower>() = -G;

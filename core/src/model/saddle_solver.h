@@ -24,9 +24,8 @@
 // algorithm of LAPACK's dgecon/dsycon): the same quantity for every path, so thresholds
 // on it mean the same whichever factorisation served.
 //
-// Below kLapackMinSize unknowns, or without LAPACK, Eigen factorises: for small systems a
-// threaded LAPACK's start-up costs more than the whole factorisation, and the interactive
-// slider refits at that size many times a second.
+// Below kLapackMinUnknowns (fieldcal/model/lapack_threshold.h, which says why), or without
+// LAPACK, Eigen factorises.
 #pragma once
 
 #include <Eigen/Cholesky>
@@ -37,9 +36,9 @@
 #include <optional>
 #include <vector>
 
-namespace fieldcal::detail {
+#include "fieldcal/model/lapack_threshold.h"
 
-inline constexpr Eigen::Index kLapackMinSize = 400;
+namespace fieldcal::detail {
 
 // Built with LAPACK (FIELDCAL_USE_LAPACK) and not switched off with FIELDCAL_NO_LAPACK=1
 // in the environment (for testing the Eigen path in the same build).

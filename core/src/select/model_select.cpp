@@ -9,6 +9,7 @@
 #include "fieldcal/base/errors.h"
 #include "fieldcal/quality/evaluate.h"
 #include "fieldcal/select/r2_select.h"
+#include "fieldcal/model/lapack_threshold.h"
 #include "fieldcal/model/simple_models.h"
 
 namespace fieldcal {
@@ -234,7 +235,7 @@ std::vector<CandidateFamily> candidateFamilies(const FitProblem& problem, const 
 }
 
 // Threads for the candidates: one per core below the size where the dense solver leaves
-// Eigen (single-threaded) for LAPACK, one above it. There the factorisation already runs
+// Eigen (single-threaded) for LAPACK (kLapackMinUnknowns), one above it. There the factorisation already runs
 // on every core (OpenBLAS's threads), and two of them at once oversubscribe the cores and
 // were slower than one after the other. Measured on this 2-core machine while other
 // builds loaded it (load average 5 to 8), so the fastest of several interleaved runs:
@@ -246,11 +247,10 @@ std::vector<CandidateFamily> candidateFamilies(const FitProblem& problem, const 
 // (2 threads with OPENBLAS_NUM_THREADS=1 were 0.24 / 0.16, 1.43 / 0.96 and 3.98 / 3.53 s:
 // single-threaded BLAS per candidate may be the better split above the threshold, but the
 // selection does not own the BLAS's thread count.)
-constexpr std::size_t kParallelBelowUnknowns = 400;  // the solver's LAPACK threshold
 
 int selectionThreads(std::size_t unknowns, int requested) {
   if (requested > 0) return requested;
-  if (unknowns >= kParallelBelowUnknowns) return 1;
+  if (unknowns >= kLapackMinUnknowns) return 1;
   return int(std::clamp(std::thread::hardware_concurrency(), 1u, 8u));
 }
 
