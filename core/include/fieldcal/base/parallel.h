@@ -35,6 +35,71 @@ inline unsigned parallelThreads(std::size_t n, unsigned threads, std::size_t gra
       threads, std::max<std::size_t>(1, n / std::max<std::size_t>(1, grain))));
 }
 
+namespace detail {
+
+// What parallelFor's threads share: runs one task under the cancel and exception rules.
+class ParallelRun {
+ public:
+  explicit ParallelRun(std::size_t n, const ParallelOptions& options)
+      : options_(options), lowest_(n) {}
+
+  bool stopped() const { return stop_.load(std::memory_order_relaxed); }
+  // Runs task(i) unless cancelled; false once no further task should start.
+  template <class Task>
+  bool run(Task& task, std::size_t i) {
+    if (options_.cancel && options_.cancel->load(std::memory_order_relaxed)) return cancel();
+    try {
+      task(i);
+    } catch (const FitCancelled&) {
+      return cancel();
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (i < lowest_) {
+        lowest_ = i;
+        error_ = std::current_exception();
+      }
+      if (options_.stopOnError) stop_ = true;
+    }
+    return !stopped();
+  }
+  // After the threads are joined: cancellation first, else the lowest task's exception.
+  void rethrow() const {
+    if (cancelled_) throw FitCancelled();
+    if (error_) std::rethrow_exception(error_);
+  }
+
+ private:
+  bool cancel() {
+    cancelled_ = true;
+    stop_ = true;
+    return false;
+  }
+  const ParallelOptions& options_;
+  std::atomic<bool> cancelled_{false}, stop_{false};
+  std::mutex mutex_;
+  std::size_t lowest_;
+  std::exception_ptr error_;
+};
+
+// Runs worker(w) for w in [0, threads): w = 0 and those of threads that cannot be started
+// on the calling thread (after its own), the others each on a thread of its own. Returns
+// after joining them.
+template <class Worker>
+void runWorkers(unsigned threads, Worker& worker) {
+  std::vector<std::thread> pool;
+  try {
+    pool.reserve(threads - 1);
+    for (unsigned w = 1; w < threads; ++w) pool.emplace_back([&worker, w] { worker(w); });
+  } catch (...) {
+    // no more threads: this one does the work of those not started
+  }
+  worker(0u);
+  for (unsigned w = unsigned(pool.size()) + 1; w < threads; ++w) worker(w);
+  for (std::thread& t : pool) t.join();
+}
+
+}  // namespace detail
+
 // Runs task(i) for i in [0, n) on parallelThreads(n, ...) threads, the calling one among
 // them, taking the tasks in order as threads become free. Each task must write only its
 // own slot: then the result is that of the serial loop, bit for bit. After all threads
@@ -44,54 +109,25 @@ inline unsigned parallelThreads(std::size_t n, unsigned threads, std::size_t gra
 // started is not an error: the threads started and the calling one do the work.
 template <class Task>
 void parallelFor(std::size_t n, const ParallelOptions& options, Task&& task) {
+  detail::ParallelRun state(n, options);
   std::atomic<std::size_t> next{0};
-  std::atomic<bool> cancelled{false}, stop{false};
-  std::mutex errorMutex;
-  std::size_t lowest = n;
-  std::exception_ptr error;
-  auto run = [&] {
-    // `stop` is read before a task is taken, never between taking and running it, so
-    // every task below a failed one runs.
-    while (!stop.load(std::memory_order_relaxed)) {
+  // `stopped` is read before a task is taken, never between taking and running it, so
+  // every task below a failed one runs.
+  auto worker = [&](unsigned) {
+    while (!state.stopped()) {
       const std::size_t i = next.fetch_add(1);
-      if (i >= n) return;
-      if (options.cancel && options.cancel->load(std::memory_order_relaxed)) {
-        cancelled = true;
-        stop = true;
-        return;
-      }
-      try {
-        task(i);
-      } catch (const FitCancelled&) {
-        cancelled = true;
-        stop = true;
-        return;
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(errorMutex);
-        if (i < lowest) {
-          lowest = i;
-          error = std::current_exception();
-        }
-        if (options.stopOnError) stop = true;
-      }
+      if (i >= n || !state.run(task, i)) return;
     }
   };
-  const unsigned threads = parallelThreads(n, options.threads, options.grain);
-  std::vector<std::thread> pool;
-  try {
-    pool.reserve(threads - 1);
-    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(run);
-  } catch (...) {
-    // no more threads: the ones started and this one do the work
-  }
-  run();
-  for (std::thread& t : pool) t.join();
-  if (cancelled) throw FitCancelled();
-  if (error) std::rethrow_exception(error);
+  detail::runWorkers(parallelThreads(n, options.threads, options.grain), worker);
+  state.rethrow();
 }
 
-// Runs body(begin, end) over [0, n) split in contiguous ranges, one per thread (as
-// parallelFor's tasks, with its cancel and exception rules); on one thread, body(0, n).
+// Runs body(begin, end) over [0, n) split in contiguous ranges, one per thread, the first
+// on the calling thread (fixed, not taken as threads become free: a thread that starts
+// late still does its own range, and the caller's time is its range only). The cancel and
+// exception rules are parallelFor's, except that stopOnError is not needed: every range
+// runs unless cancelled. On one thread, body(0, n).
 template <class Body>
 void parallelForRanges(std::size_t n, const ParallelOptions& options, Body&& body) {
   const unsigned threads = parallelThreads(n, options.threads, options.grain);
@@ -103,10 +139,14 @@ void parallelForRanges(std::size_t n, const ParallelOptions& options, Body&& bod
   }
   const std::size_t chunk = (n + threads - 1) / threads;
   ParallelOptions each = options;
-  each.threads = threads;
-  each.grain = 1;
-  parallelFor((n + chunk - 1) / chunk, each,
-              [&](std::size_t c) { body(c * chunk, std::min(n, c * chunk + chunk)); });
+  each.stopOnError = false;
+  detail::ParallelRun state(n, each);
+  auto range = [&](std::size_t c) { body(c * chunk, std::min(n, c * chunk + chunk)); };
+  auto worker = [&](unsigned w) {
+    if (w * chunk < n && !state.stopped()) state.run(range, w);
+  };
+  detail::runWorkers(threads, worker);
+  state.rethrow();
 }
 
 }  // namespace fieldcal
