@@ -11,6 +11,7 @@
 
 #include "fieldcal/base/errors.h"
 #include "fieldcal/base/io_util.h"
+#include "fieldcal/model/lapack_threshold.h"
 #include "model/fit_system.h"
 #include "model/saddle_solver.h"
 

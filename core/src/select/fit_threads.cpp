@@ -6,7 +6,7 @@
 #include <thread>
 
 #include "fieldcal/base/memory_policy.h"
-#include "model/saddle_solver.h"
+#include "fieldcal/model/lapack_threshold.h"
 
 extern "C" void openblas_set_num_threads(int) __attribute__((weak));
 extern "C" int openblas_get_num_threads(void) __attribute__((weak));
@@ -34,7 +34,7 @@ FitThreads planFitThreads(std::size_t unknowns, R2Method method, bool local, boo
     plan.candidates = std::max(0, std::atoi(t));
   } else if (addressSpaceLimit() != 0) {
     plan.candidates = 1;
-  } else if (ownsBlas && !local && method != R2Method::Fixed && unknowns >= std::size_t(kLapackMinSize) &&
+  } else if (ownsBlas && !local && method != R2Method::Fixed && unknowns >= std::size_t(kLapackMinUnknowns) &&
              ScopedSingleThreadedBlas::available()) {
     plan.singleThreadedBlas = true;
     plan.candidates = int(std::clamp(std::thread::hardware_concurrency(), 1u, 8u));  // one per core

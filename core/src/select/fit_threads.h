@@ -20,7 +20,8 @@ struct FitThreads {
 //   stack and a 64 MiB malloc arena of address space; at 200 MB a choice on two threads
 //   ran out where one fits;
 // - when the caller owns BLAS's thread count (`ownsBlas`: the CLI runs one fit and nothing
-//   else), a choice (not a fixed model), dense, at or past the solver's LAPACK threshold:
+//   else), a choice (not a fixed model), dense, at or past the solver's LAPACK threshold
+//   (kLapackMinUnknowns, model/lapack_threshold.h):
 //   the candidates on every core and BLAS on one each (ScopedSingleThreadedBlas);
 // - else `requested`.
 FitThreads planFitThreads(std::size_t unknowns, R2Method method, bool local, bool ownsBlas, int requested);

@@ -15,7 +15,7 @@ namespace fieldcal {
 //    (selectionThreads, with the measurements in model_select.cpp): above it the LAPACK
 //    factorisation already runs on every core, and two at once were slower than one after
 //    the other; fieldcal-cli fit there runs the candidates on every core with
-//    single-threaded BLAS instead, when it can (cmd_fit.cpp).
+//    single-threaded BLAS instead, when it can (select/fit_threads.h).
 inline constexpr int kLapackMinUnknowns = 400;
 
 }  // namespace fieldcal
