@@ -270,98 +270,71 @@ LocalModel planLocalBoxes(const std::vector<Eigen::Vector3d>& pts, const LocalFi
   return m;
 }
 
-LocalFitResult fitLocal(const LocalNodes& nodes, const FitOptions& options, const LocalFitOptions& lo) {
-  const std::size_t n = nodes.measured.size();
-  if (nodes.truth.size() != n) throw FitError("measured and true points differ in number");
-  const bool withRot = nodes.hasOrientations();
-  if (withRot && (nodes.measuredOrientations.size() != n || nodes.trueOrientations.size() != n))
-    throw FitError("orientations must be given for every node");
-  for (std::size_t i = 0; i < n; ++i)
-    if (!nodes.truth[i].allFinite()) throw FitError("node " + std::to_string(i + 1) + " has a non-finite true point");
+namespace {
 
-  // The orientation chart of the whole model: rotation vectors about the nodes' mean error,
-  // so that every box's field is in the same chart and the blend is a blend of vectors.
+// The orientation chart of the whole model: rotation vectors about the nodes' mean error,
+// so that every box's field is in the same chart and the blend is a blend of vectors.
+struct OrientationChart {
   Eigen::Quaterniond reference = Eigen::Quaterniond::Identity();
-  std::vector<Eigen::Vector3d> g;
-  if (withRot) {
-    std::vector<Eigen::Quaterniond> errors;
-    errors.reserve(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!nodes.measuredOrientations[i].coeffs().allFinite() || !nodes.trueOrientations[i].coeffs().allFinite())
-        throw FitError("node " + std::to_string(i + 1) + " has a non-finite orientation");
-      errors.push_back(nodes.trueOrientations[i].normalized() * nodes.measuredOrientations[i].normalized().conjugate());
-    }
-    reference = meanRotation(errors);
-    g.reserve(n);
-    for (const auto& e : errors) g.push_back(rotationLog(reference.conjugate() * e));
+  std::vector<Eigen::Vector3d> g;  // per node, log(reference^-1 error)
+};
+
+OrientationChart orientationChart(const LocalNodes& nodes) {
+  OrientationChart chart;
+  const std::size_t n = nodes.measured.size();
+  std::vector<Eigen::Quaterniond> errors;
+  errors.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!nodes.measuredOrientations[i].coeffs().allFinite() || !nodes.trueOrientations[i].coeffs().allFinite())
+      throw FitError("node " + std::to_string(i + 1) + " has a non-finite orientation");
+    errors.push_back(nodes.trueOrientations[i].normalized() * nodes.measuredOrientations[i].normalized().conjugate());
   }
+  chart.reference = meanRotation(errors);
+  chart.g.reserve(n);
+  for (const auto& e : errors) chart.g.push_back(rotationLog(chart.reference.conjugate() * e));
+  return chart;
+}
 
-  LocalFitResult out;
-  Model& model = out.fit.model;
-  model.form = ModelForm::Interpolant;
-  model.kernel = options.kernel;
-  model.r2 = options.kernel.usesR2() ? options.r2 : 0.0;
-  model.target = options.target;
-  model.poly = options.poly;
-  model.smoothing = options.smoothing;
-  model.centers = nodes.measured;
-  model.coefficients.assign(n, Eigen::Vector3d::Zero());
-  model.local = planLocalBoxes(nodes.measured, lo);
-  if (withRot) {
-    OrientationModel om;
-    om.reference = reference;
-    om.coefficients.assign(n, Eigen::Vector3d::Zero());
-    model.orientation = std::move(om);
+// Box b's own dense fit (its FitProblem validates its nodes), and of the orientation's
+// rotation vectors with the same basis when `g` has them; then its values at its nodes.
+FitDiagnostics fitBox(const LocalNodes& nodes, const FitOptions& options, const std::vector<Eigen::Vector3d>& g,
+                      Model& model, std::size_t b) {
+  const bool withRot = !g.empty();
+  LocalBox& box = model.local->boxes[b];
+  std::vector<Eigen::Vector3d> P, Q;
+  P.reserve(box.nodes.size()), Q.reserve(box.nodes.size());
+  for (std::uint32_t i : box.nodes) P.push_back(nodes.measured[i]), Q.push_back(nodes.truth[i]);
+  FitOptions o = options;
+  FitResult r;
+  {
+    FitProblem problem(P, Q);
+    if (o.tailInPlane && !problem.planar() && !problem.measuredCoplanar()) o.tailInPlane = false;
+    r = problem.fit(o);
   }
-  LocalModel& local = *model.local;
+  box.coefficients = std::move(r.model.coefficients);
+  box.polyCoefficients = r.model.polyCoefficients;
+  if (withRot) {
+    // The rotation vectors g_i, fitted as a displacement with the same basis.
+    std::vector<Eigen::Vector3d> G(P);
+    for (std::size_t k = 0; k < P.size(); ++k) G[k] += g[box.nodes[k]];
+    FitOptions og = o;
+    og.target = Target::Displacement;
+    FitResult rg = FitProblem(P, std::move(G)).fit(og);
+    box.rotationCoefficients = std::move(rg.model.coefficients);
+    box.rotationPolyCoefficients = rg.model.polyCoefficients;
+  }
+  box.nodeValues.clear();
+  box.rotationNodeValues.clear();
+  for (std::uint32_t i : box.nodes) {
+    box.nodeValues.push_back(evaluateLocalBox(model, b, nodes.measured[i]));
+    if (withRot) box.rotationNodeValues.push_back(evaluateLocalBoxRotation(model, b, nodes.measured[i]));
+  }
+  return r.diagnostics;
+}
 
-  // The boxes' fits, in parallel; each box's FitProblem validates its own nodes.
-  std::vector<FitDiagnostics> diag(local.boxes.size());
-  ParallelOptions parallel;
-  parallel.threads = lo.threads;
-  parallel.cancel = lo.cancel;
-  parallel.stopOnError = true;  // one box that cannot be fitted fails the whole fit
-  parallelFor(local.boxes.size(), parallel, [&](std::size_t b) {
-    try {
-      LocalBox& box = local.boxes[b];
-      std::vector<Eigen::Vector3d> P, Q;
-      P.reserve(box.nodes.size()), Q.reserve(box.nodes.size());
-      for (std::uint32_t i : box.nodes) P.push_back(nodes.measured[i]), Q.push_back(nodes.truth[i]);
-      FitOptions o = options;
-      FitResult r;
-      {
-        FitProblem problem(P, Q);
-        if (o.tailInPlane && !problem.planar() && !problem.measuredCoplanar())
-          o.tailInPlane = false;
-        r = problem.fit(o);
-      }
-      box.coefficients = std::move(r.model.coefficients);
-      box.polyCoefficients = r.model.polyCoefficients;
-      diag[b] = r.diagnostics;
-      if (withRot) {
-        // The rotation vectors g_i, fitted as a displacement with the same basis.
-        std::vector<Eigen::Vector3d> G(P);
-        for (std::size_t k = 0; k < P.size(); ++k) G[k] += g[box.nodes[k]];
-        FitOptions og = o;
-        og.target = Target::Displacement;
-        FitResult rg = FitProblem(P, std::move(G)).fit(og);
-        box.rotationCoefficients = std::move(rg.model.coefficients);
-        box.rotationPolyCoefficients = rg.model.polyCoefficients;
-      }
-      box.nodeValues.clear();
-      box.rotationNodeValues.clear();
-      for (std::uint32_t i : box.nodes) {
-        box.nodeValues.push_back(evaluateLocalBox(model, b, nodes.measured[i]));
-        if (withRot)
-          box.rotationNodeValues.push_back(evaluateLocalBoxRotation(model, b, nodes.measured[i]));
-      }
-    } catch (const FitError& e) {
-      throw FitError("box " + std::to_string(b) + " of the local fit (" +
-                         std::to_string(local.boxes[b].nodes.size()) + " nodes): " + e.what(),
-                     e.remedy());
-    }
-  });
-
+// The whole fit's diagnostics from its boxes': the worst residual and rcond, the RMS
+// residual over all memberships, and the boxes' sizes.
+void summarise(const LocalModel& local, const std::vector<FitDiagnostics>& diag, LocalFitResult& out) {
   FitDiagnostics& d = out.fit.diagnostics;
   d.rcond = std::numeric_limits<double>::infinity();
   double sq = 0;
@@ -379,6 +352,55 @@ LocalFitResult fitLocal(const LocalNodes& nodes, const FitOptions& options, cons
   d.rmsNodeResidual = count ? std::sqrt(sq / double(count)) : 0.0;
   out.boxCount = local.boxes.size();
   out.meanBoxNodes = local.boxes.empty() ? 0.0 : double(count) / double(local.boxes.size());
+}
+
+}  // namespace
+
+LocalFitResult fitLocal(const LocalNodes& nodes, const FitOptions& options, const LocalFitOptions& lo) {
+  const std::size_t n = nodes.measured.size();
+  if (nodes.truth.size() != n) throw FitError("measured and true points differ in number");
+  const bool withRot = nodes.hasOrientations();
+  if (withRot && (nodes.measuredOrientations.size() != n || nodes.trueOrientations.size() != n))
+    throw FitError("orientations must be given for every node");
+  for (std::size_t i = 0; i < n; ++i)
+    if (!nodes.truth[i].allFinite()) throw FitError("node " + std::to_string(i + 1) + " has a non-finite true point");
+  const OrientationChart chart = withRot ? orientationChart(nodes) : OrientationChart{};
+
+  LocalFitResult out;
+  Model& model = out.fit.model;
+  model.form = ModelForm::Interpolant;
+  model.kernel = options.kernel;
+  model.r2 = options.kernel.usesR2() ? options.r2 : 0.0;
+  model.target = options.target;
+  model.poly = options.poly;
+  model.smoothing = options.smoothing;
+  model.centers = nodes.measured;
+  model.coefficients.assign(n, Eigen::Vector3d::Zero());
+  model.local = planLocalBoxes(nodes.measured, lo);
+  if (withRot) {
+    OrientationModel om;
+    om.reference = chart.reference;
+    om.coefficients.assign(n, Eigen::Vector3d::Zero());
+    model.orientation = std::move(om);
+  }
+  LocalModel& local = *model.local;
+
+  // The boxes' fits, in parallel, each writing only its own box and diagnostics.
+  std::vector<FitDiagnostics> diag(local.boxes.size());
+  ParallelOptions parallel;
+  parallel.threads = lo.threads;
+  parallel.cancel = lo.cancel;
+  parallel.stopOnError = true;  // one box that cannot be fitted fails the whole fit
+  parallelFor(local.boxes.size(), parallel, [&](std::size_t b) {
+    try {
+      diag[b] = fitBox(nodes, options, chart.g, model, b);
+    } catch (const FitError& e) {
+      throw FitError("box " + std::to_string(b) + " of the local fit (" + std::to_string(local.boxes[b].nodes.size()) +
+                         " nodes): " + e.what(),
+                     e.remedy());
+    }
+  });
+  summarise(local, diag, out);
   out.meanNodeSpacing = meanNearestNeighbourDistance(nodes.measured);
   return out;
 }
