@@ -23,7 +23,7 @@ namespace {
 // column or match no node; say what it is instead. True (with *error) when it is one.
 bool isTracksFile(const QString& path, QString* error) {
   const QStringList columns = csvColumns(path);
-  if (!columns.contains(QStringLiteral("track")) || columns.contains(QStringLiteral("i"))) return false;
+  if (!looksLikeTracks(columns)) return false;
   if (error)
     *error = Document::tr("%1 is a tracks file (columns %2), not a snapshot: open it with File > Open Tracks.")
                  .arg(QDir::toNativeSeparators(path), columns.mid(0, 4).join(QLatin1Char(',')) + QStringLiteral("..."));

@@ -1,7 +1,14 @@
+// Peeking at the head of a file the user opens, before core reads it (file_peek.h).
 #include "file_peek.h"
 
 #include <QFile>
 #include <QFileInfo>
+
+#include <string>
+#include <vector>
+
+#include "fieldcal/io/csv_reader.h"
+#include "fieldcal/io/tracks.h"
 
 namespace fieldcal::ui {
 
@@ -12,19 +19,25 @@ QStringList csvColumns(const QString& path) {
   QFile f(path);
   if (!f.open(QIODevice::ReadOnly | QIODevice::Text)) return {};
   for (int i = 0; i < 1000 && !f.atEnd(); ++i) {
-    const QString line = QString::fromUtf8(f.readLine(1 << 20)).trimmed();  // the CSV line limit
-    if (line.isEmpty() || line.startsWith(QLatin1Char('#'))) continue;
-    QStringList columns = line.split(QLatin1Char(','));
-    for (QString& c : columns) c = c.trimmed().toLower();
+    const QByteArray raw = f.readLine(qint64(kCsvMaxLineBytes));
+    const QByteArray line = raw.trimmed();
+    if (line.isEmpty() || line.startsWith('#')) continue;
+    // The names as core's CSV reader takes them (quotes, blanks, case): one dialect.
+    QStringList columns;
+    for (const std::string& name : csvHeaderNames(std::string_view(line.constData(), std::size_t(line.size()))))
+      columns << QString::fromStdString(name);
     return columns;
   }
   return {};
 }
 
-bool looksLikeTracks(const QString& path) {
-  const QStringList columns = csvColumns(path);
-  return columns.contains(QStringLiteral("track")) && columns.contains(QStringLiteral("axis"));
+bool looksLikeTracks(const QStringList& columns) {
+  std::vector<std::string> names;
+  for (const QString& c : columns) names.push_back(c.toStdString());
+  return isTracksHeader(names);  // core's rule (io/tracks.h)
 }
+
+bool looksLikeTracks(const QString& path) { return looksLikeTracks(csvColumns(path)); }
 
 QByteArray fileHead(const QString& path, qint64 bytes) {
   if (!isRegularFile(path)) return {};

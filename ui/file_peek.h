@@ -19,8 +19,10 @@ bool isRegularFile(const QString& path);
 // trimmed and lower-case; empty when the file is not a regular file or cannot be read.
 QStringList csvColumns(const QString& path);
 
-// Whether the file's header has the tracks' `track` and `axis` columns.
+// Whether the file's header is a tracks file's (core's isTracksHeader: the `track` and
+// `axis` columns).
 bool looksLikeTracks(const QString& path);
+bool looksLikeTracks(const QStringList& columns);
 
 // The first `bytes` bytes of a regular file; empty otherwise.
 QByteArray fileHead(const QString& path, qint64 bytes);

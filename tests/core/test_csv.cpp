@@ -352,3 +352,14 @@ TEST(CsvTable, NulByteIsReportedAtItsLineAndColumn) {
     EXPECT_EQ(e.column(), 5);
   }
 }
+
+TEST(CsvReader, HeaderNamesAreReadInTheReadersDialectAndTellATracksFile) {
+  // What the app peeks at (ui/file_peek): the names as the reader takes them.
+  using V = std::vector<std::string>;
+  EXPECT_EQ(csvHeaderNames("\xEF\xBB\xBF Track , \"AXIS\",meas_x"), (V{"track", "axis", "meas_x"}));
+  EXPECT_EQ(csvHeaderNames("\"a,b\",c"), (V{"a,b", "c"}));
+  EXPECT_TRUE(csvHeaderNames("\"open,x").empty());  // an unterminated quote names nothing
+  EXPECT_TRUE(isTracksHeader(csvHeaderNames("track,axis,meas_x,meas_y,meas_z")));
+  EXPECT_FALSE(isTracksHeader(csvHeaderNames("i,j,k,meas_x,meas_y,meas_z,true_x,true_y,true_z")));
+  EXPECT_FALSE(isTracksHeader(csvHeaderNames("track,meas_x")));  // a tracks file needs its axis
+}

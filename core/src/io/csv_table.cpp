@@ -125,6 +125,17 @@ std::string_view csvFieldValue(std::string_view line, const CsvSpan& span, std::
   return scratch;
 }
 
+std::vector<std::string> csvHeaderNames(std::string_view line) {
+  if (line.size() >= 3 && std::memcmp(line.data(), "\xEF\xBB\xBF", 3) == 0) line.remove_prefix(3);
+  std::vector<CsvSpan> spans;
+  long errorColumn = 0;
+  if (!splitCsvSpans(line, spans, errorColumn)) return {};
+  std::vector<std::string> names;
+  std::string scratch;
+  for (const CsvSpan& span : spans) names.push_back(lower(csvFieldValue(line, span, scratch)));
+  return names;
+}
+
 std::string csvNumberProblem(std::string_view value, const std::string& columnName) {
   double v = 0;
   if (parseDouble(value, v)) return {};

@@ -1,5 +1,7 @@
 #include "fieldcal/io/tracks.h"
 
+#include <algorithm>
+
 #include <cmath>
 #include <limits>
 #include <map>
@@ -9,6 +11,11 @@
 #include "fieldcal/base/io_util.h"
 
 namespace fieldcal {
+
+bool isTracksHeader(const std::vector<std::string>& names) {
+  return std::find(names.begin(), names.end(), "track") != names.end() &&
+         std::find(names.begin(), names.end(), "axis") != names.end();
+}
 
 namespace {
 constexpr std::size_t kMaxTracksBytes = std::size_t(512) << 20;

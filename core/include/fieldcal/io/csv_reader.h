@@ -49,6 +49,12 @@ bool splitCsvSpans(std::string_view line, std::vector<CsvSpan>& out, long& error
 // A field's value. It points into `line`, or into `scratch` when '""' had to be unescaped.
 std::string_view csvFieldValue(std::string_view line, const CsvSpan& span, std::string& scratch);
 
+// The names of a header line as the reader takes them (the fields' values, trimmed,
+// lower-case; a leading UTF-8 BOM dropped); empty for an unterminated quoted field. For
+// tools that look at a file's header to tell its kind before they read it (the app's
+// file_peek).
+std::vector<std::string> csvHeaderNames(std::string_view line);
+
 // Why a field is not a finite number ("empty value in column 'x'", "non-finite value in
 // column 'x': 'inf'", ...), or an empty string when parseDouble accepts it.
 std::string csvNumberProblem(std::string_view value, const std::string& columnName);

@@ -36,6 +36,11 @@ struct TrackSet {
   std::size_t sampleCount() const;
 };
 
+// Whether a header's names (csvHeaderNames) are a tracks file's: the `track` and `axis`
+// columns. The app asks it to open a dropped or recent file as tracks, or to refuse a
+// tracks file opened as a snapshot.
+bool isTracksHeader(const std::vector<std::string>& names);
+
 TrackSet readTracksFile(const std::string& path);
 TrackSet parseTracks(std::string_view text, const std::string& source);
 void writeTracksFile(const TrackSet& tracks, const std::string& path);  // atomic replace
