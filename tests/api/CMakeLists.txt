@@ -3,7 +3,8 @@
 # and every undocumented declaration is a warning, which fails the test. The same
 # configuration builds the HTML reference: `cmake --build build --target docs`.
 add_test(NAME api.exports_only_the_supported_api
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.sh $<TARGET_FILE:fieldcal_core>)
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.sh $<TARGET_FILE:fieldcal_core>
+          ${PROJECT_SOURCE_DIR}/docs/ARCHITECTURE.md)
 
 find_package(Doxygen QUIET)
 if(NOT DOXYGEN_FOUND)
