@@ -79,9 +79,9 @@ bool parseBakeArgs(int argc, char** argv, BakeArgs& a) {
   if (!cl.parse(argc, argv, kFirstOption)) return false;
   if (files.size() != 1) throw UsageError("expected one calibration file CAL.json");
   a.calPath = files[0];
-  if (!format) throw UsageError("missing --format covise|vrjuggler|mha");
+  if (!format) throw UsageError("missing --format " + namesList(bake::kFormatNames, "|"));
   auto f = bake::parseFormat(*format);
-  if (!f) throw UsageError("--format must be covise, vrjuggler or mha (got '" + *format + "')");
+  if (!f) throw UsageError("--format must be " + namesList(bake::kFormatNames, ", ", " or ") + " (got '" + *format + "')");
   a.format = *f;
   if (!step) throw UsageError("missing --step S (the grid spacing)");
   a.step = *numberOption("step", step);

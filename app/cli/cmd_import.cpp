@@ -54,7 +54,9 @@ int cmdImport(int argc, char** argv) {
     std::optional<import::Format> format;
     if (formatText) {
       format = import::parseFormat(*formatText);
-      if (!format) throw UsageError("--format must be vrjuggler, covise or fcsv (got '" + *formatText + "')");
+      if (!format)
+        throw UsageError("--format must be " + namesList(import::kFormatNames, ", ", " or ") + " (got '" + *formatText +
+                         "')");
       if (*format == import::Format::Fcsv && inputs.size() != 2)
         throw UsageError("fcsv needs two files: TRUE.fcsv READINGS.fcsv");
       if (*format != import::Format::Fcsv && inputs.size() != 1)

@@ -8,7 +8,11 @@
 #include <sstream>
 
 #include "dense_reference.h"
+#include "fieldcal/bake/table.h"
 #include "fieldcal/base/io_util.h"
+#include "fieldcal/base/unit_names.h"
+#include "fieldcal/import/import.h"
+#include "fieldcal/model/model_names.h"
 #include "fieldcal/io/snapshot.h"
 #include "synthetic.h"
 
@@ -95,4 +99,35 @@ TEST(CliReference, FitAndCorrectMatchDenseSolveForAllCombinations) {
     EXPECT_EQ(i, queries.size());
     EXPECT_LT(worst, 1e-9);
   }
+}
+
+// The lists of names in the help texts and usage errors are the enums' tables
+// (base/enum_names.h): a name added to or renamed in a table fails here until the help says so.
+TEST(CliHelp, ListsOfNamesAreTheEnumsTables) {
+  const std::string cli = FIELDCAL_CLI;
+  auto help = [&](const std::string& sub) {
+    int status = 0;
+    const std::string out = run(cli + " " + sub + " --help 2>&1", &status);
+    EXPECT_EQ(status, 0) << sub;
+    return out;
+  };
+  auto usageError = [&](const std::string& args) {
+    int status = 0;
+    return run(cli + " " + args + " 2>&1 >/dev/null", &status);
+  };
+  const std::string fit = help("fit");
+  EXPECT_NE(fit.find("--model auto|" + namesList(kModelFormNames, "|") + "\n"), std::string::npos) << fit;
+  EXPECT_NE(fit.find("--target " + namesList(kTargetNames, "|") + "\n"), std::string::npos) << fit;
+  EXPECT_NE(fit.find("--poly " + namesList(kPolyTailNames, "|") + "|plane\n"), std::string::npos) << fit;
+  const std::string bake = help("bake");
+  EXPECT_NE(bake.find("--format " + namesList(bake::kFormatNames, "|") + " "), std::string::npos) << bake;
+  EXPECT_NE(bake.find("(" + namesList(kUnitNames, ", ") + ")"), std::string::npos) << bake;
+  const std::string imp = help("import");
+  EXPECT_NE(imp.find(namesList(import::kFormatNames, ", ", " or ") + " (default: detected)"), std::string::npos) << imp;
+  EXPECT_NE(imp.find(namesList(kUnitNames, ", ", " or ") + ": the table's length unit"), std::string::npos) << imp;
+  EXPECT_NE(usageError("import x.xml -o y.csv --format nope").find("--format must be vrjuggler, covise or fcsv (got 'nope')"),
+            std::string::npos);
+  EXPECT_NE(usageError("bake c.json --step 1 -o t --format nope").find("--format must be covise, vrjuggler or mha (got 'nope')"),
+            std::string::npos);
+  EXPECT_NE(usageError("bake c.json --step 1 -o t").find("missing --format covise|vrjuggler|mha"), std::string::npos);
 }
