@@ -64,6 +64,8 @@ add_library(fieldcal_ui STATIC
   recent_files.cpp
   node_table.cpp
   node_table.h
+  wheel_guard.cpp
+  wheel_guard.h
   recent_files.h
   sample_data.h
   ${PROJECT_SOURCE_DIR}/resources/fieldcal.qrc

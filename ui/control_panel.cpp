@@ -16,6 +16,7 @@
 
 #include "document.h"
 #include "panel_text.h"
+#include "wheel_guard.h"
 #include "fieldcal/quality/evaluate.h"
 
 namespace fieldcal::ui {
@@ -33,6 +34,7 @@ ControlPanel::ControlPanel(Document* document, QWidget* parent) : QWidget(parent
   layout->addWidget(buildTrustBox());
   layout->addWidget(buildDeviationBox(), 1);
   layout->addWidget(buildNodeBox());
+  takeWheelOnlyWhenFocused(this);  // the dock scrolls under the wheel; a control edits only when focused
   connectControls();
   connectDocument();
   syncFromDocument();

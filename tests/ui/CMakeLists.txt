@@ -54,6 +54,7 @@ fieldcal_ui_test(test_model_controls DISPLAY)
 fieldcal_ui_test(test_rendering DISPLAY)
 fieldcal_ui_test(test_view_camera DISPLAY)
 fieldcal_ui_test(test_node_table DISPLAY)
+fieldcal_ui_test(test_wheel_focus DISPLAY)
 # The same checks with Qt scaling the window by 2, as on a HiDPI screen.
 if(TARGET test_view_camera AND XVFB_RUN)
   add_test(NAME ui.test_view_camera_hidpi
